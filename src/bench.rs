@@ -1,0 +1,128 @@
+//! `dhd bench`: cost of the dense kernels of an `rpy` step, in seconds and GFLOP/s against a measured
+//! matrix-multiply peak (PHYSICS.md §4; ENGINEERING.md for this machine's numbers).
+
+use crate::dense;
+use crate::forces;
+use crate::hydro::{mobility, Model};
+use crate::integrate::DragImplicit;
+use crate::simulation::Simulation;
+use crate::system::{Fluid, Particle, State, System};
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, Par};
+use nalgebra::{UnitQuaternion, Vector3};
+use std::time::Instant;
+
+/// A Brownian suspension of `n` unit spheres (radius 1 um) on a cubic lattice of spacing 3 radii.
+pub fn lattice_system(n: usize, temperature: f64) -> System {
+    let side = (n as f64).cbrt().ceil() as usize;
+    let a = 1e-6;
+    let positions: Vec<Vector3<f64>> = (0..n)
+        .map(|k| Vector3::new((k % side) as f64, ((k / side) % side) as f64, (k / (side * side)) as f64) * 3.0 * a)
+        .collect();
+    let particles = vec![Particle { radius: a, density: 1050.0, force: Vector3::zeros(), torque: Vector3::zeros() }; n];
+    System {
+        fluid: Fluid { viscosity: 1e-3, density: 1000.0, temperature, velocity: Vector3::zeros() },
+        gravity: Vector3::new(0.0, 0.0, -9.81),
+        particles,
+        state: State {
+            positions,
+            orientations: vec![UnitQuaternion::identity(); n],
+            velocity: vec![0.0; 6 * n],
+            step: 0,
+            time: 0.0,
+        },
+    }
+}
+
+/// Best of `reps` wall-clock times of `f`, s.
+fn best<F: FnMut()>(reps: usize, mut f: F) -> f64 {
+    (0..reps)
+        .map(|_| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Measured f64 matrix-multiply rate (GFLOP/s) on all threads, n x n, best of 3.
+pub fn gemm_peak(n: usize) -> f64 {
+    let a = Mat::<f64>::from_fn(n, n, |i, j| ((i * 7 + j * 3) % 11) as f64 - 5.0);
+    let b = a.clone();
+    let mut c = Mat::<f64>::zeros(n, n);
+    let t = best(3, || matmul(c.as_mut(), Accum::Replace, a.as_ref(), b.as_ref(), 1.0, Par::rayon(0)));
+    2.0 * (n as f64).powi(3) / t / 1e9
+}
+
+/// One row of the benchmark table.
+#[derive(Clone, Debug)]
+pub struct Row {
+    pub n: usize,
+    pub assembly: f64,
+    pub cholesky: f64,
+    pub inverse: f64,
+    pub noise_factor: f64,
+    pub step: f64,
+}
+
+/// Times the kernels of a Brownian `rpy` drag-implicit step for `n` particles.
+pub fn measure(n: usize) -> Row {
+    let sys = lattice_system(n, 298.15);
+    let dim = 6 * n;
+    let reps = if n <= 100 { 20 } else if n <= 500 { 3 } else { 1 };
+    let radii = sys.radii();
+    let mut m = Mat::<f64>::zeros(dim, dim);
+    let mut r = Mat::<f64>::zeros(dim, dim);
+    let mut buf = dense::scratch(dim);
+    let assembly = best(reps, || {
+        mobility::assemble_rpy_lower(m.as_mut(), &sys.state.positions, &radii, 1e-3);
+    });
+    let m0 = m.clone();
+    let mut cholesky = f64::INFINITY;
+    for _ in 0..reps {
+        m.copy_from(&m0);
+        let t = Instant::now();
+        dense::cholesky(m.as_mut(), &mut buf).expect("RPY on a lattice is positive definite");
+        cholesky = cholesky.min(t.elapsed().as_secs_f64());
+    }
+    let inverse = best(reps, || dense::spd_inverse(r.as_mut(), m.as_ref(), &mut buf));
+    let r0 = r.clone();
+    let mut noise_factor = f64::INFINITY;
+    for _ in 0..reps {
+        r.copy_from(&r0);
+        let t = Instant::now();
+        dense::cholesky(r.as_mut(), &mut buf).expect("R is positive definite");
+        noise_factor = noise_factor.min(t.elapsed().as_secs_f64());
+    }
+    drop((m, r, m0, r0));
+    let forces = forces::for_system(&sys);
+    let mut sim = Simulation::new(sys, Model::Rpy, forces, Box::new(DragImplicit::default()), 1e-6, 1);
+    sim.step().expect("benchmark step");
+    let step = best(reps, || sim.step().expect("benchmark step"));
+    Row { n, assembly, cholesky, inverse, noise_factor, step }
+}
+
+/// Markdown table of `rows` with GFLOP/s and the fraction of `peak`.
+pub fn table(rows: &[Row], peak: f64) -> String {
+    let mut s = format!(
+        "Dense kernels of one Brownian `rpy` drag-implicit step (faer, {} threads). GFLOP/s use the \
+         classical counts: Cholesky n^3/3, SPD inverse from the factor 2n^3/3 (n = 6N). \
+         Measured matmul peak: {peak:.1} GFLOP/s.\n\n",
+        rayon::current_num_threads()
+    );
+    s.push_str("| N | n = 6N | assembly (s) | Cholesky M (s) | GFLOP/s (% peak) | inverse (s) | GFLOP/s (% peak) | Cholesky R (s) | whole step (s) | step / kernels |\n");
+    s.push_str("|---|---|---|---|---|---|---|---|---|---|\n");
+    for r in rows {
+        let n = 6.0 * r.n as f64;
+        let gc = n.powi(3) / 3.0 / r.cholesky / 1e9;
+        let gi = 2.0 * n.powi(3) / 3.0 / r.inverse / 1e9;
+        // the step factors M, inverts, factors R (noise) and factors M_m + dt R
+        let kernels = r.assembly + 2.0 * r.cholesky + r.inverse + r.noise_factor;
+        s.push_str(&format!(
+            "| {} | {} | {:.3e} | {:.3e} | {:.1} ({:.0} %) | {:.3e} | {:.1} ({:.0} %) | {:.3e} | {:.3e} | {:.2} |\n",
+            r.n, 6 * r.n, r.assembly, r.cholesky, gc, 100.0 * gc / peak, r.inverse, gi, 100.0 * gi / peak,
+            r.noise_factor, r.step, r.step / kernels
+        ));
+    }
+    s
+}

@@ -1,0 +1,96 @@
+//! Small dense kernels over faer matrices that hold one triangle only. Callers own every buffer.
+
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::cholesky::llt;
+use faer::{Mat, MatMut, MatRef, Par};
+
+/// Parallelism for an n x n factorisation: on this machine two threads pay off only from n ~ 1200
+/// (ENGINEERING.md), below that they cost more than they save.
+pub fn par_for(n: usize) -> Par {
+    if n >= 1200 && rayon::current_num_threads() > 1 {
+        Par::rayon(0)
+    } else {
+        Par::Seq
+    }
+}
+
+/// Scratch large enough for a Cholesky, an SPD inverse and a solve of dimension `n`.
+pub fn scratch(n: usize) -> MemBuffer {
+    let par = par_for(n);
+    let req = StackReq::any_of(&[
+        llt::factor::cholesky_in_place_scratch::<f64>(n, par, Default::default()),
+        llt::inverse::inverse_scratch::<f64>(n, par),
+        llt::solve::solve_in_place_scratch::<f64>(n, 1, par),
+    ]);
+    MemBuffer::new(req)
+}
+
+/// In-place Cholesky `A = L L^T` of the lower triangle. On failure returns the index of the first
+/// non-positive pivot (PHYSICS.md §4: the matrix is not positive definite).
+pub fn cholesky(a: MatMut<'_, f64>, buf: &mut MemBuffer) -> Result<(), usize> {
+    let par = par_for(a.nrows());
+    llt::factor::cholesky_in_place(a, Default::default(), par, MemStack::new(buf), Default::default())
+        .map(|_| ())
+        .map_err(|e| match e {
+            llt::factor::LltError::NonPositivePivot { index } => index,
+        })
+}
+
+/// Lower triangle of `A^-1` from the Cholesky factor `l` of `A`, written into `out`.
+pub fn spd_inverse(out: MatMut<'_, f64>, l: MatRef<'_, f64>, buf: &mut MemBuffer) {
+    llt::inverse::inverse(out, l, par_for(l.nrows()), MemStack::new(buf));
+}
+
+/// Solves `A x = rhs` in place with the Cholesky factor `l` of `A`.
+pub fn cholesky_solve(l: MatRef<'_, f64>, rhs: &mut [f64], buf: &mut MemBuffer) {
+    let n = rhs.len();
+    let rhs = MatMut::from_column_major_slice_mut(rhs, n, 1);
+    // Few-right-hand-side solves are memory bound: one thread is as fast (ENGINEERING.md).
+    llt::solve::solve_in_place(l, rhs, Par::Seq, MemStack::new(buf));
+}
+
+/// `out = A x` for symmetric `A` stored in its lower triangle.
+pub fn symmetric_lower_mul(a: MatRef<'_, f64>, x: &[f64], out: &mut [f64]) {
+    let n = x.len();
+    out.fill(0.0);
+    for j in 0..n {
+        let col = a.col(j);
+        let xj = x[j];
+        let mut acc = col[j] * xj;
+        for i in j + 1..n {
+            let aij = col[i];
+            out[i] += aij * xj;
+            acc += aij * x[i];
+        }
+        out[j] += acc;
+    }
+}
+
+/// `out = L x` for lower-triangular `L` (the upper triangle of the storage is ignored).
+pub fn lower_mul(l: MatRef<'_, f64>, x: &[f64], out: &mut [f64]) {
+    let n = x.len();
+    out.fill(0.0);
+    for j in 0..n {
+        let col = l.col(j);
+        let xj = x[j];
+        for i in j..n {
+            out[i] += col[i] * xj;
+        }
+    }
+}
+
+/// Copies the lower triangle (with diagonal) of `src` into `dst`.
+pub fn copy_lower(mut dst: MatMut<'_, f64>, src: MatRef<'_, f64>) {
+    let n = src.nrows();
+    for j in 0..n {
+        for i in j..n {
+            dst[(i, j)] = src[(i, j)];
+        }
+    }
+}
+
+/// A full symmetric copy of a matrix stored in its lower triangle (for tests and small problems).
+pub fn symmetrized(a: MatRef<'_, f64>) -> Mat<f64> {
+    let n = a.nrows();
+    Mat::from_fn(n, n, |i, j| if i >= j { a[(i, j)] } else { a[(j, i)] })
+}

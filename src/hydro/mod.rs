@@ -1,0 +1,259 @@
+//! Hydrodynamic friction: the resistance `R`, its Brownian factor, and the solves integrators need
+//! (PHYSICS.md §2-§4). Integrators see only the [`Hydrodynamics`] operations, never the storage, so a
+//! new model (lubrication, walls) changes nothing in `integrate`.
+
+pub mod mobility;
+pub mod rpy;
+
+use crate::dense;
+use crate::system::System;
+use faer::dyn_stack::MemBuffer;
+use faer::Mat;
+use nalgebra::Vector3;
+use std::f64::consts::PI;
+
+/// Which hydrodynamic model a scene uses (`hydrodynamics.model`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Model {
+    /// Stokes drag and torque on each sphere alone: `R` is diagonal and costs O(N).
+    FreeDraining,
+    /// Full 6N x 6N RPY grand mobility with translation-rotation coupling, inverted densely (§2, §4).
+    Rpy,
+}
+
+impl Model {
+    pub const NAMES: [&'static str; 2] = ["free-draining", "rpy"];
+    pub fn parse(s: &str) -> Option<Model> {
+        match s {
+            "free-draining" => Some(Model::FreeDraining),
+            "rpy" => Some(Model::Rpy),
+            _ => None,
+        }
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::FreeDraining => "free-draining",
+            Model::Rpy => "rpy",
+        }
+    }
+}
+
+/// A pairwise near-field correction `R2B_exact - R2B_inf` (PHYSICS.md §3), added into `R` after the
+/// inversion of `M_inf`. This is the hook where lubrication enters; `rpy` alone registers none.
+pub trait PairCorrection: Send + Sync {
+    /// Largest centre distance at which the correction of spheres of radii `ai`, `aj` is not negligible, m.
+    fn cutoff(&self, ai: f64, aj: f64) -> f64;
+    /// The 12x12 correction for the pair, rows and columns ordered `(F_i, T_i, F_j, T_j)`,
+    /// with `rij = x_i - x_j`; `None` where it is negligible.
+    fn correction(&self, ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> Option<[[f64; 12]; 12]>;
+}
+
+/// Why the hydrodynamic matrices could not be formed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NotPositiveDefinite {
+    /// Which matrix failed: "M_inf", "R" or "M_m + dt R".
+    pub matrix: &'static str,
+    /// Row of the first non-positive pivot.
+    pub pivot: usize,
+}
+
+impl NotPositiveDefinite {
+    /// The particle owning the failed pivot.
+    pub fn particle(&self) -> usize {
+        self.pivot / 6
+    }
+}
+
+impl std::fmt::Display for NotPositiveDefinite {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let comp = ["Fx", "Fy", "Fz", "Tx", "Ty", "Tz"][self.pivot % 6];
+        write!(
+            f,
+            "{} is not positive definite: Cholesky pivot {} (particle {}, {}) is not positive",
+            self.matrix,
+            self.pivot,
+            self.particle(),
+            comp
+        )
+    }
+}
+
+enum Storage {
+    /// `R` diagonal (free-draining), length 6N.
+    Diagonal { r: Vec<f64> },
+    /// Dense `R` (lower triangle) and its factors.
+    Dense(Box<DenseBuffers>),
+}
+
+struct DenseBuffers {
+    /// `M_inf`, overwritten by its Cholesky factor.
+    mobility: Mat<f64>,
+    /// `R = M_inf^-1 + corrections`, lower triangle.
+    resistance: Mat<f64>,
+    /// Cholesky factor of `R` (only when Brownian).
+    noise: Mat<f64>,
+    /// Cholesky factor of `M_m + dt R`, valid for `shifted_dt`.
+    shifted: Mat<f64>,
+    shifted_dt: Option<f64>,
+    stack: MemBuffer,
+}
+
+/// The friction of a configuration: `R(x)`, the Brownian factor `B = sqrt(2 kT) L`, `L L^T = R` (§4).
+///
+/// Owns every buffer; [`Hydrodynamics::update`] refills them for a new configuration without allocating.
+pub struct Hydrodynamics {
+    model: Model,
+    brownian: bool,
+    corrections: Vec<Box<dyn PairCorrection>>,
+    storage: Storage,
+}
+
+impl Hydrodynamics {
+    /// Buffers for `system`. `brownian = false` (kT = 0) skips every factor that only the noise needs.
+    pub fn new(model: Model, system: &System, brownian: bool) -> Self {
+        let n = 6 * system.len();
+        let storage = match model {
+            Model::FreeDraining => Storage::Diagonal { r: vec![0.0; n] },
+            Model::Rpy => Storage::Dense(Box::new(DenseBuffers {
+                mobility: Mat::zeros(n, n),
+                resistance: Mat::zeros(n, n),
+                noise: if brownian { Mat::zeros(n, n) } else { Mat::zeros(0, 0) },
+                shifted: Mat::zeros(n, n),
+                shifted_dt: None,
+                stack: dense::scratch(n),
+            })),
+        };
+        Hydrodynamics { model, brownian, corrections: Vec::new(), storage }
+    }
+
+    pub fn model(&self) -> Model {
+        self.model
+    }
+
+    /// Registers a near-field pair correction (§3); applies from the next [`update`](Self::update).
+    pub fn add_correction(&mut self, c: Box<dyn PairCorrection>) {
+        self.corrections.push(c);
+    }
+
+    /// Forms `R` (and `L` if Brownian) for the configuration of `system`.
+    pub fn update(&mut self, system: &System) -> Result<(), NotPositiveDefinite> {
+        let mu = system.fluid.viscosity;
+        match &mut self.storage {
+            Storage::Diagonal { r } => {
+                for (i, p) in system.particles.iter().enumerate() {
+                    let ft = 6.0 * PI * mu * p.radius;
+                    let fr = 8.0 * PI * mu * p.radius.powi(3);
+                    r[6 * i..6 * i + 6].copy_from_slice(&[ft, ft, ft, fr, fr, fr]);
+                }
+            }
+            Storage::Dense(b) => {
+                let radii = system.radii();
+                mobility::assemble_rpy_lower(b.mobility.as_mut(), &system.state.positions, &radii, mu);
+                dense::cholesky(b.mobility.as_mut(), &mut b.stack)
+                    .map_err(|pivot| NotPositiveDefinite { matrix: "M_inf", pivot })?;
+                dense::spd_inverse(b.resistance.as_mut(), b.mobility.as_ref(), &mut b.stack);
+                add_corrections(&self.corrections, &mut b.resistance, system);
+                b.shifted_dt = None;
+                if self.brownian {
+                    dense::copy_lower(b.noise.as_mut(), b.resistance.as_ref());
+                    dense::cholesky(b.noise.as_mut(), &mut b.stack)
+                        .map_err(|pivot| NotPositiveDefinite { matrix: "R", pivot })?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// `out = R x`.
+    pub fn resistance_mul(&self, x: &[f64], out: &mut [f64]) {
+        match &self.storage {
+            Storage::Diagonal { r } => {
+                for k in 0..x.len() {
+                    out[k] = r[k] * x[k];
+                }
+            }
+            Storage::Dense(b) => dense::symmetric_lower_mul(b.resistance.as_ref(), x, out),
+        }
+    }
+
+    /// `out = L xi` with `L L^T = R`: for `xi ~ N(0, I)` the result has covariance `R` (§4).
+    /// Only valid when built with `brownian = true`.
+    pub fn noise_mul(&self, xi: &[f64], out: &mut [f64]) {
+        assert!(self.brownian, "noise factor requested for a non-Brownian scene");
+        match &self.storage {
+            Storage::Diagonal { r } => {
+                for k in 0..xi.len() {
+                    out[k] = r[k].sqrt() * xi[k];
+                }
+            }
+            Storage::Dense(b) => dense::lower_mul(b.noise.as_ref(), xi, out),
+        }
+    }
+
+    /// Solves `(diag(m) + dt R) x = rhs` in place (§5.2). The factor is kept until the next
+    /// [`update`](Self::update) or a different `dt`.
+    pub fn solve_shifted(&mut self, m: &[f64], dt: f64, rhs: &mut [f64]) -> Result<(), NotPositiveDefinite> {
+        match &mut self.storage {
+            Storage::Diagonal { r } => {
+                for k in 0..rhs.len() {
+                    rhs[k] /= m[k] + dt * r[k];
+                }
+            }
+            Storage::Dense(b) => {
+                if b.shifted_dt != Some(dt) {
+                    let n = m.len();
+                    for j in 0..n {
+                        for i in j..n {
+                            b.shifted[(i, j)] = dt * b.resistance[(i, j)];
+                        }
+                        b.shifted[(j, j)] += m[j];
+                    }
+                    dense::cholesky(b.shifted.as_mut(), &mut b.stack)
+                        .map_err(|pivot| NotPositiveDefinite { matrix: "M_m + dt R", pivot })?;
+                    b.shifted_dt = Some(dt);
+                }
+                dense::cholesky_solve(b.shifted.as_ref(), rhs, &mut b.stack);
+            }
+        }
+        Ok(())
+    }
+
+    /// The dense resistance (lower triangle), if this model has one.
+    pub fn dense_resistance(&self) -> Option<faer::MatRef<'_, f64>> {
+        match &self.storage {
+            Storage::Dense(b) => Some(b.resistance.as_ref()),
+            Storage::Diagonal { .. } => None,
+        }
+    }
+}
+
+/// Adds the registered pair corrections into the lower triangle of `r` (§3). O(N^2) pair search for now.
+fn add_corrections(corrections: &[Box<dyn PairCorrection>], r: &mut Mat<f64>, system: &System) {
+    if corrections.is_empty() {
+        return;
+    }
+    let mu = system.fluid.viscosity;
+    let x = &system.state.positions;
+    for c in corrections {
+        for i in 0..x.len() {
+            for j in 0..i {
+                let (ai, aj) = (system.particles[i].radius, system.particles[j].radius);
+                let rij = x[i] - x[j];
+                if rij.norm() > c.cutoff(ai, aj) {
+                    continue;
+                }
+                if let Some(d) = c.correction(ai, aj, &rij, mu) {
+                    let idx = |k: usize| if k < 6 { 6 * i + k } else { 6 * j + k - 6 };
+                    for (k, row) in d.iter().enumerate() {
+                        for (l, v) in row.iter().enumerate() {
+                            let (gi, gj) = (idx(k), idx(l));
+                            if gi >= gj {
+                                r[(gi, gj)] += v;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

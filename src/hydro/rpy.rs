@@ -1,0 +1,106 @@
+//! Rotne-Prager-Yamakawa mobility blocks for unequal spheres, overlap-regularised (PHYSICS.md §2, §2.1).
+//!
+//! All blocks map forces/torques on sphere `j` to velocities of sphere `i`, with `r_ij = x_i - x_j` and
+//! `e = r_ij / r`. The coupling blocks are written `U_i = c_ij (T_j x e)` and `W_i = c_ji (F_j x e)`, i.e.
+//! `M_ij^tr = -c_ij [e]x` and `M_ij^rt = -c_ji [e]x` (§2.1; `c_ij` has `j` carrying the torque).
+//! Far apart, every `c = 1/(8 pi mu r^2)`; inside overlap the forms of Zuk, Wajnryb, Mizerski & Szymczak,
+//! J. Fluid Mech. 741 (2014) R5 keep the grand mobility positive definite and are continuous at
+//! `r = a_i + a_j` and `r = |a_i - a_j|`.
+
+use nalgebra::{Matrix3, Vector3};
+use std::f64::consts::PI;
+
+/// The four 3x3 blocks coupling sphere `j` (cause) to sphere `i` (response).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairBlocks {
+    /// `U_i` from `F_j`.
+    pub tt: Matrix3<f64>,
+    /// `U_i` from `T_j`.
+    pub tr: Matrix3<f64>,
+    /// `W_i` from `F_j`.
+    pub rt: Matrix3<f64>,
+    /// `W_i` from `T_j`.
+    pub rr: Matrix3<f64>,
+}
+
+/// Cross-product matrix `[v]x`, `[v]x w = v x w` (§0).
+pub fn cross_matrix(v: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
+}
+
+/// Self mobilities of an isolated sphere: `1/(6 pi mu a)` and `1/(8 pi mu a^3)` (§2).
+pub fn self_mobility(a: f64, mu: f64) -> (f64, f64) {
+    (1.0 / (6.0 * PI * mu * a), 1.0 / (8.0 * PI * mu * a.powi(3)))
+}
+
+/// Translation-rotation coupling scalar `c_ij(r)` of §2.1: `U_i = c_ij (T_j x e)`.
+pub fn coupling(ai: f64, aj: f64, r: f64, mu: f64) -> f64 {
+    if r >= ai + aj {
+        1.0 / (8.0 * PI * mu * r * r)
+    } else if r > (ai - aj).abs() {
+        let s = aj - ai + r;
+        s * s * (ai * ai + 2.0 * ai * (aj + r) - 3.0 * (aj - r).powi(2))
+            / (128.0 * PI * mu * ai * aj.powi(3) * r * r)
+    } else if aj > ai {
+        r / (8.0 * PI * mu * aj.powi(3))
+    } else {
+        0.0
+    }
+}
+
+/// Scalars `(f, g)` of `f I + g e e^T` for the translational block `M_ij^tt` (§2, §2.1).
+pub fn translational_scalars(ai: f64, aj: f64, r: f64, mu: f64) -> (f64, f64) {
+    if r >= ai + aj {
+        let s = (ai * ai + aj * aj) / (r * r);
+        let c = 1.0 / (8.0 * PI * mu * r);
+        (c * (1.0 + s / 3.0), c * (1.0 - s))
+    } else if r > (ai - aj).abs() {
+        let d2 = (ai - aj).powi(2);
+        let pre = 1.0 / (6.0 * PI * mu * ai * aj);
+        let r3 = 32.0 * r.powi(3);
+        let f = (16.0 * r.powi(3) * (ai + aj) - (d2 + 3.0 * r * r).powi(2)) / r3;
+        let g = 3.0 * (d2 - r * r).powi(2) / r3;
+        (pre * f, pre * g)
+    } else {
+        (1.0 / (6.0 * PI * mu * ai.max(aj)), 0.0)
+    }
+}
+
+/// Scalars `(f, g)` of `f I + g e e^T` for the rotational block `M_ij^rr` (§2, §2.1).
+pub fn rotational_scalars(ai: f64, aj: f64, r: f64, mu: f64) -> (f64, f64) {
+    if r >= ai + aj {
+        let c = 1.0 / (16.0 * PI * mu * r.powi(3));
+        (-c, 3.0 * c)
+    } else if r > (ai - aj).abs() {
+        let pre = 1.0 / (8.0 * PI * mu * ai.powi(3) * aj.powi(3));
+        let den = 64.0 * r.powi(3);
+        let (a2, b2) = (ai * ai, aj * aj);
+        let q = a2 + 4.0 * ai * aj + b2;
+        let f = (5.0 * r.powi(6) - 27.0 * r.powi(4) * (a2 + b2) + 32.0 * r.powi(3) * (ai.powi(3) + aj.powi(3))
+            - 9.0 * r * r * (a2 - b2).powi(2)
+            - (ai - aj).powi(4) * q)
+            / den;
+        let g = 3.0 * ((ai - aj).powi(2) - r * r).powi(2) * (q - r * r) / den;
+        (pre * f, pre * g)
+    } else {
+        (1.0 / (8.0 * PI * mu * ai.max(aj).powi(3)), 0.0)
+    }
+}
+
+/// The RPY blocks coupling sphere `j` to sphere `i` for `r_ij = x_i - x_j != 0` (§2.1).
+/// Coincident centres (`r = 0`) are the `r <= |a_i - a_j|` limit: isotropic blocks, no coupling.
+pub fn pair_blocks(ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> PairBlocks {
+    let r = rij.norm();
+    let e = if r > 0.0 { rij / r } else { Vector3::zeros() };
+    let eet = e * e.transpose();
+    let id = Matrix3::identity();
+    let (ft, gt) = translational_scalars(ai, aj, r, mu);
+    let (fr, gr) = rotational_scalars(ai, aj, r, mu);
+    let ex = cross_matrix(&e);
+    PairBlocks {
+        tt: id * ft + eet * gt,
+        rr: id * fr + eet * gr,
+        tr: -ex * coupling(ai, aj, r, mu),
+        rt: -ex * coupling(aj, ai, r, mu),
+    }
+}

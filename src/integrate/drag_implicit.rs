@@ -1,0 +1,74 @@
+//! Drag-implicit (semi-implicit) Euler, PHYSICS.md §5.2.
+
+use super::{advance_configuration, background_velocity, Integrator, Noise};
+use crate::hydro::{Hydrodynamics, NotPositiveDefinite};
+use crate::system::System;
+
+/// `(M_m + dt R) u' = M_m u + dt (Q_p + R u_inf) + sqrt(2 kT dt) L xi`, then `x' = x + U' dt`.
+///
+/// Properties, for a free sphere at fixed `R` (derivations in `validation::ou`):
+/// - unconditionally stable: the velocity map `u' = m/(m + dt zeta) u + ...` contracts for every `dt > 0`;
+/// - the terminal velocity under a constant force is exact, reached as `1 - (1 + dt/tau)^-n`;
+/// - long-time diffusion `D = kT / zeta` is exact for any `dt`;
+/// - the kinetic temperature is biased low, `T / (1 + dt / (2 tau))`;
+/// - first order in `dt` for deterministic trajectories.
+///
+/// Cost per step: one Cholesky of `M_m + dt R` (dense models), one solve.
+#[derive(Default)]
+pub struct DragImplicit {
+    mass: Vec<f64>,
+    u_inf: Vec<f64>,
+    has_flow: bool,
+    rhs: Vec<f64>,
+    xi: Vec<f64>,
+    work: Vec<f64>,
+}
+
+impl Integrator for DragImplicit {
+    fn name(&self) -> &'static str {
+        "drag-implicit"
+    }
+
+    fn setup(&mut self, system: &System) {
+        let n = 6 * system.len();
+        self.mass = system.mass_diagonal();
+        self.u_inf = background_velocity(system);
+        self.has_flow = system.fluid.velocity.norm() > 0.0;
+        self.rhs = vec![0.0; n];
+        self.xi = vec![0.0; n];
+        self.work = vec![0.0; n];
+    }
+
+    fn integrate(
+        &mut self,
+        system: &mut System,
+        hydro: &mut Hydrodynamics,
+        qp: &[f64],
+        dt: f64,
+        noise: &mut Noise,
+    ) -> Result<(), NotPositiveDefinite> {
+        let u = &system.state.velocity;
+        for k in 0..u.len() {
+            self.rhs[k] = self.mass[k] * u[k] + dt * qp[k];
+        }
+        if self.has_flow {
+            hydro.resistance_mul(&self.u_inf, &mut self.work);
+            for k in 0..u.len() {
+                self.rhs[k] += dt * self.work[k];
+            }
+        }
+        let kt = system.fluid.kt();
+        if kt > 0.0 {
+            noise.fill_normal(&mut self.xi);
+            hydro.noise_mul(&self.xi, &mut self.work);
+            let s = (2.0 * kt * dt).sqrt();
+            for k in 0..u.len() {
+                self.rhs[k] += s * self.work[k];
+            }
+        }
+        hydro.solve_shifted(&self.mass, dt, &mut self.rhs)?;
+        system.state.velocity.copy_from_slice(&self.rhs);
+        advance_configuration(system, dt);
+        Ok(())
+    }
+}

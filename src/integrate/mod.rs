@@ -1,0 +1,84 @@
+//! Time integration schemes for the DHD equation (PHYSICS.md §1, §5). One struct per scheme behind the
+//! [`Integrator`] trait; forces and hydrodynamics arrive already evaluated at the start of the step.
+
+mod drag_implicit;
+
+pub use drag_implicit::DragImplicit;
+
+use crate::hydro::{Hydrodynamics, NotPositiveDefinite};
+use crate::system::System;
+use nalgebra::{UnitQuaternion, Vector3};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+
+/// Seeded, portable source of Wiener increments: ChaCha8 gives the same stream on every platform and
+/// thread count, so a seed fixes the trajectory.
+pub struct Noise {
+    rng: ChaCha8Rng,
+}
+
+impl Noise {
+    pub fn new(seed: u64) -> Self {
+        Noise { rng: ChaCha8Rng::seed_from_u64(seed) }
+    }
+    /// Fills `out` with independent standard normal numbers.
+    pub fn fill_normal(&mut self, out: &mut [f64]) {
+        for v in out.iter_mut() {
+            *v = StandardNormal.sample(&mut self.rng);
+        }
+    }
+}
+
+/// Names accepted by `integrator.scheme`.
+pub const SCHEMES: [&str; 1] = ["drag-implicit"];
+
+/// Builds the scheme named in a scene (names from [`SCHEMES`]).
+pub fn by_name(name: &str) -> Option<Box<dyn Integrator>> {
+    match name {
+        "drag-implicit" => Some(Box::new(DragImplicit::default())),
+        _ => None,
+    }
+}
+
+/// One time-integration scheme for `M_m du = [Q_p - R (u - u_inf)] dt + B dW` (§1).
+pub trait Integrator: Send {
+    fn name(&self) -> &'static str;
+    /// Sizes buffers for `system`; called once before the first step.
+    fn setup(&mut self, system: &System);
+    /// Advances `system.state` by `dt`, with `hydro` already updated for the current configuration
+    /// and `qp` the non-hydrodynamic forces and torques at the start of the step.
+    fn integrate(
+        &mut self,
+        system: &mut System,
+        hydro: &mut Hydrodynamics,
+        qp: &[f64],
+        dt: f64,
+        noise: &mut Noise,
+    ) -> Result<(), NotPositiveDefinite>;
+}
+
+/// `x' = x + U dt`, `q' = exp(W dt / 2) q` with the new velocities (§1): the orientation update is the
+/// exact rotation by `W dt` about the space-fixed axis, so `q` stays a unit quaternion.
+pub fn advance_configuration(system: &mut System, dt: f64) {
+    let s = &mut system.state;
+    for i in 0..s.positions.len() {
+        let u = Vector3::from_column_slice(&s.velocity[6 * i..6 * i + 3]);
+        let w = Vector3::from_column_slice(&s.velocity[6 * i + 3..6 * i + 6]);
+        s.positions[i] += u * dt;
+        s.orientations[i] = UnitQuaternion::from_scaled_axis(w * dt) * s.orientations[i];
+    }
+    s.step += 1;
+    s.time += dt;
+}
+
+/// The background velocity as a 6N generalised vector, `u_inf = (U_f, 0, U_f, 0, ...)`.
+pub fn background_velocity(system: &System) -> Vec<f64> {
+    let mut v = vec![0.0; 6 * system.len()];
+    for i in 0..system.len() {
+        for k in 0..3 {
+            v[6 * i + k] = system.fluid.velocity[k];
+        }
+    }
+    v
+}

@@ -1,0 +1,55 @@
+//! Output files at the edge of the program: extended XYZ trajectories, observables CSV, run metadata.
+//! Every writer flushes each frame, so a killed run keeps all frames written before.
+
+pub mod observables;
+pub mod xyz;
+
+use std::fs::{self, File};
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+
+/// An I/O failure, with the path involved.
+#[derive(Debug)]
+pub struct OutputError {
+    pub path: PathBuf,
+    pub error: std::io::Error,
+}
+
+impl std::fmt::Display for OutputError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let hint = match self.error.raw_os_error() {
+            Some(28) => "the disk is full: free space or choose another --out",
+            Some(13) | Some(30) => "permission denied or read-only: choose a writable --out",
+            _ => "check that the folder exists and is writable",
+        };
+        write!(f, "{}: {} ({hint})", self.path.display(), self.error)
+    }
+}
+
+impl std::error::Error for OutputError {}
+
+pub type Result<T> = std::result::Result<T, OutputError>;
+
+/// Wraps an `io::Error` with its path.
+pub fn at<T>(path: &Path, r: std::io::Result<T>) -> Result<T> {
+    r.map_err(|error| OutputError { path: path.to_path_buf(), error })
+}
+
+/// Creates the output folder (and parents) and checks that it can be written.
+pub fn prepare_dir(dir: &Path) -> Result<()> {
+    at(dir, fs::create_dir_all(dir))?;
+    let probe = dir.join(".dhd-write-test");
+    at(&probe, fs::write(&probe, b"ok"))?;
+    let _ = fs::remove_file(&probe);
+    Ok(())
+}
+
+/// A buffered file created (truncated) at `path`.
+pub fn create(path: &Path) -> Result<BufWriter<File>> {
+    Ok(BufWriter::new(at(path, File::create(path))?))
+}
+
+/// Writes `text` to `path` in one go.
+pub fn write_text(path: &Path, text: &str) -> Result<()> {
+    at(path, fs::write(path, text))
+}

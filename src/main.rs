@@ -1,0 +1,149 @@
+//! The `dhd` command line: `run`, `check`, `validate`, `bench`.
+
+use clap::{Parser, Subcommand};
+use dhd::{bench, runner, scene::Scene, validation};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "dhd", version, about = "Dissipative hydrodynamics of spheres in a viscous fluid")]
+struct Cli {
+    /// Worker threads (default: all cores). Results do not depend on it.
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scene and write trajectory.xyz, observables.csv, scene.resolved.toml and run.json to --out.
+    Run {
+        scene: PathBuf,
+        /// Output folder (created if missing).
+        #[arg(long)]
+        out: PathBuf,
+        /// Override a scene key: --set fluid.viscosity=2e-3 --set particles.0.radius=2e-6
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+    },
+    /// Check a scene without running it; prints what the run would do.
+    Check {
+        scene: PathBuf,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+    },
+    /// Run validation cases (all if none named) and write a Markdown report with plots.
+    Validate {
+        cases: Vec<String>,
+        /// Report folder.
+        #[arg(long, default_value = "validation-report")]
+        out: PathBuf,
+        /// Fewer samples (as in `cargo test`): wider error bars, same checks.
+        #[arg(long)]
+        quick: bool,
+    },
+    /// Time the dense kernels of an rpy step and report GFLOP/s.
+    Bench {
+        /// Particle numbers to time.
+        #[arg(long, value_delimiter = ',', default_values_t = vec![10, 100, 500, 1000])]
+        sizes: Vec<usize>,
+        /// Folder for bench.md.
+        #[arg(long, default_value = "bench-report")]
+        out: PathBuf,
+    },
+}
+
+fn load(path: &Path, sets: &[String]) -> Result<Scene, String> {
+    Scene::load(path, sets).map_err(|e| e.to_string())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    if let Some(t) = cli.threads {
+        if t == 0 || rayon::ThreadPoolBuilder::new().num_threads(t).build_global().is_err() {
+            eprintln!("error: --threads {t}: give a positive number of threads");
+            return ExitCode::from(2);
+        }
+    }
+    let result = match cli.command {
+        Command::Run { scene, out, sets } => cmd_run(&scene, &out, &sets),
+        Command::Check { scene, sets } => cmd_check(&scene, &sets),
+        Command::Validate { cases, out, quick } => cmd_validate(&cases, &out, quick),
+        Command::Bench { sizes, out } => cmd_bench(&sizes, &out),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn cmd_run(path: &Path, out: &Path, sets: &[String]) -> Result<(), String> {
+    let scene = load(path, sets)?;
+    for w in scene.warnings() {
+        eprintln!("warning: {w}");
+    }
+    for line in runner::plan(&scene) {
+        eprintln!("dhd: {line}");
+    }
+    let progress = std::io::stderr().is_terminal();
+    let s = runner::run(&scene, path, out, progress).map_err(|e| e.to_string())?;
+    eprintln!(
+        "dhd: {} steps, {} frames in {:.2} s ({:.1} steps/s) -> {}",
+        s.steps,
+        s.frames,
+        s.wall_seconds,
+        s.steps as f64 / s.wall_seconds.max(1e-12),
+        out.display()
+    );
+    Ok(())
+}
+
+fn cmd_check(path: &Path, sets: &[String]) -> Result<(), String> {
+    let scene = load(path, sets)?;
+    for w in scene.warnings() {
+        println!("warning: {w}");
+    }
+    for line in runner::plan(&scene) {
+        println!("{line}");
+    }
+    println!("{}: ok", path.display());
+    Ok(())
+}
+
+fn cmd_validate(names: &[String], out: &Path, quick: bool) -> Result<(), String> {
+    let effort = if quick { validation::Effort::Quick } else { validation::Effort::Full };
+    let progress = std::io::stderr().is_terminal();
+    let reports = validation::run_cases(names, effort, Some(out), progress)?;
+    let table = validation::markdown(&reports);
+    println!("{table}");
+    dhd::io::write_text(&out.join("validation.md"), &table).map_err(|e| e.to_string())?;
+    let failed: Vec<_> = reports.iter().filter(|r| !r.passed()).map(|r| r.name.clone()).collect();
+    eprintln!("report: {}", out.join("validation.md").display());
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("validation failed: {}", failed.join(", ")))
+    }
+}
+
+fn cmd_bench(sizes: &[usize], out: &Path) -> Result<(), String> {
+    dhd::io::prepare_dir(out).map_err(|e| e.to_string())?;
+    eprintln!("measuring matmul peak (n = 2048)...");
+    let peak = bench::gemm_peak(2048);
+    let mut rows = Vec::new();
+    for &n in sizes {
+        if n == 0 {
+            return Err("bench --sizes: particle numbers must be positive".into());
+        }
+        eprintln!("N = {n}...");
+        rows.push(bench::measure(n));
+    }
+    let t = bench::table(&rows, peak);
+    println!("{t}");
+    dhd::io::write_text(&out.join("bench.md"), &t).map_err(|e| e.to_string())
+}

@@ -1,0 +1,143 @@
+//! Running a scene to its output folder: the glue between a [`Scene`] and the writers in `io`.
+
+use crate::forces;
+use crate::integrate;
+use crate::io::{self, observables::ObservablesWriter, xyz::XyzWriter};
+use crate::scene::Scene;
+use crate::simulation::{Simulation, StepFailure};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::Path;
+use std::time::Instant;
+
+/// What ended a run.
+#[derive(Debug)]
+pub enum RunError {
+    Output(io::OutputError),
+    /// The run stopped on a numerical failure; every frame before it is on disk.
+    Step { failure: StepFailure, frames: u64 },
+}
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunError::Output(e) => write!(f, "cannot write output: {e}"),
+            RunError::Step { failure, frames } => {
+                write!(f, "run stopped at {failure} ({frames} frames kept on disk)")
+            }
+        }
+    }
+}
+
+impl From<io::OutputError> for RunError {
+    fn from(e: io::OutputError) -> Self {
+        RunError::Output(e)
+    }
+}
+
+/// Summary of a finished run.
+#[derive(Debug, Clone)]
+pub struct RunSummary {
+    pub steps: u64,
+    pub frames: u64,
+    pub wall_seconds: f64,
+}
+
+/// What the scene needs and what is skipped (printed before a run: "model no more than a scene needs").
+pub fn plan(scene: &Scene) -> Vec<String> {
+    let n = scene.particles.len();
+    let mut p = vec![format!(
+        "{n} particles, hydrodynamics `{}`, scheme `{}`, dt = {:e} s, {} steps",
+        scene.hydrodynamics.model, scene.integrator.scheme, scene.integrator.dt, scene.integrator.steps
+    )];
+    match scene.hydrodynamics.model.as_str() {
+        "free-draining" => p.push("free-draining: diagonal resistance, no dense linear algebra".into()),
+        _ => p.push(format!(
+            "rpy: dense {0} x {0} mobility, Cholesky + SPD inverse each step ({1:.0} MB of matrices)",
+            6 * n,
+            4.0 * (6 * n * 6 * n * 8) as f64 / 1e6
+        )),
+    }
+    if scene.fluid.temperature == 0.0 {
+        p.push("temperature = 0: no Brownian force, no factor of R".into());
+    }
+    let sys = scene.system();
+    let tau = sys
+        .particles
+        .iter()
+        .map(|q| q.mass() / (6.0 * std::f64::consts::PI * scene.fluid.viscosity * q.radius))
+        .fold(f64::INFINITY, f64::min);
+    p.push(format!("dt / tau_min = {:.3e} (tau_min = {:e} s)", scene.integrator.dt / tau, tau));
+    p
+}
+
+/// Runs `scene`, writing `trajectory.xyz`, `observables.csv`, `scene.resolved.toml` and `run.json`
+/// into `out`. `progress` shows a progress bar on stderr.
+pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool) -> Result<RunSummary, RunError> {
+    io::prepare_dir(out)?;
+    io::write_text(&out.join("scene.resolved.toml"), &scene.to_toml())?;
+    let system = scene.system();
+    let scheme = integrate::by_name(&scene.integrator.scheme).expect("scheme checked at parse time");
+    let forces = forces::for_system(&system);
+    let spec = &scene.integrator;
+    let mut sim = Simulation::new(system, scene.model(), forces, scheme, spec.dt, spec.seed);
+    let mut xyz = XyzWriter::create(&out.join("trajectory.xyz"))?;
+    let mut obs = ObservablesWriter::create(&out.join("observables.csv"))?;
+
+    let bar = if progress { ProgressBar::new(spec.steps) } else { ProgressBar::hidden() };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} steps  {per_sec}  ETA {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let start = Instant::now();
+    let mut frames = 0u64;
+    let mut write = |sim: &mut Simulation, frames: &mut u64| -> Result<(), RunError> {
+        let qp = sim.forces_now().to_vec();
+        xyz.write_frame(&sim.system, &qp)?;
+        obs.write_frame(&sim.system)?;
+        *frames += 1;
+        Ok(())
+    };
+    write(&mut sim, &mut frames)?;
+    let mut failure = None;
+    for step in 1..=spec.steps {
+        if let Err(f) = sim.step() {
+            failure = Some(f);
+            break;
+        }
+        if step % scene.output.every == 0 || step == spec.steps {
+            write(&mut sim, &mut frames)?;
+        }
+        if step % 64 == 0 {
+            bar.set_position(step);
+        }
+    }
+    bar.finish_and_clear();
+    let wall = start.elapsed().as_secs_f64();
+    let done = sim.system.state.step;
+    let status = match &failure {
+        None => "completed".to_string(),
+        Some(f) => format!("failed: {f}"),
+    };
+    let info = serde_json::json!({
+        "program": "dhd",
+        "version": env!("CARGO_PKG_VERSION"),
+        "scene": scene_path.display().to_string(),
+        "seed": spec.seed,
+        "threads": rayon::current_num_threads(),
+        "particles": scene.particles.len(),
+        "model": scene.hydrodynamics.model,
+        "scheme": spec.scheme,
+        "dt": spec.dt,
+        "steps_requested": spec.steps,
+        "steps_done": done,
+        "frames": frames,
+        "wall_time_s": wall,
+        "steps_per_second": done as f64 / wall.max(1e-12),
+        "status": status,
+    });
+    io::write_text(&out.join("run.json"), &serde_json::to_string_pretty(&info).expect("json"))?;
+    match failure {
+        Some(failure) => Err(RunError::Step { failure, frames }),
+        None => Ok(RunSummary { steps: done, frames, wall_seconds: wall }),
+    }
+}

@@ -1,0 +1,91 @@
+//! Particle generators: `[[lattice]]` (simple cubic block) and `[[random]]` (non-overlapping random
+//! placement in a box). Both expand into plain particles in `scene.resolved.toml`.
+
+use super::reader::Tab;
+use super::{read_material, ParticleSpec, SceneError};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn particle(position: [f64; 3], radius: f64, density: f64) -> ParticleSpec {
+    ParticleSpec {
+        position,
+        radius,
+        density,
+        velocity: [0.0; 3],
+        angular_velocity: [0.0; 3],
+        force: [0.0; 3],
+        torque: [0.0; 3],
+        orientation: [0.0, 0.0, 0.0, 1.0],
+    }
+}
+
+/// `[[lattice]]`: `origin` (m), `count = [nx, ny, nz]`, `spacing` (m, centre to centre), `radius`, `density`.
+pub fn lattices(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
+    let mut out = Vec::new();
+    for t in tabs {
+        let origin = t.vec3_or("origin", [0.0; 3])?;
+        let c = t.vec3_req("count", "particles along x, y, z, e.g. [4, 4, 4]")?;
+        if c.iter().any(|&x| x < 1.0 || x.fract() != 0.0) {
+            return Err(t.error("count", "expected three whole numbers >= 1"));
+        }
+        let (radius, density) = read_material(t)?;
+        let spacing = t.f64_req("spacing", "centre-to-centre distance in m")?;
+        if spacing < 2.0 * radius {
+            return Err(t.error("spacing", format!("must be at least 2 * radius = {:e} m so spheres do not overlap", 2.0 * radius)));
+        }
+        t.finish()?;
+        let (nx, ny, nz) = (c[0] as usize, c[1] as usize, c[2] as usize);
+        for k in 0..nz {
+            for j in 0..ny {
+                for i in 0..nx {
+                    let p = [i, j, k].map(|n| n as f64 * spacing);
+                    out.push(particle([origin[0] + p[0], origin[1] + p[1], origin[2] + p[2]], radius, density));
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// `[[random]]`: `count`, `box_min`, `box_max` (m, the region the centres lie in), `radius`, `density`,
+/// `seed` (default 1), `min_gap` (m, default 0). Random sequential addition; fails if the box is too full.
+pub fn random(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
+    let mut out: Vec<ParticleSpec> = Vec::new();
+    for t in tabs {
+        let count = t.u64_or("count", 0)? as usize;
+        if count == 0 {
+            return Err(t.error("count", "missing or zero; give the number of particles to place"));
+        }
+        let lo = t.vec3_req("box_min", "lower corner of the region for centres, m")?;
+        let hi = t.vec3_req("box_max", "upper corner of the region for centres, m")?;
+        if (0..3).any(|k| hi[k] <= lo[k]) {
+            return Err(t.error("box_max", "must exceed box_min in every component"));
+        }
+        let (radius, density) = read_material(t)?;
+        let gap = t.f64_or("min_gap", 0.0)?;
+        let seed = t.u64_or("seed", 1)?;
+        t.finish()?;
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let start = out.len();
+        let max_tries = 1000 * count;
+        let mut tries = 0;
+        while out.len() - start < count {
+            tries += 1;
+            if tries > max_tries {
+                return Err(t.error(
+                    "count",
+                    format!("placed only {} of {count} spheres without overlap; enlarge the box or lower count", out.len() - start),
+                ));
+            }
+            let x = [0, 1, 2].map(|k| rng.random_range(lo[k]..hi[k]));
+            let free = out.iter().all(|q| {
+                let d2: f64 = (0..3).map(|k| (q.position[k] - x[k]).powi(2)).sum();
+                d2 >= (q.radius + radius + gap).powi(2)
+            });
+            if free {
+                out.push(particle(x, radius, density));
+            }
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,359 @@
+//! Scenes: TOML files in SI units, their defaults, `--set` overrides and every check on them.
+//!
+//! The key names are the public contract documented in the README's scene reference. Reading goes
+//! text -> TOML table -> overrides -> typed [`Scene`] (with defaults filled) -> checks -> [`System`].
+
+pub mod error;
+mod generate;
+mod overrides;
+mod reader;
+
+pub use error::SceneError;
+
+use crate::hydro::Model;
+use crate::integrate;
+use crate::system::{Fluid, Particle, State, System};
+use nalgebra::{UnitQuaternion, Vector3};
+use reader::{Origin, Tab};
+use serde::Serialize;
+use std::path::Path;
+
+/// `[fluid]`.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct FluidSpec {
+    /// Pa s, required.
+    pub viscosity: f64,
+    /// kg/m^3, default 0.
+    pub density: f64,
+    /// K, default 0 (non-Brownian).
+    pub temperature: f64,
+    /// m/s, default 0.
+    pub velocity: [f64; 3],
+}
+
+/// `[gravity]`.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct GravitySpec {
+    /// m/s^2, default 0.
+    pub acceleration: [f64; 3],
+}
+
+/// `[hydrodynamics]`.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct HydroSpec {
+    /// "free-draining" | "rpy"; default "rpy".
+    pub model: String,
+}
+
+/// `[integrator]`.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct IntegratorSpec {
+    /// default "drag-implicit".
+    pub scheme: String,
+    /// s, required.
+    pub dt: f64,
+    /// required.
+    pub steps: u64,
+    /// default 1.
+    pub seed: u64,
+}
+
+/// `[output]`.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct OutputSpec {
+    /// Steps between frames, default 100 (frame 0 is always written).
+    pub every: u64,
+}
+
+/// One `[[particles]]` entry (generators expand into these).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct ParticleSpec {
+    pub position: [f64; 3],
+    pub radius: f64,
+    pub density: f64,
+    pub velocity: [f64; 3],
+    pub angular_velocity: [f64; 3],
+    pub force: [f64; 3],
+    pub torque: [f64; 3],
+    /// Orientation quaternion (x, y, z, w), default identity.
+    pub orientation: [f64; 4],
+}
+
+/// A fully resolved scene: every default filled in, every generator expanded.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Scene {
+    pub fluid: FluidSpec,
+    pub gravity: GravitySpec,
+    pub hydrodynamics: HydroSpec,
+    pub integrator: IntegratorSpec,
+    pub output: OutputSpec,
+    pub particles: Vec<ParticleSpec>,
+}
+
+/// Largest initial overlap accepted, as a fraction of the smaller radius.
+pub const MAX_INITIAL_OVERLAP: f64 = 1e-3;
+
+impl Scene {
+    /// Reads a scene file and applies `--set KEY=VALUE` overrides.
+    pub fn load(path: &Path, sets: &[String]) -> Result<Scene, SceneError> {
+        let file = path.display().to_string();
+        let bytes = std::fs::read(path)
+            .map_err(|e| SceneError::new(&file, "", None, format!("cannot read the scene file: {e}")))?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            SceneError::new(
+                &file,
+                "",
+                None,
+                format!("not UTF-8 text (invalid byte at offset {}); save the scene as UTF-8", e.utf8_error().valid_up_to()),
+            )
+        })?;
+        Scene::parse(&text, &file, sets)
+    }
+
+    /// Parses scene text; `file` names it in errors.
+    pub fn parse(text: &str, file: &str, sets: &[String]) -> Result<Scene, SceneError> {
+        let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+            let msg = e.message().replace('\n', " ");
+            let line = e.span().map(|s| 1 + text[..s.start.min(text.len())].matches('\n').count());
+            let at = line.map(|l| format!(" at line {l}")).unwrap_or_default();
+            SceneError::new(file, "", None, format!("TOML syntax error{at}: {msg}"))
+        })?;
+        let overridden = overrides::apply(&mut table, sets)?;
+        let origin = Origin { file: file.to_string(), overridden };
+        let scene = read(&Tab::root(&origin, &table))?;
+        scene.check_geometry(file)?;
+        Ok(scene)
+    }
+
+    pub fn model(&self) -> Model {
+        Model::parse(&self.hydrodynamics.model).expect("model checked at parse time")
+    }
+
+    /// The resolved scene as TOML: loading it gives the same scene.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a resolved scene always serialises")
+    }
+
+    /// The system at time 0.
+    pub fn system(&self) -> System {
+        let v3 = |a: [f64; 3]| Vector3::new(a[0], a[1], a[2]);
+        let f = &self.fluid;
+        let fluid = Fluid {
+            viscosity: f.viscosity,
+            density: f.density,
+            temperature: f.temperature,
+            velocity: v3(f.velocity),
+        };
+        let particles = self
+            .particles
+            .iter()
+            .map(|p| Particle { radius: p.radius, density: p.density, force: v3(p.force), torque: v3(p.torque) })
+            .collect();
+        let mut velocity = Vec::with_capacity(6 * self.particles.len());
+        for p in &self.particles {
+            velocity.extend_from_slice(&p.velocity);
+            velocity.extend_from_slice(&p.angular_velocity);
+        }
+        let state = State {
+            positions: self.particles.iter().map(|p| v3(p.position)).collect(),
+            orientations: self
+                .particles
+                .iter()
+                .map(|p| {
+                    let [x, y, z, w] = p.orientation;
+                    UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z))
+                })
+                .collect(),
+            velocity,
+            step: 0,
+            time: 0.0,
+        };
+        System { fluid, gravity: v3(self.gravity.acceleration), particles, state }
+    }
+
+    /// Two particles that start overlapped by more than [`MAX_INITIAL_OVERLAP`] are an error.
+    fn check_geometry(&self, file: &str) -> Result<(), SceneError> {
+        let p = &self.particles;
+        for i in 0..p.len() {
+            for j in 0..i {
+                let d = (0..3).map(|k| (p[i].position[k] - p[j].position[k]).powi(2)).sum::<f64>().sqrt();
+                let overlap = p[i].radius + p[j].radius - d;
+                let amin = p[i].radius.min(p[j].radius);
+                if overlap > MAX_INITIAL_OVERLAP * amin {
+                    return Err(SceneError::new(
+                        file,
+                        &format!("particles.{j}.position, particles.{i}.position"),
+                        None,
+                        format!(
+                            "particles {j} and {i} overlap by {overlap:e} m ({:.3} % of the smaller radius; at most {} % is \
+                             accepted); move them apart",
+                            100.0 * overlap / amin,
+                            100.0 * MAX_INITIAL_OVERLAP
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Advisory warnings: regimes outside the model's validity, and memory use.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        let sys = self.system();
+        let mu = self.fluid.viscosity;
+        let mut re_max: (f64, usize) = (0.0, 0);
+        for (i, p) in sys.particles.iter().enumerate() {
+            let zeta = 6.0 * std::f64::consts::PI * mu * p.radius;
+            let fg = sys.gravity * (p.mass() - self.fluid.density * p.volume());
+            let u = ((fg + p.force) / zeta).norm().max(sys.state.translational(i).norm());
+            let re = self.fluid.density * u * p.radius / mu;
+            if re > re_max.0 {
+                re_max = (re, i);
+            }
+        }
+        if re_max.0 > 0.1 {
+            w.push(format!(
+                "particle Reynolds number reaches {:.3} (particle {}): Stokes flow (fluid inertia neglected, PHYSICS.md §1) \
+                 is accurate only for Re_p << 1",
+                re_max.0, re_max.1
+            ));
+        }
+        w
+    }
+}
+
+fn positive(t: &Tab, key: &'static str, v: f64, what: &str) -> Result<f64, SceneError> {
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(t.error(key, format!("must be positive ({what})")))
+    }
+}
+
+fn non_negative(t: &Tab, key: &'static str, v: f64, what: &str) -> Result<f64, SceneError> {
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(t.error(key, format!("must be zero or positive ({what})")))
+    }
+}
+
+fn read(root: &Tab) -> Result<Scene, SceneError> {
+    let missing = |name: &str, hint: &str| {
+        SceneError::new(&root.error(name, "").source, name, None, format!("missing table [{name}]; {hint}"))
+    };
+    let f = root.table("fluid")?.ok_or_else(|| missing("fluid", "add [fluid] with viscosity = ... (Pa s)"))?;
+    let fluid = FluidSpec {
+        viscosity: positive(&f, "viscosity", f.f64_req("viscosity", "Pa s, e.g. 1.0e-3 for water")?, "Pa s")?,
+        density: non_negative(&f, "density", f.f64_or("density", 0.0)?, "kg/m^3")?,
+        temperature: non_negative(&f, "temperature", f.f64_or("temperature", 0.0)?, "K; 0 means non-Brownian")?,
+        velocity: f.vec3_or("velocity", [0.0; 3])?,
+    };
+    f.finish()?;
+
+    let gravity = match root.table("gravity")? {
+        Some(g) => {
+            let a = g.vec3_or("acceleration", [0.0; 3])?;
+            g.finish()?;
+            GravitySpec { acceleration: a }
+        }
+        None => GravitySpec { acceleration: [0.0; 3] },
+    };
+
+    let hydrodynamics = match root.table("hydrodynamics")? {
+        Some(h) => {
+            let model = h.str_or("model", "rpy")?;
+            if Model::parse(&model).is_none() {
+                return Err(h.error("model", format!("unknown model; use one of {}", Model::NAMES.join(", "))));
+            }
+            h.finish()?;
+            HydroSpec { model }
+        }
+        None => HydroSpec { model: "rpy".into() },
+    };
+
+    let it = root.table("integrator")?.ok_or_else(|| missing("integrator", "add [integrator] with dt and steps"))?;
+    let scheme = it.str_or("scheme", "drag-implicit")?;
+    if integrate::by_name(&scheme).is_none() {
+        return Err(it.error("scheme", format!("unknown scheme; use one of {}", integrate::SCHEMES.join(", "))));
+    }
+    let dt = positive(&it, "dt", it.f64_req("dt", "time step in s, e.g. 1.0e-7")?, "time step in s")?;
+    let steps = it.u64_or("steps", 0)?;
+    if steps == 0 {
+        return Err(it.error("steps", "must be a positive whole number of steps; add e.g. `steps = 1000`"));
+    }
+    let seed = it.u64_or("seed", 1)?;
+    if seed > i64::MAX as u64 {
+        return Err(it.error("seed", "must be below 2^63"));
+    }
+    it.finish()?;
+    let integrator = IntegratorSpec { scheme, dt, steps, seed };
+
+    let output = match root.table("output")? {
+        Some(o) => {
+            let every = o.u64_or("every", 100)?;
+            if every == 0 {
+                return Err(o.error("every", "must be at least 1 (steps between frames)"));
+            }
+            o.finish()?;
+            OutputSpec { every }
+        }
+        None => OutputSpec { every: 100 },
+    };
+
+    let mut particles = Vec::new();
+    for p in root.tables("particles")? {
+        particles.push(read_particle(&p)?);
+    }
+    particles.extend(generate::lattices(&root.tables("lattice")?)?);
+    particles.extend(generate::random(&root.tables("random")?)?);
+    if particles.is_empty() {
+        return Err(SceneError::new(
+            &root.error("particles", "").source,
+            "particles",
+            None,
+            "the scene has no particles; add at least one [[particles]] table (or a [[lattice]] / [[random]] generator)",
+        ));
+    }
+    root.finish()?;
+    Ok(Scene { fluid, gravity, hydrodynamics, integrator, output, particles })
+}
+
+/// The material keys shared by `[[particles]]` and generators: radius (m) and density (kg/m^3).
+fn read_material(p: &Tab) -> Result<(f64, f64), SceneError> {
+    let radius = positive(p, "radius", p.f64_req("radius", "sphere radius in m, e.g. 1.0e-6")?, "radius in m")?;
+    let density = positive(p, "density", p.f64_req("density", "kg/m^3, e.g. 1050.0")?, "kg/m^3")?;
+    Ok((radius, density))
+}
+
+fn read_particle(p: &Tab) -> Result<ParticleSpec, SceneError> {
+    let position = p.vec3_req("position", "centre in m")?;
+    let (radius, density) = read_material(p)?;
+    let orientation = read_quaternion(p)?;
+    let spec = ParticleSpec {
+        position,
+        radius,
+        density,
+        velocity: p.vec3_or("velocity", [0.0; 3])?,
+        angular_velocity: p.vec3_or("angular_velocity", [0.0; 3])?,
+        force: p.vec3_or("force", [0.0; 3])?,
+        torque: p.vec3_or("torque", [0.0; 3])?,
+        orientation,
+    };
+    p.finish()?;
+    Ok(spec)
+}
+
+fn read_quaternion(p: &Tab) -> Result<[f64; 4], SceneError> {
+    let key = "orientation";
+    let v = p.f64s_or(key, &[0.0, 0.0, 0.0, 1.0])?;
+    if v.len() != 4 {
+        return Err(p.error(key, format!("expected 4 numbers [x, y, z, w], found {}", v.len())));
+    }
+    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if !(norm > 0.0) {
+        return Err(p.error(key, "a zero quaternion is not an orientation; use [0, 0, 0, 1] for none"));
+    }
+    Ok([v[0] / norm, v[1] / norm, v[2] / norm, v[3] / norm])
+}

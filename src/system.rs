@@ -1,0 +1,119 @@
+//! The simulated system: particles, fluid and their state. State only; no physics here.
+//!
+//! Ordering of generalised vectors (PHYSICS.md §0): per particle `(U_i, W_i)`, so the 6N velocity vector is
+//! `u = (U_1, W_1, U_2, W_2, ...)` and components `6 i .. 6 i + 3` are translation, `6 i + 3 .. 6 i + 6`
+//! rotation. Every matrix in `hydro` uses the same order.
+
+use nalgebra::{UnitQuaternion, Vector3};
+use std::f64::consts::PI;
+
+/// Boltzmann constant, J/K (exact, SI 2019).
+pub const K_B: f64 = 1.380649e-23;
+
+/// The suspending fluid (PHYSICS.md §0, §7).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fluid {
+    /// Dynamic viscosity `mu`, Pa s.
+    pub viscosity: f64,
+    /// Density `rho_f`, kg/m^3 (buoyancy only: fluid inertia is neglected, §1).
+    pub density: f64,
+    /// Temperature, K. Zero means non-Brownian.
+    pub temperature: f64,
+    /// Uniform background velocity `u_inf`, m/s.
+    pub velocity: Vector3<f64>,
+}
+
+impl Fluid {
+    /// Thermal energy `kT`, J.
+    pub fn kt(&self) -> f64 {
+        K_B * self.temperature
+    }
+}
+
+/// Fixed properties of one sphere.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Particle {
+    /// Radius `a`, m.
+    pub radius: f64,
+    /// Density `rho_p`, kg/m^3.
+    pub density: f64,
+    /// Constant external force, N.
+    pub force: Vector3<f64>,
+    /// Constant external torque, N m.
+    pub torque: Vector3<f64>,
+}
+
+impl Particle {
+    pub fn volume(&self) -> f64 {
+        4.0 / 3.0 * PI * self.radius.powi(3)
+    }
+    /// Mass `m = 4/3 pi a^3 rho_p`, kg.
+    pub fn mass(&self) -> f64 {
+        self.volume() * self.density
+    }
+    /// Moment of inertia of a uniform sphere `J = 2/5 m a^2`, kg m^2.
+    pub fn inertia(&self) -> f64 {
+        0.4 * self.mass() * self.radius * self.radius
+    }
+}
+
+/// The dynamic state: positions, orientations, velocities, step and time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct State {
+    pub positions: Vec<Vector3<f64>>,
+    pub orientations: Vec<UnitQuaternion<f64>>,
+    /// Generalised velocity `u`, length 6N, order of the module docs.
+    pub velocity: Vec<f64>,
+    pub step: u64,
+    pub time: f64,
+}
+
+impl State {
+    pub fn translational(&self, i: usize) -> Vector3<f64> {
+        Vector3::from_column_slice(&self.velocity[6 * i..6 * i + 3])
+    }
+    pub fn angular(&self, i: usize) -> Vector3<f64> {
+        Vector3::from_column_slice(&self.velocity[6 * i + 3..6 * i + 6])
+    }
+}
+
+/// Particles, fluid, gravity and state: everything a force or an integrator may read.
+#[derive(Clone, Debug)]
+pub struct System {
+    pub fluid: Fluid,
+    /// Gravitational acceleration, m/s^2.
+    pub gravity: Vector3<f64>,
+    pub particles: Vec<Particle>,
+    pub state: State,
+}
+
+impl System {
+    pub fn len(&self) -> usize {
+        self.particles.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.particles.is_empty()
+    }
+    pub fn radii(&self) -> Vec<f64> {
+        self.particles.iter().map(|p| p.radius).collect()
+    }
+    /// Diagonal of the mass matrix `M_m` (§1), length 6N: `m_i` three times, then `J_i` three times.
+    pub fn mass_diagonal(&self) -> Vec<f64> {
+        let mut d = Vec::with_capacity(6 * self.len());
+        for p in &self.particles {
+            let (m, j) = (p.mass(), p.inertia());
+            d.extend_from_slice(&[m, m, m, j, j, j]);
+        }
+        d
+    }
+    /// Translational and rotational kinetic energy, J.
+    pub fn kinetic_energy(&self) -> (f64, f64) {
+        let mut et = 0.0;
+        let mut er = 0.0;
+        for (i, p) in self.particles.iter().enumerate() {
+            et += 0.5 * p.mass() * self.state.translational(i).norm_squared();
+            er += 0.5 * p.inertia() * self.state.angular(i).norm_squared();
+        }
+        (et, er)
+    }
+}

@@ -1,0 +1,150 @@
+//! Validation cases: each compares `dhd` against an exact or published number computed here
+//! (PHYSICS.md §8), with a tolerance derived from the method's error. The base scenes live in
+//! `validation/*.toml` at the top of the repository and are compiled in.
+
+mod coupled;
+mod drag;
+mod ou;
+mod pair;
+mod stats;
+
+use crate::scene::Scene;
+use crate::simulation::Simulation;
+use std::path::Path;
+
+/// Sample sizes: `Quick` for `cargo test`, `Full` for `dhd validate`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Effort {
+    Quick,
+    Full,
+}
+
+/// One compared quantity.
+#[derive(Clone, Debug)]
+pub struct Check {
+    pub quantity: String,
+    pub reference: f64,
+    pub result: f64,
+    /// |result - reference| / |reference| (or absolute where `reference` is 0).
+    pub error: f64,
+    /// Accepted error, same measure as `error`.
+    pub tolerance: f64,
+    /// Where the tolerance comes from (round-off, 3 standard errors of n samples, ...).
+    pub basis: String,
+}
+
+impl Check {
+    pub fn new(quantity: impl Into<String>, reference: f64, result: f64, tolerance: f64, basis: impl Into<String>) -> Self {
+        let error = if reference != 0.0 { (result - reference).abs() / reference.abs() } else { (result - reference).abs() };
+        Check { quantity: quantity.into(), reference, result, error, tolerance, basis: basis.into() }
+    }
+    /// A statistical check: passes within `k` standard errors `se` of the reference.
+    pub fn within_se(quantity: impl Into<String>, reference: f64, result: f64, se: f64, k: f64, samples: &str) -> Self {
+        let tol = k * se / reference.abs();
+        Check::new(quantity, reference, result, tol, format!("{k} SE, SE = {se:.3e}, {samples}"))
+    }
+    pub fn pass(&self) -> bool {
+        self.error <= self.tolerance
+    }
+}
+
+/// The outcome of one case.
+#[derive(Clone, Debug, Default)]
+pub struct Report {
+    pub name: String,
+    pub checks: Vec<Check>,
+    pub plots: Vec<String>,
+    pub notes: Vec<String>,
+}
+
+impl Report {
+    pub fn new(name: &str) -> Self {
+        Report { name: name.to_string(), ..Default::default() }
+    }
+    pub fn passed(&self) -> bool {
+        !self.checks.is_empty() && self.checks.iter().all(Check::pass)
+    }
+}
+
+type CaseFn = fn(Effort, Option<&Path>) -> Report;
+
+/// Every case: name, what it checks, and the function.
+pub const CASES: [(&str, &str, CaseFn); 6] = [
+    ("stokes_drag", "terminal velocity, angular velocity and settling of one sphere; discrete relaxation", drag::stokes_drag),
+    ("rpy_pair", "velocities of two unequal spheres, one pushed or twisted, against the RPY tensors", pair::rpy_pair),
+    ("rpy_positive_definite", "regularised RPY stays positive definite with overlaps", pair::positive_definite),
+    ("stokes_einstein", "translational and rotational diffusion coefficients", ou::stokes_einstein),
+    ("ou_process", "equipartition, velocity autocorrelation and MSD against the OU process for dt/tau = 0.01..100", ou::ou_process),
+    ("coupled_diffusion", "cross-correlated displacements of two spheres against 2 kT M_ij t", coupled::coupled_diffusion),
+];
+
+/// A validation scene from `validation/NAME.toml` with overrides.
+pub fn scene(name: &str, sets: &[String]) -> Scene {
+    let text = match name {
+        "single_sphere" => include_str!("../../validation/single_sphere.toml"),
+        "ensemble" => include_str!("../../validation/ensemble.toml"),
+        "pair" => include_str!("../../validation/pair.toml"),
+        other => panic!("no validation scene {other}"),
+    };
+    Scene::parse(text, &format!("validation/{name}.toml"), sets).unwrap_or_else(|e| panic!("validation scene: {e}"))
+}
+
+/// A simulation of a validation scene.
+pub fn simulation(scene: &Scene) -> Simulation {
+    let system = scene.system();
+    let forces = crate::forces::for_system(&system);
+    let scheme = crate::integrate::by_name(&scene.integrator.scheme).expect("scheme");
+    Simulation::new(system, scene.model(), forces, scheme, scene.integrator.dt, scene.integrator.seed)
+}
+
+/// Runs the named cases (all if `names` is empty).
+pub fn run_cases(names: &[String], effort: Effort, out: Option<&Path>, progress: bool) -> Result<Vec<Report>, String> {
+    for n in names {
+        if !CASES.iter().any(|c| c.0 == n) {
+            let known: Vec<&str> = CASES.iter().map(|c| c.0).collect();
+            return Err(format!("unknown validation case `{n}`; known cases: {}", known.join(", ")));
+        }
+    }
+    if let Some(o) = out {
+        crate::io::prepare_dir(o).map_err(|e| e.to_string())?;
+    }
+    let mut reports = Vec::new();
+    for (name, _, f) in CASES.iter().filter(|c| names.is_empty() || names.iter().any(|n| n == c.0)) {
+        if progress {
+            eprintln!("validate: {name} ...");
+        }
+        let t = std::time::Instant::now();
+        let mut r = f(effort, out);
+        r.notes.push(format!("wall time {:.1} s", t.elapsed().as_secs_f64()));
+        if progress {
+            eprintln!("validate: {name} {} ({:.1} s)", if r.passed() { "pass" } else { "FAIL" }, t.elapsed().as_secs_f64());
+        }
+        reports.push(r);
+    }
+    Ok(reports)
+}
+
+/// The validation table as Markdown.
+pub fn markdown(reports: &[Report]) -> String {
+    let mut s = String::from("| case | quantity | reference | result | error | tolerance | pass | basis |\n|---|---|---|---|---|---|---|---|\n");
+    for r in reports {
+        for c in &r.checks {
+            s.push_str(&format!(
+                "| {} | {} | {:.6e} | {:.6e} | {:.2e} | {:.2e} | {} | {} |\n",
+                r.name, c.quantity, c.reference, c.result, c.error, c.tolerance, if c.pass() { "yes" } else { "**NO**" }, c.basis
+            ));
+        }
+    }
+    for r in reports {
+        if !r.plots.is_empty() || !r.notes.is_empty() {
+            s.push_str(&format!("\n### {}\n", r.name));
+            for n in &r.notes {
+                s.push_str(&format!("- {n}\n"));
+            }
+            for p in &r.plots {
+                s.push_str(&format!("\n![{p}]({p})\n"));
+            }
+        }
+    }
+    s
+}
