@@ -52,7 +52,7 @@ pub fn plan(scene: &Scene) -> Vec<String> {
     match scene.hydrodynamics.model.as_str() {
         "free-draining" => p.push("free-draining: diagonal resistance, no dense linear algebra".into()),
         _ => p.push(format!(
-            "rpy: dense {0} x {0} mobility, Cholesky + SPD inverse each step ({1:.0} MB of matrices)",
+            "rpy: dense {0} x {0} mobility, Cholesky + SPD inverse each step ({1:.1} MB of matrices)",
             6 * n,
             4.0 * (6 * n * 6 * n * 8) as f64 / 1e6
         )),

@@ -1,9 +1,13 @@
 //! Assembly of the 6N x 6N far-field grand mobility `M_inf` (PHYSICS.md §2) into a caller-owned matrix.
 
 use super::rpy::{pair_blocks, self_mobility};
+use faer::reborrow::ReborrowMut;
 use faer::MatMut;
 use nalgebra::Vector3;
 use rayon::prelude::*;
+
+/// Particle number from which the assembly is spread over threads.
+const PARALLEL_FROM: usize = 64;
 
 /// Writes the lower triangle (block rows `i >= j`) of the RPY grand mobility into `m` (6N x 6N).
 ///
@@ -13,7 +17,7 @@ use rayon::prelude::*;
 pub fn assemble_rpy_lower(m: MatMut<'_, f64>, positions: &[Vector3<f64>], radii: &[f64], mu: f64) {
     let n = positions.len();
     assert_eq!(m.nrows(), 6 * n);
-    m.par_col_chunks_mut(6).enumerate().for_each(|(j, mut col)| {
+    let fill = |(j, mut col): (usize, MatMut<'_, f64>)| {
         let (ft, fr) = self_mobility(radii[j], mu);
         for k in 0..6 {
             for l in 0..6 {
@@ -35,5 +39,14 @@ pub fn assemble_rpy_lower(m: MatMut<'_, f64>, positions: &[Vector3<f64>], radii:
                 }
             }
         }
-    });
+    };
+    // Waking the thread pool costs more than filling a small matrix.
+    if n < PARALLEL_FROM {
+        let mut m = m;
+        for j in 0..n {
+            fill((j, m.rb_mut().subcols_mut(6 * j, 6)));
+        }
+    } else {
+        m.par_col_chunks_mut(6).enumerate().for_each(fill);
+    }
 }

@@ -104,3 +104,81 @@ pub fn pair_blocks(ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> PairBlocks 
         rt: -ex * coupling(aj, ai, r, mu),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    const MU: f64 = 1e-3;
+
+    /// All five scalars are continuous where the branches meet (§2.1): at r = a_i + a_j and r = |a_i - a_j|.
+    #[test]
+    fn continuous_at_branch_points() {
+        for (ai, aj) in [(1.0f64, 1.0f64), (1.0, 2.5), (3.0, 0.7), (0.1, 1.0)] {
+            let mut rs = vec![ai + aj];
+            if ai != aj {
+                rs.push((ai - aj).abs());
+            }
+            for r in rs {
+                let (lo, hi) = (r * (1.0 - 1e-12), r * (1.0 + 1e-12));
+                let pairs = [
+                    (translational_scalars(ai, aj, lo, MU).0, translational_scalars(ai, aj, hi, MU).0),
+                    (translational_scalars(ai, aj, lo, MU).1, translational_scalars(ai, aj, hi, MU).1),
+                    (rotational_scalars(ai, aj, lo, MU).0, rotational_scalars(ai, aj, hi, MU).0),
+                    (rotational_scalars(ai, aj, lo, MU).1, rotational_scalars(ai, aj, hi, MU).1),
+                    (coupling(ai, aj, lo, MU), coupling(ai, aj, hi, MU)),
+                    (coupling(aj, ai, lo, MU), coupling(aj, ai, hi, MU)),
+                ];
+                let scale = 1.0 / (MU * ai.min(aj).powi(3));
+                for (k, (a, b)) in pairs.iter().enumerate() {
+                    assert!((a - b).abs() <= 1e-9 * scale, "scalar {k} jumps at r = {r} for ({ai}, {aj}): {a} vs {b}");
+                }
+            }
+        }
+    }
+
+    /// The general unequal-radius forms reduce to the equal-radius forms of Wajnryb et al. (2013), §2.1.
+    #[test]
+    fn equal_radii_special_case() {
+        let a = 1.3;
+        for x in [0.05, 0.5, 1.0, 1.7, 1.99] {
+            let r = x * a;
+            let c = 1.0 / (6.0 * PI * MU * a);
+            let (f, g) = translational_scalars(a, a, r, MU);
+            assert_relative_eq!(f, c * (1.0 - 9.0 * r / (32.0 * a)), max_relative = 1e-13);
+            assert_relative_eq!(g, c * 3.0 * r / (32.0 * a), max_relative = 1e-13);
+            let c = 1.0 / (8.0 * PI * MU * a.powi(3));
+            let (f, g) = rotational_scalars(a, a, r, MU);
+            let s = r / a;
+            assert_relative_eq!(f, c * (1.0 - 27.0 * s / 32.0 + 5.0 * s.powi(3) / 64.0), max_relative = 1e-12);
+            assert_relative_eq!(g, c * (9.0 * s / 32.0 - 3.0 * s.powi(3) / 64.0), max_relative = 1e-12);
+            let want = r * (1.0 - 3.0 * r / (8.0 * a)) / (16.0 * PI * MU * a.powi(3));
+            assert_relative_eq!(coupling(a, a, r, MU), want, max_relative = 1e-12);
+        }
+    }
+
+    /// The grand matrix is symmetric: block (i, j) is the transpose of block (j, i), including the
+    /// translation-rotation coupling with its asymmetric overlap scalars.
+    #[test]
+    fn blocks_are_transposes() {
+        let (ai, aj) = (1.0, 2.2);
+        for r in [0.5, 1.5, 2.5, 3.1, 8.0] {
+            let d = Vector3::new(0.3, -0.8, 0.52).normalize() * r;
+            let ij = pair_blocks(ai, aj, &d, MU);
+            let ji = pair_blocks(aj, ai, &-d, MU);
+            assert_relative_eq!(ij.tt, ji.tt.transpose(), max_relative = 1e-14);
+            assert_relative_eq!(ij.rr, ji.rr.transpose(), max_relative = 1e-14);
+            assert_relative_eq!(ij.tr, ji.rt.transpose(), max_relative = 1e-14, epsilon = 1e-300);
+            assert_relative_eq!(ij.rt, ji.tr.transpose(), max_relative = 1e-14, epsilon = 1e-300);
+        }
+    }
+
+    /// PHYSICS.md §2 sign check: sphere j at the origin pushed down spins sphere i at +x with W_y < 0.
+    #[test]
+    fn coupling_sign() {
+        let b = pair_blocks(1.0, 1.0, &Vector3::new(3.0, 0.0, 0.0), MU);
+        let w = b.rt * Vector3::new(0.0, 0.0, -1.0);
+        assert!(w.y < 0.0 && w.x == 0.0 && w.z == 0.0, "{w}");
+    }
+}

@@ -1,0 +1,142 @@
+//! The `dhd` binary as users call it: runs, outputs, reproducibility, errors and exit codes.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn dhd() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_dhd"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("dhd-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn run(args: &[&str]) -> (bool, String, String) {
+    let o = dhd().args(args).output().expect("binary runs");
+    (o.status.success(), String::from_utf8_lossy(&o.stdout).into(), String::from_utf8_lossy(&o.stderr).into())
+}
+
+/// Frames of an extended XYZ file: (header line, rows of numbers).
+fn read_xyz(path: &Path) -> Vec<(String, Vec<Vec<f64>>)> {
+    let text = std::fs::read_to_string(path).expect("xyz");
+    let mut lines = text.lines();
+    let mut frames = Vec::new();
+    while let Some(n) = lines.next() {
+        let n: usize = n.trim().parse().expect("atom count");
+        let header = lines.next().expect("comment line").to_string();
+        let rows = (0..n)
+            .map(|_| lines.next().expect("row").split_whitespace().skip(1).map(|v| v.parse().expect("number")).collect())
+            .collect();
+        frames.push((header, rows));
+    }
+    frames
+}
+
+#[test]
+fn brownian_pair_runs_and_writes_every_output() {
+    let out = tmp("pair");
+    let o = out.to_str().expect("utf8");
+    let (ok, _, err) = run(&["run", "configs/brownian_pair.toml", "--out", o, "--set", "integrator.steps=1000"]);
+    assert!(ok, "{err}");
+    let frames = read_xyz(&out.join("trajectory.xyz"));
+    assert_eq!(frames.len(), 11, "frame 0 and every 100 steps");
+    let (header, rows) = &frames[10];
+    assert!(header.contains("Properties=species:S:1:pos:R:3:radius:R:1:velo:R:3:omega:R:3:orientation:R:4:force:R:3"));
+    assert!(header.contains("Time=") && header.contains("Step=1000"));
+    assert_eq!(rows.len(), 2);
+    assert_eq!(rows[0].len(), 17);
+    let q = &rows[0][10..14];
+    let norm: f64 = q.iter().map(|v| v * v).sum();
+    assert!((norm - 1.0).abs() < 1e-12, "unit quaternion, |q|^2 = {norm}");
+    let csv = std::fs::read_to_string(out.join("observables.csv")).expect("csv");
+    let mut lines = csv.lines();
+    assert!(lines.next().expect("header").starts_with("step,time,kinetic_translational,kinetic_rotational,temperature_kinetic"));
+    assert_eq!(lines.count(), 11);
+    let info: String = std::fs::read_to_string(out.join("run.json")).expect("run.json");
+    for key in ["\"version\"", "\"seed\": 1", "\"threads\"", "\"wall_time_s\"", "\"steps_per_second\"", "\"completed\""] {
+        assert!(info.contains(key), "run.json lacks {key}: {info}");
+    }
+    // the resolved scene repeats the run exactly
+    let again = tmp("pair-again");
+    let (ok, _, err) = run(&["run", out.join("scene.resolved.toml").to_str().expect("utf8"), "--out", again.to_str().expect("utf8")]);
+    assert!(ok, "{err}");
+    assert_eq!(
+        std::fs::read(out.join("trajectory.xyz")).expect("a"),
+        std::fs::read(again.join("trajectory.xyz")).expect("b"),
+        "same scene and seed must give the same trajectory"
+    );
+}
+
+#[test]
+fn same_trajectory_on_one_and_two_threads() {
+    // 160 particles: the assembly runs in parallel
+    let scene = "configs/colloid_cloud.toml";
+    let (a, b) = (tmp("t1"), tmp("t2"));
+    for (t, d) in [("1", &a), ("2", &b)] {
+        let (ok, _, err) = run(&["--threads", t, "run", scene, "--out", d.to_str().expect("utf8"), "--set", "integrator.steps=4", "--set", "output.every=1"]);
+        assert!(ok, "{err}");
+    }
+    assert_eq!(std::fs::read(a.join("trajectory.xyz")).expect("a"), std::fs::read(b.join("trajectory.xyz")).expect("b"));
+}
+
+#[test]
+fn output_numbers_round_trip() {
+    let out = tmp("roundtrip");
+    let (ok, _, err) = run(&["run", "configs/settling_doublet.toml", "--out", out.to_str().expect("utf8"), "--set", "integrator.steps=20"]);
+    assert!(ok, "{err}");
+    let frames = read_xyz(&out.join("trajectory.xyz"));
+    // the first frame holds the scene's exact positions
+    assert_eq!(frames[0].1[1][0], 3.0e-5);
+    let text = std::fs::read_to_string(out.join("trajectory.xyz")).expect("xyz");
+    for tok in text.split_whitespace().filter(|t| t.contains('e') && t.parse::<f64>().is_ok()) {
+        let v: f64 = tok.parse().expect("number");
+        assert_eq!(format!("{v:e}"), tok, "shortest round-trip formatting");
+    }
+}
+
+#[test]
+fn check_reports_plan_and_bad_scenes_exit_non_zero() {
+    let (ok, out, _) = run(&["check", "configs/settling_doublet.toml"]);
+    assert!(ok && out.contains("ok") && out.contains("no Brownian force"), "{out}");
+    let dir = tmp("bad");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, std::fs::read_to_string("configs/settling_doublet.toml").expect("scene").replacen("radius = 1.0e-5", "radius = -1.0e-5", 1))
+        .expect("write");
+    let (ok, _, err) = run(&["check", bad.to_str().expect("utf8")]);
+    assert!(!ok);
+    assert_eq!(err.lines().count(), 1, "one line: {err}");
+    assert!(err.contains("bad.toml") && err.contains("particles.0.radius") && err.contains("positive"), "{err}");
+    assert!(!err.contains("panicked"));
+    let binary = dir.join("binary.toml");
+    std::fs::write(&binary, [0xff, 0xfe, 0x00, 0x41]).expect("write");
+    let (ok, _, err) = run(&["check", binary.to_str().expect("utf8")]);
+    assert!(!ok && err.contains("UTF-8"), "{err}");
+    let (ok, _, err) = run(&["check", dir.join("missing.toml").to_str().expect("utf8")]);
+    assert!(!ok && err.contains("cannot read"), "{err}");
+    let (ok, _, err) = run(&["run", "configs/settling_doublet.toml", "--out", "/proc/dhd-cannot-write-here"]);
+    assert!(!ok && err.lines().count() == 1 && err.contains("/proc/dhd-cannot-write-here"), "{err}");
+    let (ok, _, err) = run(&["validate", "no_such_case"]);
+    assert!(!ok && err.contains("known cases"), "{err}");
+}
+
+#[test]
+fn a_diverging_run_stops_with_step_and_particle_and_keeps_its_frames() {
+    let out = tmp("diverge");
+    let (ok, _, err) = run(&[
+        "run",
+        "configs/settling_doublet.toml",
+        "--out",
+        out.to_str().expect("utf8"),
+        "--set",
+        "particles.1.force=[1e308, 0, 0]",
+    ]);
+    assert!(!ok);
+    assert!(err.contains("step 0") && err.contains("particle 1") && err.contains("not finite"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(read_xyz(&out.join("trajectory.xyz")).len(), 1, "frame 0 kept");
+    let info = std::fs::read_to_string(out.join("run.json")).expect("run.json");
+    assert!(info.contains("failed"), "{info}");
+}

@@ -1,0 +1,123 @@
+//! Bad scenes and overrides: each gives one error line naming the source, the key and the fix.
+
+use dhd::scene::Scene;
+
+const BASE: &str = r#"
+[fluid]
+viscosity = 1.0e-3
+density = 1000.0
+temperature = 298.15
+
+[hydrodynamics]
+model = "rpy"
+
+[integrator]
+scheme = "drag-implicit"
+dt = 1.0e-7
+steps = 10
+seed = 1
+
+[output]
+every = 5
+
+[[particles]]
+position = [0.0, 0.0, 0.0]
+radius = 1.0e-6
+density = 1050.0
+
+[[particles]]
+position = [3.0e-6, 0.0, 0.0]
+radius = 1.0e-6
+density = 1050.0
+"#;
+
+fn err(text: &str, sets: &[&str]) -> String {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    match Scene::parse(text, "scene.toml", &sets) {
+        Ok(_) => panic!("expected an error for sets {sets:?} in\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn base_scene_is_valid_and_round_trips() {
+    let s = Scene::parse(BASE, "scene.toml", &[]).expect("valid");
+    let again = Scene::parse(&s.to_toml(), "resolved.toml", &[]).expect("resolved scene parses");
+    assert_eq!(s, again);
+}
+
+#[test]
+fn overrides_apply() {
+    let sets = ["fluid.viscosity=2e-3", "particles.1.radius=0.5e-6", "integrator.dt=1e-6", "gravity.acceleration=[0, 0, -9.81]"];
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let s = Scene::parse(BASE, "scene.toml", &sets).expect("valid");
+    assert_eq!(s.fluid.viscosity, 2e-3);
+    assert_eq!(s.particles[1].radius, 0.5e-6);
+    assert_eq!(s.integrator.dt, 1e-6);
+    assert_eq!(s.gravity.acceleration, [0.0, 0.0, -9.81]);
+}
+
+/// (what is wrong, scene text, overrides, substrings the one-line message must contain)
+#[test]
+fn bad_scenes_give_one_line_errors() {
+    let no_visc = BASE.replace("viscosity = 1.0e-3\n", "");
+    let neg_r = BASE.replacen("radius = 1.0e-6", "radius = -1.0e-6", 1);
+    let zero_r = BASE.replacen("radius = 1.0e-6", "radius = 0.0", 1);
+    let nan = BASE.replace("viscosity = 1.0e-3", "viscosity = nan");
+    let inf = BASE.replace("dt = 1.0e-7", "dt = inf");
+    let zero_dt = BASE.replace("dt = 1.0e-7", "dt = 0.0");
+    let neg_dt = BASE.replace("dt = 1.0e-7", "dt = -1.0e-7");
+    let zero_steps = BASE.replace("steps = 10", "steps = 0");
+    let neg_steps = BASE.replace("steps = 10", "steps = -5");
+    let frac_steps = BASE.replace("steps = 10", "steps = 2.5");
+    let wrong_type = BASE.replace("viscosity = 1.0e-3", "viscosity = \"thick\"");
+    let unknown = BASE.replace("viscosity = 1.0e-3", "viscosity = 1.0e-3\nviscosty = 2.0");
+    let unknown_table = format!("{BASE}\n[fluidd]\nx = 1\n");
+    let model = BASE.replace("model = \"rpy\"", "model = \"stokesian\"");
+    let scheme = BASE.replace("scheme = \"drag-implicit\"", "scheme = \"leapfrog\"");
+    let empty = BASE.split("[[particles]]").next().expect("head").to_string();
+    let overlap = BASE.replace("position = [3.0e-6, 0.0, 0.0]", "position = [1.0e-6, 0.0, 0.0]");
+    let short = BASE.replacen("position = [0.0, 0.0, 0.0]", "position = [0.0, 0.0]", 1);
+    let syntax = BASE.replace("steps = 10", "steps = = 10");
+    let neg_visc = BASE.replace("viscosity = 1.0e-3", "viscosity = -1.0e-3");
+    let neg_temp = BASE.replace("temperature = 298.15", "temperature = -3.0");
+    let zero_every = BASE.replace("every = 5", "every = 0");
+    let no_pos = BASE.replacen("position = [0.0, 0.0, 0.0]\n", "", 1);
+    let cases: Vec<(&str, &str, Vec<&str>, Vec<&str>)> = vec![
+        ("missing viscosity", &no_visc, vec![], vec!["fluid.viscosity", "missing", "Pa s"]),
+        ("negative radius", &neg_r, vec![], vec!["particles.0.radius", "-0.000001", "positive"]),
+        ("zero radius", &zero_r, vec![], vec!["particles.0.radius", "positive"]),
+        ("NaN", &nan, vec![], vec!["fluid.viscosity", "nan", "finite"]),
+        ("infinite dt", &inf, vec![], vec!["integrator.dt", "finite"]),
+        ("zero dt", &zero_dt, vec![], vec!["integrator.dt", "positive"]),
+        ("negative dt", &neg_dt, vec![], vec!["integrator.dt", "positive"]),
+        ("zero steps", &zero_steps, vec![], vec!["integrator.steps", "positive"]),
+        ("negative steps", &neg_steps, vec![], vec!["integrator.steps", "whole number"]),
+        ("fractional steps", &frac_steps, vec![], vec!["integrator.steps", "whole number"]),
+        ("wrong type", &wrong_type, vec![], vec!["fluid.viscosity", "\"thick\"", "expected a number", "a string"]),
+        ("unknown key", &unknown, vec![], vec!["fluid.viscosty", "did you mean `fluid.viscosity`"]),
+        ("unknown table", &unknown_table, vec![], vec!["fluidd", "did you mean `fluid`"]),
+        ("unknown model", &model, vec![], vec!["hydrodynamics.model", "stokesian", "free-draining, rpy"]),
+        ("unknown scheme", &scheme, vec![], vec!["integrator.scheme", "leapfrog", "drag-implicit"]),
+        ("no particles", &empty, vec![], vec!["particles", "no particles"]),
+        ("overlap", &overlap, vec![], vec!["particles 0 and 1 overlap", "move them apart"]),
+        ("short array", &short, vec![], vec!["particles.0.position", "3 numbers"]),
+        ("syntax error", &syntax, vec![], vec!["TOML syntax error", "line"]),
+        ("negative viscosity", &neg_visc, vec![], vec!["fluid.viscosity", "positive"]),
+        ("negative temperature", &neg_temp, vec![], vec!["fluid.temperature", "zero or positive"]),
+        ("zero output interval", &zero_every, vec![], vec!["output.every", "at least 1"]),
+        ("missing position", &no_pos, vec![], vec!["particles.0.position", "missing"]),
+        ("--set unknown key", BASE, vec!["fluid.viscositty=1"], vec!["--set", "fluid.viscositty", "did you mean `fluid.viscosity`"]),
+        ("--set out of range", BASE, vec!["particles.5.radius=1e-6"], vec!["--set", "particles.5.radius", "out of range", "2 entries"]),
+        ("--set without =", BASE, vec!["fluid.viscosity"], vec!["--set", "KEY=VALUE"]),
+        ("--set bad value", BASE, vec!["integrator.dt=-1"], vec!["--set", "integrator.dt", "positive"]),
+        ("--set through a value", BASE, vec!["fluid.viscosity.x=1"], vec!["--set", "is a value"]),
+    ];
+    for (what, text, sets, want) in cases {
+        let e = err(text, &sets);
+        assert!(!e.contains('\n'), "{what}: error is not one line: {e}");
+        for w in want {
+            assert!(e.contains(w), "{what}: error `{e}` lacks `{w}`");
+        }
+    }
+}

@@ -1,0 +1,41 @@
+//! The validation cases of `dhd validate`, at the reduced (seeded) sample sizes of `--quick`.
+//! Each check's tolerance is stated in the report: round-off for exact results, a multiple of the
+//! standard error (with the number of samples) for stochastic ones.
+
+use dhd::validation::{markdown, run_cases, Effort};
+
+fn case(name: &str) {
+    let reports = run_cases(&[name.to_string()], Effort::Quick, None, false).expect("known case");
+    let table = markdown(&reports);
+    assert!(reports.iter().all(|r| r.passed()), "validation case {name} failed:\n{table}");
+}
+
+#[test]
+fn stokes_drag() {
+    case("stokes_drag");
+}
+
+#[test]
+fn rpy_pair() {
+    case("rpy_pair");
+}
+
+#[test]
+fn rpy_positive_definite() {
+    case("rpy_positive_definite");
+}
+
+#[test]
+fn stokes_einstein() {
+    case("stokes_einstein");
+}
+
+#[test]
+fn ou_process() {
+    case("ou_process");
+}
+
+#[test]
+fn coupled_diffusion() {
+    case("coupled_diffusion");
+}
