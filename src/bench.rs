@@ -69,7 +69,7 @@ pub struct Row {
 pub fn measure(n: usize) -> Row {
     let sys = lattice_system(n, 298.15);
     let dim = 6 * n;
-    let reps = if n <= 100 { 20 } else if n <= 500 { 3 } else { 1 };
+    let reps = if n <= 100 { 20 } else if n <= 500 { 3 } else { 2 };
     let radii = sys.radii();
     let mut m = Mat::<f64>::zeros(dim, dim);
     let mut r = Mat::<f64>::zeros(dim, dim);
@@ -107,8 +107,13 @@ pub fn table(rows: &[Row], peak: f64) -> String {
     let mut s = format!(
         "Dense kernels of one Brownian `rpy` drag-implicit step (faer, {} threads). GFLOP/s use the \
          classical counts: Cholesky n^3/3, SPD inverse from the factor 2n^3/3 (n = 6N). \
-         Measured matmul peak: {peak:.1} GFLOP/s.\n\n",
-        rayon::current_num_threads()
+         Measured matmul peak (n = 4000, best of 3): {peak:.1} GFLOP/s{}. Times are the best of 20 (N <= 100), \
+         3 (N = 500) or 2 repetitions.\n\n",
+        rayon::current_num_threads(),
+        match theoretical_peak() {
+            Some((mhz, g)) => format!("; theoretical {g:.0} GFLOP/s at the reported {mhz:.0} MHz (16 flop/cycle/core)"),
+            None => String::new(),
+        }
     );
     s.push_str("| N | n = 6N | assembly (s) | Cholesky M (s) | GFLOP/s (% peak) | inverse (s) | GFLOP/s (% peak) | Cholesky R (s) | whole step (s) | step / kernels |\n");
     s.push_str("|---|---|---|---|---|---|---|---|---|---|\n");
@@ -125,4 +130,16 @@ pub fn table(rows: &[Row], peak: f64) -> String {
         ));
     }
     s
+}
+
+/// Theoretical f64 peak from /proc/cpuinfo: cores x clock x 16 flop/cycle (two FMA pipes of four
+/// doubles, as on this machine's Zen 4, ENGINEERING.md). Returns (MHz, GFLOP/s). The reported clock is
+/// the base clock; boost clocks run higher.
+pub fn theoretical_peak() -> Option<(f64, f64)> {
+    let info = std::fs::read_to_string("/proc/cpuinfo").ok()?;
+    let mhz: f64 = info.lines().find(|l| l.starts_with("cpu MHz"))?.split(':').nth(1)?.trim().parse().ok()?;
+    let fma = info.lines().any(|l| l.starts_with("flags") && l.split_whitespace().any(|f| f == "fma"));
+    let per_cycle = if fma { 16.0 } else { 4.0 };
+    let cores = rayon::current_num_threads() as f64;
+    Some((mhz, cores * mhz * 1e-3 * per_cycle))
 }

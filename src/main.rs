@@ -134,8 +134,8 @@ fn cmd_validate(names: &[String], out: &Path, quick: bool) -> Result<(), String>
 
 fn cmd_bench(sizes: &[usize], out: &Path) -> Result<(), String> {
     dhd::io::prepare_dir(out).map_err(|e| e.to_string())?;
-    eprintln!("measuring matmul peak (n = 2048)...");
-    let peak = bench::gemm_peak(2048);
+    eprintln!("measuring matmul peak (n = 4000)...");
+    let peak = bench::gemm_peak(4000);
     let mut rows = Vec::new();
     for &n in sizes {
         if n == 0 {

@@ -10,6 +10,7 @@ mod stats;
 
 use crate::scene::Scene;
 use crate::simulation::Simulation;
+use indicatif::{ProgressBar, ProgressStyle};
 use std::path::Path;
 
 /// Sample sizes: `Quick` for `cargo test`, `Full` for `dhd validate`.
@@ -109,18 +110,22 @@ pub fn run_cases(names: &[String], effort: Effort, out: Option<&Path>, progress:
         crate::io::prepare_dir(o).map_err(|e| e.to_string())?;
     }
     let mut reports = Vec::new();
-    for (name, _, f) in CASES.iter().filter(|c| names.is_empty() || names.iter().any(|n| n == c.0)) {
-        if progress {
-            eprintln!("validate: {name} ...");
-        }
+    let chosen: Vec<_> = CASES.iter().filter(|c| names.is_empty() || names.iter().any(|n| n == c.0)).collect();
+    let bar = if progress { ProgressBar::new(chosen.len() as u64) } else { ProgressBar::hidden() };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} cases  {elapsed} elapsed, ETA {eta}  {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    for (name, _, f) in chosen {
+        bar.set_message(name.to_string());
         let t = std::time::Instant::now();
         let mut r = f(effort, out);
         r.notes.push(format!("wall time {:.1} s", t.elapsed().as_secs_f64()));
-        if progress {
-            eprintln!("validate: {name} {} ({:.1} s)", if r.passed() { "pass" } else { "FAIL" }, t.elapsed().as_secs_f64());
-        }
+        bar.println(format!("{name}: {} ({:.1} s)", if r.passed() { "pass" } else { "FAIL" }, t.elapsed().as_secs_f64()));
+        bar.inc(1);
         reports.push(r);
     }
+    bar.finish_and_clear();
     Ok(reports)
 }
 

@@ -79,7 +79,7 @@ pub fn ou_process(effort: Effort, out: Option<&Path>) -> Report {
     let mut msd_series = Vec::new();
     for (idx, ratio) in [0.01, 0.1, 1.0, 10.0, 100.0].into_iter().enumerate() {
         let tau = 2.0 * RHO * A * A / (9.0 * MU);
-        let mut e = ensemble(effort, ratio * tau, 100 + idx as u64);
+        let mut e = ensemble(effort, ratio * tau, 200 + idx as u64);
         let dt = e.sim.dt;
         let ratio_r = dt / e.tau_r;
         let burn = ((20.0 / ratio).ceil() as usize).max(20);
