@@ -11,7 +11,7 @@ use std::path::Path;
 
 pub fn coupled_diffusion(effort: Effort, _out: Option<&Path>) -> Report {
     let mut rep = Report::new("coupled_diffusion");
-    let samples = if effort == Effort::Quick { 20_000 } else { 100_000 };
+    let samples = if effort == Effort::Quick { 40_000 } else { 400_000 };
     let (dt, steps) = (1e-3, 10usize);
     let t = dt * steps as f64;
     let sc = scene("pair", &["fluid.temperature=298.15".into(), format!("integrator.dt={dt:e}")]);

@@ -146,14 +146,17 @@ pub fn positive_definite(effort: Effort, _out: Option<&Path>) -> Report {
         let ev = eigenvalues(&m);
         let (lo, hi) = ev.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &v| (l.min(v), h.max(v)));
         worst = worst.min(lo / hi);
-        indefinite += usize::from(lo <= 0.0);
+        // A symmetric eigensolver is accurate to ~ n eps |M|: below that a sign is round-off. Two equal
+        // spheres with coincident centres are one body and make M exactly singular, so near-coincident
+        // random pairs legitimately reach that level.
+        indefinite += usize::from(lo < -((6 * n) as f64) * f64::EPSILON * hi);
     }
     rep.checks.push(Check::new(
         format!("regularised RPY: configurations not positive definite (of {configs}, N = 2..8, radii 0.5-2 um, {overlapping_pairs} overlapping pairs)"),
         0.0,
         indefinite as f64,
         0.0,
-        "exact: every configuration must be SPD",
+        "exact, eigenvalues to round-off (6N eps lambda_max)",
     ));
     rep.notes.push(format!("smallest lambda_min / lambda_max over the random configurations: {worst:.3e}"));
     // Negative control: the far-field form inside overlap is indefinite (PHYSICS.md §2.1).
@@ -169,7 +172,9 @@ pub fn positive_definite(effort: Effort, _out: Option<&Path>) -> Report {
             Vector3::new(0.5 * s, s / (2.0 * 3f64.sqrt()), (2.0f64 / 3.0).sqrt() * s),
         ];
         let ev = eigenvalues(&naive_mobility(&x, &[a; 4]));
-        neg += usize::from(ev.iter().cloned().fold(f64::INFINITY, f64::min) < 0.0);
+        let (lo, hi) = ev.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &v| (l.min(v), h.max(v)));
+        rep.notes.push(format!("far-field RPY inside overlap, tetrahedron edge {e} a: lambda_min / lambda_max = {:.3}", lo / hi));
+        neg += usize::from(lo < 0.0);
         let mut m = Mat::zeros(24, 24);
         assemble_rpy_lower(m.as_mut(), &x, &[a; 4], MU);
         let lo = eigenvalues(&m).iter().cloned().fold(f64::INFINITY, f64::min);
