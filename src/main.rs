@@ -84,6 +84,7 @@ fn main() -> ExitCode {
 
 fn cmd_run(path: &Path, out: &Path, sets: &[String]) -> Result<(), String> {
     let scene = load(path, sets)?;
+    runner::check_memory(&scene)?;
     dhd::io::prepare_dir(out).map_err(|e| format!("cannot write output: {e}"))?;
     for w in scene.warnings() {
         eprintln!("warning: {w}");
@@ -106,6 +107,7 @@ fn cmd_run(path: &Path, out: &Path, sets: &[String]) -> Result<(), String> {
 
 fn cmd_check(path: &Path, sets: &[String]) -> Result<(), String> {
     let scene = load(path, sets)?;
+    runner::check_memory(&scene)?;
     for w in scene.warnings() {
         println!("warning: {w}");
     }

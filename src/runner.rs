@@ -70,6 +70,37 @@ pub fn plan(scene: &Scene) -> Vec<String> {
     p
 }
 
+/// Bytes of the dense matrices a scene's hydrodynamics allocates (four 6N x 6N f64 matrices for `rpy`).
+pub fn matrix_bytes(scene: &Scene) -> u64 {
+    match scene.model() {
+        crate::hydro::Model::FreeDraining => 0,
+        _ => 4 * 8 * (6 * scene.particles.len() as u64).pow(2),
+    }
+}
+
+/// Memory available to this process, bytes (Linux `MemAvailable`), if known.
+pub fn available_memory() -> Option<u64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let kb: u64 = info.lines().find(|l| l.starts_with("MemAvailable:"))?.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// Refuses a scene whose matrices cannot fit in memory, before anything is allocated.
+pub fn check_memory(scene: &Scene) -> Result<(), String> {
+    let need = matrix_bytes(scene);
+    match available_memory() {
+        Some(avail) if need > avail => Err(format!(
+            "{} particles with hydrodynamics.model = \"{}\" need {:.1} GB of dense matrices, but only {:.1} GB of memory \
+             is available; use fewer particles or hydrodynamics.model = \"free-draining\"",
+            scene.particles.len(),
+            scene.hydrodynamics.model,
+            need as f64 / 1e9,
+            avail as f64 / 1e9
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Runs `scene`, writing `trajectory.xyz`, `observables.csv`, `scene.resolved.toml` and `run.json`
 /// into `out`. `progress` shows a progress bar on stderr.
 pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool) -> Result<RunSummary, RunError> {

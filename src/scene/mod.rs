@@ -172,27 +172,48 @@ impl Scene {
     }
 
     /// Two particles that start overlapped by more than [`MAX_INITIAL_OVERLAP`] are an error.
+    /// Uses a uniform grid of cell size `2 a_max`, so the check is O(N).
     fn check_geometry(&self, file: &str) -> Result<(), SceneError> {
         let p = &self.particles;
-        for i in 0..p.len() {
-            for j in 0..i {
-                let d = (0..3).map(|k| (p[i].position[k] - p[j].position[k]).powi(2)).sum::<f64>().sqrt();
-                let overlap = p[i].radius + p[j].radius - d;
-                let amin = p[i].radius.min(p[j].radius);
-                if overlap > MAX_INITIAL_OVERLAP * amin {
-                    return Err(SceneError::new(
-                        file,
-                        &format!("particles.{j}.position, particles.{i}.position"),
-                        None,
-                        format!(
-                            "particles {j} and {i} overlap by {overlap:e} m ({:.3} % of the smaller radius; at most {} % is \
-                             accepted); move them apart",
-                            100.0 * overlap / amin,
-                            100.0 * MAX_INITIAL_OVERLAP
-                        ),
-                    ));
+        let cell = 2.0 * p.iter().map(|q| q.radius).fold(0.0, f64::max);
+        let key = |x: &[f64; 3]| x.map(|c| (c / cell).floor() as i64);
+        let mut grid: std::collections::HashMap<[i64; 3], Vec<usize>> = std::collections::HashMap::new();
+        for (i, q) in p.iter().enumerate() {
+            grid.entry(key(&q.position)).or_default().push(i);
+        }
+        for (i, q) in p.iter().enumerate() {
+            let c = key(&q.position);
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    for dz in -1..=1 {
+                        let Some(list) = grid.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) else { continue };
+                        for &j in list.iter().filter(|&&j| j < i) {
+                            self.check_pair(file, j, i)?;
+                        }
+                    }
                 }
             }
+        }
+        Ok(())
+    }
+
+    fn check_pair(&self, file: &str, j: usize, i: usize) -> Result<(), SceneError> {
+        let (a, b) = (&self.particles[i], &self.particles[j]);
+        let d = (0..3).map(|k| (a.position[k] - b.position[k]).powi(2)).sum::<f64>().sqrt();
+        let overlap = a.radius + b.radius - d;
+        let amin = a.radius.min(b.radius);
+        if overlap > MAX_INITIAL_OVERLAP * amin {
+            return Err(SceneError::new(
+                file,
+                &format!("particles.{j}.position, particles.{i}.position"),
+                None,
+                format!(
+                    "particles {j} and {i} overlap by {overlap:e} m ({:.3} % of the smaller radius; at most {} % is \
+                     accepted); move them apart",
+                    100.0 * overlap / amin,
+                    100.0 * MAX_INITIAL_OVERLAP
+                ),
+            ));
         }
         Ok(())
     }
