@@ -136,7 +136,7 @@ pub fn markdown(reports: &[Report]) -> String {
         for c in &r.checks {
             s.push_str(&format!(
                 "| {} | {} | {:.6e} | {:.6e} | {:.2e} | {:.2e} | {} | {} |\n",
-                r.name, c.quantity, c.reference, c.result, c.error, c.tolerance, if c.pass() { "yes" } else { "**NO**" }, c.basis
+                r.name, c.quantity.replace('|', "\\|"), c.reference, c.result, c.error, c.tolerance, if c.pass() { "yes" } else { "**NO**" }, c.basis
             ));
         }
     }
