@@ -4,6 +4,7 @@
 
 pub mod mobility;
 pub mod rpy;
+pub mod twobody;
 
 use crate::dense;
 use crate::system::System;

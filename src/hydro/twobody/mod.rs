@@ -1,0 +1,8 @@
+//! Exact hydrodynamics of two spheres: Jeffrey & Onishi (1984) resistance functions (PHYSICS.md §3).
+
+pub mod functions;
+pub mod recurrence;
+pub mod table;
+
+pub use functions::{AtRatio, Scalars};
+pub use table::PairTable;

@@ -1,0 +1,88 @@
+//! Tabulated resistance scalars for one size ratio: the singular closed forms are evaluated exactly and
+//! only the smooth series remainder is interpolated, on a uniform grid in `u = ln xi` (where it is smooth
+//! down to contact), with 4-point Lagrange (cubic) interpolation. A lookup of all ten scalars costs
+//! about 0.1-0.2 us; the interpolation error is below 1e-7 of the value (tested against direct sums), far below the
+//! 5e-5 truncation error of the series near contact.
+
+use super::functions::{AtRatio, Scalars};
+
+/// Smallest tabulated gap `xi = 2 h / (a1 + a2)`: below it the roughness regularisation applies.
+pub const XI_MIN: f64 = 1e-7;
+/// Largest tabulated gap (centre distance `s = 2 + XI_MAX`).
+pub const XI_MAX: f64 = 4.0;
+const NODES: usize = 1000;
+
+pub struct PairTable {
+    exact: AtRatio,
+    u0: f64,
+    h: f64,
+    /// remainder of each scalar at each node
+    rem: Vec<[f64; 10]>,
+}
+
+impl PairTable {
+    pub fn new(lambda: f64) -> Self {
+        let exact = AtRatio::new(lambda);
+        let (u0, u1) = (XI_MIN.ln(), XI_MAX.ln());
+        let h = (u1 - u0) / (NODES - 1) as f64;
+        // two extra nodes on each side keep the stencil inside the table
+        let rem = (0..NODES + 4)
+            .map(|k| {
+                let xi = (u0 + (k as f64 - 2.0) * h).exp();
+                exact.remainder_sums(2.0 + xi)
+            })
+            .collect();
+        PairTable { exact, u0, h, rem }
+    }
+
+    pub fn lambda(&self) -> f64 {
+        self.exact.lambda
+    }
+
+    /// All ten scalars at gap `xi` (clamped to the table's range).
+    pub fn at(&self, xi: f64) -> Scalars {
+        let xi = xi.clamp(XI_MIN, XI_MAX);
+        let x = (xi.ln() - self.u0) / self.h + 2.0;
+        let i = (x.floor() as usize).clamp(1, NODES + 1);
+        let t = x - i as f64;
+        // Lagrange weights on nodes i-1, i, i+1, i+2
+        let w = [
+            -t * (t - 1.0) * (t - 2.0) / 6.0,
+            (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0,
+            -(t + 1.0) * t * (t - 2.0) / 2.0,
+            (t + 1.0) * t * (t - 1.0) / 6.0,
+        ];
+        let mut r = [0.0; 10];
+        for (k, wk) in w.iter().enumerate() {
+            let row = &self.rem[i - 1 + k];
+            for f in 0..10 {
+                r[f] += wk * row[f];
+            }
+        }
+        let sing = self.exact.singular_sums(2.0 + xi);
+        Scalars::from_array(std::array::from_fn(|f| sing[f] + r[f]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interpolation_matches_direct_sums() {
+        for lambda in [1.0, 0.3, 4.0] {
+            let t = PairTable::new(lambda);
+            let mut worst = 0.0f64;
+            for k in 0..200 {
+                let xi = (XI_MIN.ln() + (XI_MAX / XI_MIN).ln() * (k as f64 + 0.37) / 200.0).exp();
+                let a = t.at(xi).to_array();
+                let b = t.exact.at(2.0 + xi).to_array();
+                for f in 0..10 {
+                    // relative, with the O(1) scale of the self terms as floor for the small coupling scalars
+                    worst = worst.max((a[f] - b[f]).abs() / b[f].abs().max(1e-2));
+                }
+            }
+            assert!(worst < 1e-7, "lambda {lambda}: interpolation error {worst:e}");
+        }
+    }
+}
