@@ -96,7 +96,7 @@ pub fn measure(n: usize) -> Row {
     }
     drop((m, r, m0, r0));
     let forces = forces::for_system(&sys);
-    let mut sim = Simulation::new(sys, Model::Rpy, forces, Box::new(DragImplicit::default()), 1e-6, 1);
+    let mut sim = Simulation::new(sys, Model::Rpy, Default::default(), forces, Box::new(DragImplicit::default()), 1e-6, 1);
     sim.step().expect("benchmark step");
     let step = best(reps, || sim.step().expect("benchmark step"));
     Row { n, assembly, cholesky, inverse, noise_factor, step }

@@ -61,6 +61,19 @@ fn range(vals: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     }
 }
 
+/// Compact tick labels: 0.001 -> 1e-3, 250 -> 250.
+fn fmt_tick(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 {
+        "0".into()
+    } else if !(1e-2..1e4).contains(&a) {
+        format!("{v:.0e}")
+    } else {
+        let s = format!("{v:.3}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
 /// Draws `series` into a PNG at `path`.
 pub fn xy_chart(path: &Path, axes: &Axes, series: &[Series]) -> Result<(), String> {
     register_font();
@@ -69,12 +82,14 @@ pub fn xy_chart(path: &Path, axes: &Axes, series: &[Series]) -> Result<(), Strin
     let (y0, y1) = range(all().map(|p| p.1), axes.log_y);
     let root = BitMapBackend::new(path, (900, 620)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let colors = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK, RGBColor(255, 140, 0), RGBColor(128, 0, 128)];
+    let colors = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK, RGBColor(255, 140, 0), RGBColor(128, 0, 128), RGBColor(0, 128, 128), RGBColor(128, 128, 0)];
     macro_rules! draw {
         ($chart:expr) => {{
             let mut chart = $chart;
             chart
                 .configure_mesh()
+                .x_label_formatter(&|v| fmt_tick(*v))
+                .y_label_formatter(&|v| fmt_tick(*v))
                 .x_desc(axes.x_label.as_str())
                 .y_desc(axes.y_label.as_str())
                 .label_style(("sans-serif", 16))

@@ -1,7 +1,5 @@
 //! Running a scene to its output folder: the glue between a [`Scene`] and the writers in `io`.
 
-use crate::forces;
-use crate::integrate;
 use crate::io::{self, observables::ObservablesWriter, xyz::XyzWriter};
 use crate::scene::Scene;
 use crate::simulation::{Simulation, StepFailure};
@@ -49,8 +47,19 @@ pub fn plan(scene: &Scene) -> Vec<String> {
         "{n} particles, hydrodynamics `{}`, scheme `{}`, dt = {:e} s, {} steps",
         scene.hydrodynamics.model, scene.integrator.scheme, scene.integrator.dt, scene.integrator.steps
     )];
+    let model = scene.model();
+    if model.near_field() {
+        p.push(format!(
+            "near field: exact two-sphere corrections for gaps 2h/(a_i + a_j) < {} (roughness {})",
+            scene.hydrodynamics.lubrication_cutoff, scene.hydrodynamics.roughness
+        ));
+    }
+    if model == crate::hydro::Model::Lubrication {
+        p.push("lubrication: pairwise-additive resistance, no many-body far field (an approximation)".into());
+    }
     match scene.hydrodynamics.model.as_str() {
         "free-draining" => p.push("free-draining: diagonal resistance, no dense linear algebra".into()),
+        "lubrication" => p.push(format!("dense {0} x {0} resistance, no mobility inversion", 6 * n)),
         _ => p.push(format!(
             "rpy: dense {0} x {0} mobility, Cholesky + SPD inverse each step ({1:.1} MB of matrices)",
             6 * n,
@@ -106,11 +115,8 @@ pub fn check_memory(scene: &Scene) -> Result<(), String> {
 pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool) -> Result<RunSummary, RunError> {
     io::prepare_dir(out)?;
     io::write_text(&out.join("scene.resolved.toml"), &scene.to_toml())?;
-    let system = scene.system();
-    let scheme = integrate::by_name(&scene.integrator.scheme).expect("scheme checked at parse time");
-    let forces = forces::for_system(&system);
     let spec = &scene.integrator;
-    let mut sim = Simulation::new(system, scene.model(), forces, scheme, spec.dt, spec.seed);
+    let mut sim = scene.simulation();
     let mut xyz = XyzWriter::create(&out.join("trajectory.xyz"))?;
     let mut obs = ObservablesWriter::create(&out.join("observables.csv"))?;
 

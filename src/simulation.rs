@@ -2,6 +2,7 @@
 //! non-hydrodynamic forces, then the integrator, then a check that the new state is finite.
 
 use crate::forces::Force;
+use crate::hydro::lubrication::LubricationParams;
 use crate::hydro::{Hydrodynamics, Model, NotPositiveDefinite};
 use crate::integrate::{Integrator, Noise};
 use crate::system::System;
@@ -57,13 +58,14 @@ impl Simulation {
     pub fn new(
         system: System,
         model: Model,
+        lubrication: LubricationParams,
         forces: Vec<Box<dyn Force>>,
         mut integrator: Box<dyn Integrator>,
         dt: f64,
         seed: u64,
     ) -> Self {
         let brownian = system.fluid.kt() > 0.0;
-        let hydro = Hydrodynamics::new(model, &system, brownian);
+        let hydro = Hydrodynamics::new(model, &system, brownian, lubrication);
         integrator.setup(&system);
         let qp = vec![0.0; 6 * system.len()];
         Simulation { system, hydro, forces, integrator, noise: Noise::new(seed), dt, qp }

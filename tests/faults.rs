@@ -26,10 +26,8 @@ fn pair(temperature: f64) -> Simulation {
          [[particles]]\nposition = [3e-6, 0.0, 0.0]\nradius = 1e-6\ndensity = 1050.0\n"
     );
     let scene = Scene::parse(&text, "pair.toml", &[]).expect("scene");
-    let system = scene.system();
-    let forces = dhd::forces::for_system(&system);
-    let scheme = dhd::integrate::by_name("drag-implicit").expect("scheme");
-    Simulation::new(system, Model::Rpy, forces, scheme, 1e-6, 1)
+    assert_eq!(scene.model(), Model::Rpy);
+    scene.simulation()
 }
 
 #[test]

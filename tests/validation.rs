@@ -39,3 +39,13 @@ fn ou_process() {
 fn coupled_diffusion() {
     case("coupled_diffusion");
 }
+
+#[test]
+fn two_spheres() {
+    case("two_spheres");
+}
+
+#[test]
+fn batchelor_mobility() {
+    case("batchelor_mobility");
+}

@@ -3,6 +3,8 @@
 //! new model (lubrication, walls) changes nothing in `integrate`.
 
 pub mod mobility;
+pub mod lubrication;
+pub mod neighbors;
 pub mod rpy;
 pub mod twobody;
 
@@ -20,22 +22,29 @@ pub enum Model {
     FreeDraining,
     /// Full 6N x 6N RPY grand mobility with translation-rotation coupling, inverted densely (§2, §4).
     Rpy,
+    /// RPY plus the exact two-sphere near field: Stokesian dynamics at the force-torque level (§3).
+    RpyLubrication,
+    /// Stokes drag plus pairwise exact two-sphere corrections, no many-body far field (an approximation
+    /// for dense non-Brownian packings, §3).
+    Lubrication,
 }
 
 impl Model {
-    pub const NAMES: [&'static str; 2] = ["free-draining", "rpy"];
+    pub const NAMES: [&'static str; 4] = ["free-draining", "rpy", "rpy+lubrication", "lubrication"];
+    const ALL: [Model; 4] = [Model::FreeDraining, Model::Rpy, Model::RpyLubrication, Model::Lubrication];
     pub fn parse(s: &str) -> Option<Model> {
-        match s {
-            "free-draining" => Some(Model::FreeDraining),
-            "rpy" => Some(Model::Rpy),
-            _ => None,
-        }
+        Model::NAMES.iter().position(|n| *n == s).map(|i| Model::ALL[i])
     }
     pub fn name(self) -> &'static str {
-        match self {
-            Model::FreeDraining => "free-draining",
-            Model::Rpy => "rpy",
-        }
+        Model::NAMES[Model::ALL.iter().position(|m| *m == self).expect("listed")]
+    }
+    /// Whether the model assembles and inverts the far-field grand mobility.
+    pub fn far_field(self) -> bool {
+        matches!(self, Model::Rpy | Model::RpyLubrication)
+    }
+    /// Whether the model adds near-field pair corrections.
+    pub fn near_field(self) -> bool {
+        matches!(self, Model::RpyLubrication | Model::Lubrication)
     }
 }
 
@@ -111,12 +120,13 @@ pub struct Hydrodynamics {
 
 impl Hydrodynamics {
     /// Buffers for `system`. `brownian = false` (kT = 0) skips every factor that only the noise needs.
-    pub fn new(model: Model, system: &System, brownian: bool) -> Self {
+    /// Near-field models register their [`lubrication::Lubrication`] correction with `lub`.
+    pub fn new(model: Model, system: &System, brownian: bool, lub: lubrication::LubricationParams) -> Self {
         let n = 6 * system.len();
         let storage = match model {
             Model::FreeDraining => Storage::Diagonal { r: vec![0.0; n] },
-            Model::Rpy => Storage::Dense(Box::new(DenseBuffers {
-                mobility: Mat::zeros(n, n),
+            _ => Storage::Dense(Box::new(DenseBuffers {
+                mobility: if model.far_field() { Mat::zeros(n, n) } else { Mat::zeros(0, 0) },
                 resistance: Mat::zeros(n, n),
                 noise: if brownian { Mat::zeros(n, n) } else { Mat::zeros(0, 0) },
                 shifted: Mat::zeros(n, n),
@@ -124,7 +134,13 @@ impl Hydrodynamics {
                 stack: dense::scratch(n),
             })),
         };
-        Hydrodynamics { model, brownian, corrections: Vec::new(), storage }
+        let mut h = Hydrodynamics { model, brownian, corrections: Vec::new(), storage };
+        match model {
+            Model::RpyLubrication => h.add_correction(Box::new(lubrication::Lubrication::new(lub, lubrication::Baseline::RpyPair))),
+            Model::Lubrication => h.add_correction(Box::new(lubrication::Lubrication::new(lub, lubrication::Baseline::SelfOnly))),
+            _ => {}
+        }
+        h
     }
 
     pub fn model(&self) -> Model {
@@ -149,10 +165,20 @@ impl Hydrodynamics {
             }
             Storage::Dense(b) => {
                 let radii = system.radii();
-                mobility::assemble_rpy_lower(b.mobility.as_mut(), &system.state.positions, &radii, mu);
-                dense::cholesky(b.mobility.as_mut(), &mut b.stack)
-                    .map_err(|pivot| NotPositiveDefinite { matrix: "M_inf", pivot })?;
-                dense::spd_inverse(b.resistance.as_mut(), b.mobility.as_ref(), &mut b.stack);
+                if self.model.far_field() {
+                    mobility::assemble_rpy_lower(b.mobility.as_mut(), &system.state.positions, &radii, mu);
+                    dense::cholesky(b.mobility.as_mut(), &mut b.stack)
+                        .map_err(|pivot| NotPositiveDefinite { matrix: "M_inf", pivot })?;
+                    dense::spd_inverse(b.resistance.as_mut(), b.mobility.as_ref(), &mut b.stack);
+                } else {
+                    b.resistance.fill(0.0);
+                    for (i, a) in radii.iter().enumerate() {
+                        for k in 0..3 {
+                            b.resistance[(6 * i + k, 6 * i + k)] = 6.0 * PI * mu * a;
+                            b.resistance[(6 * i + 3 + k, 6 * i + 3 + k)] = 8.0 * PI * mu * a.powi(3);
+                        }
+                    }
+                }
                 add_corrections(&self.corrections, &mut b.resistance, system);
                 b.shifted_dt = None;
                 if self.brownian {
@@ -228,21 +254,21 @@ impl Hydrodynamics {
     }
 }
 
-/// Adds the registered pair corrections into the lower triangle of `r` (§3). O(N^2) pair search for now.
+/// Adds the registered pair corrections into the lower triangle of `r` (§3); pairs from a cell list.
 fn add_corrections(corrections: &[Box<dyn PairCorrection>], r: &mut Mat<f64>, system: &System) {
     if corrections.is_empty() {
         return;
     }
     let mu = system.fluid.viscosity;
     let x = &system.state.positions;
+    let radii = system.radii();
+    let amax = radii.iter().cloned().fold(0.0, f64::max);
     for c in corrections {
-        for i in 0..x.len() {
-            for j in 0..i {
-                let (ai, aj) = (system.particles[i].radius, system.particles[j].radius);
+        let pairs = neighbors::pairs_within(x, &radii, c.cutoff(amax, amax), |ai, aj| c.cutoff(ai, aj));
+        for (i, j) in pairs {
+            {
+                let (ai, aj) = (radii[i], radii[j]);
                 let rij = x[i] - x[j];
-                if rij.norm() > c.cutoff(ai, aj) {
-                    continue;
-                }
                 if let Some(d) = c.correction(ai, aj, &rij, mu) {
                     let idx = |k: usize| if k < 6 { 6 * i + k } else { 6 * j + k - 6 };
                     for (k, row) in d.iter().enumerate() {

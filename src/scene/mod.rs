@@ -10,6 +10,8 @@ mod reader;
 
 pub use error::SceneError;
 
+use crate::hydro::lubrication::LubricationParams;
+use crate::hydro::twobody::table::XI_MAX;
 use crate::hydro::Model;
 use crate::integrate;
 use crate::system::{Fluid, Particle, State, System};
@@ -41,8 +43,12 @@ pub struct GravitySpec {
 /// `[hydrodynamics]`.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct HydroSpec {
-    /// "free-draining" | "rpy"; default "rpy".
+    /// "free-draining" | "rpy" | "rpy+lubrication" | "lubrication"; default "rpy".
     pub model: String,
+    /// Smallest relative gap `2 h / (a_i + a_j)` seen by lubrication (surface roughness), default 1e-3.
+    pub roughness: f64,
+    /// Largest relative gap at which pairs get near-field corrections, default 4.
+    pub lubrication_cutoff: f64,
 }
 
 /// `[integrator]`.
@@ -127,6 +133,18 @@ impl Scene {
 
     pub fn model(&self) -> Model {
         Model::parse(&self.hydrodynamics.model).expect("model checked at parse time")
+    }
+
+    pub fn lubrication(&self) -> LubricationParams {
+        LubricationParams { roughness: self.hydrodynamics.roughness, cutoff: self.hydrodynamics.lubrication_cutoff }
+    }
+
+    /// The simulation this scene describes, at time 0.
+    pub fn simulation(&self) -> crate::simulation::Simulation {
+        let system = self.system();
+        let forces = crate::forces::for_system(&system);
+        let scheme = crate::integrate::by_name(&self.integrator.scheme).expect("scheme checked at parse time");
+        crate::simulation::Simulation::new(system, self.model(), self.lubrication(), forces, scheme, self.integrator.dt, self.integrator.seed)
     }
 
     /// The resolved scene as TOML: loading it gives the same scene.
@@ -282,16 +300,25 @@ fn read(root: &Tab) -> Result<Scene, SceneError> {
         None => GravitySpec { acceleration: [0.0; 3] },
     };
 
+    let lub = LubricationParams::default();
     let hydrodynamics = match root.table("hydrodynamics")? {
         Some(h) => {
             let model = h.str_or("model", "rpy")?;
             if Model::parse(&model).is_none() {
                 return Err(h.error("model", format!("unknown model; use one of {}", Model::NAMES.join(", "))));
             }
+            let roughness = positive(&h, "roughness", h.f64_or("roughness", lub.roughness)?, "relative gap 2h/(a_i + a_j), e.g. 1e-3")?;
+            let cutoff = h.f64_or("lubrication_cutoff", lub.cutoff)?;
+            if !(cutoff > roughness && cutoff <= XI_MAX) {
+                return Err(h.error(
+                    "lubrication_cutoff",
+                    format!("must lie between hydrodynamics.roughness and {XI_MAX} (relative gap 2h/(a_i + a_j))"),
+                ));
+            }
             h.finish()?;
-            HydroSpec { model }
+            HydroSpec { model, roughness, lubrication_cutoff: cutoff }
         }
-        None => HydroSpec { model: "rpy".into() },
+        None => HydroSpec { model: "rpy".into(), roughness: lub.roughness, lubrication_cutoff: lub.cutoff },
     };
 
     let it = root.table("integrator")?.ok_or_else(|| missing("integrator", "add [integrator] with dt and steps"))?;

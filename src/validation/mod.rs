@@ -4,6 +4,7 @@
 
 mod coupled;
 mod drag;
+mod nearfield;
 mod ou;
 mod pair;
 mod stats;
@@ -70,13 +71,15 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 6] = [
+pub const CASES: [(&str, &str, CaseFn); 8] = [
     ("stokes_drag", "terminal velocity, angular velocity and settling of one sphere; discrete relaxation", drag::stokes_drag),
     ("rpy_pair", "velocities of two unequal spheres, one pushed or twisted, against the RPY tensors", pair::rpy_pair),
     ("rpy_positive_definite", "regularised RPY stays positive definite with overlaps", pair::positive_definite),
     ("stokes_einstein", "translational and rotational diffusion coefficients", ou::stokes_einstein),
     ("ou_process", "equipartition, velocity autocorrelation and MSD against the OU process for dt/tau = 0.01..100", ou::ou_process),
     ("coupled_diffusion", "cross-correlated displacements of two spheres against 2 kT M_ij t", coupled::coupled_diffusion),
+    ("two_spheres", "exact two-sphere hydrodynamics: Stimson-Jeffery, Brenner, JO series, broadside", nearfield::two_spheres),
+    ("batchelor_mobility", "Batchelor's pair mobility functions from the inverted pair resistance", nearfield::batchelor),
 ];
 
 /// A validation scene from `validation/NAME.toml` with overrides.
@@ -92,10 +95,7 @@ pub fn scene(name: &str, sets: &[String]) -> Scene {
 
 /// A simulation of a validation scene.
 pub fn simulation(scene: &Scene) -> Simulation {
-    let system = scene.system();
-    let forces = crate::forces::for_system(&system);
-    let scheme = crate::integrate::by_name(&scene.integrator.scheme).expect("scheme");
-    Simulation::new(system, scene.model(), forces, scheme, scene.integrator.dt, scene.integrator.seed)
+    scene.simulation()
 }
 
 /// Runs the named cases (all if `names` is empty).

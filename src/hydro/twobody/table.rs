@@ -9,8 +9,8 @@ use super::functions::{AtRatio, Scalars};
 /// Smallest tabulated gap `xi = 2 h / (a1 + a2)`: below it the roughness regularisation applies.
 pub const XI_MIN: f64 = 1e-7;
 /// Largest tabulated gap (centre distance `s = 2 + XI_MAX`).
-pub const XI_MAX: f64 = 4.0;
-const NODES: usize = 1000;
+pub const XI_MAX: f64 = 10.0;
+const NODES: usize = 1200;
 
 pub struct PairTable {
     exact: AtRatio,

@@ -1,0 +1,233 @@
+//! Near-field pair corrections of Stokesian dynamics (PHYSICS.md §3): `R2B_exact - R2B_inf` for
+//! `rpy+lubrication`, and `R2B_exact - R_self` for the pairwise `lubrication` model.
+
+use super::rpy::{cross_matrix, pair_blocks, self_mobility};
+use super::twobody::table::{PairTable, XI_MIN};
+use super::twobody::Scalars;
+use super::PairCorrection;
+use nalgebra::{Matrix3, SMatrix, Vector3};
+use std::collections::HashMap;
+use std::f64::consts::PI;
+use std::sync::{Arc, RwLock};
+
+pub type Mat12 = SMatrix<f64, 12, 12>;
+
+/// What the correction is taken relative to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Baseline {
+    /// The inverse of the pair's RPY mobility: no far-field part is counted twice (`rpy+lubrication`).
+    RpyPair,
+    /// The isolated spheres' Stokes resistance (`lubrication`: pairwise-additive resistance, no
+    /// many-body far field; an approximation for dense non-Brownian packings).
+    SelfOnly,
+}
+
+/// Parameters of the near-field model (scene keys `hydrodynamics.roughness`, `hydrodynamics.lubrication_cutoff`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LubricationParams {
+    /// Smallest gap seen by the resistance functions, in units of the mean radius: `xi_eff = max(xi, roughness)`
+    /// with `xi = 2 h / (a_i + a_j)`; also used for overlapping spheres (PHYSICS.md §3).
+    pub roughness: f64,
+    /// Largest gap `xi` at which a pair is corrected; beyond it the correction is dropped. The dropped
+    /// correction decays like `r^-4`: at the default `xi = 4` (`r = 6 a` for equal spheres) it is 3.4e-3 of
+    /// the Stokes drag in the translational self term, at `xi = 2` it is 2e-2.
+    pub cutoff: f64,
+}
+
+impl Default for LubricationParams {
+    fn default() -> Self {
+        LubricationParams { roughness: 1e-3, cutoff: 4.0 }
+    }
+}
+
+/// Scalars for size ratio `lambda`, from tables built on first use (one per distinct ratio).
+pub struct ScalarCache {
+    tables: RwLock<HashMap<u64, Arc<PairTable>>>,
+}
+
+impl Default for ScalarCache {
+    fn default() -> Self {
+        ScalarCache { tables: RwLock::new(HashMap::new()) }
+    }
+}
+
+impl ScalarCache {
+    pub fn table(&self, lambda: f64) -> Arc<PairTable> {
+        let key = lambda.to_bits();
+        if let Some(t) = self.tables.read().expect("lock").get(&key) {
+            return t.clone();
+        }
+        let t = Arc::new(PairTable::new(lambda));
+        self.tables.write().expect("lock").insert(key, t.clone());
+        t
+    }
+    pub fn scalars(&self, lambda: f64, xi: f64) -> Scalars {
+        self.table(lambda).at(xi)
+    }
+}
+
+fn axial(x: f64, y: f64, ddt: &Matrix3<f64>) -> Matrix3<f64> {
+    ddt * x + (Matrix3::identity() - ddt) * y
+}
+
+fn put(m: &mut Mat12, r: usize, c: usize, b: &Matrix3<f64>) {
+    m.fixed_view_mut::<3, 3>(r, c).copy_from(b);
+}
+
+/// The 11 and 12 blocks `(A11, A12, B11, B12, C11, C12)` of sphere 1 (radius `a1`) next to sphere 2,
+/// `d` the unit vector from 1 to 2 (PHYSICS.md §3.1, Kim & Karrila scaling).
+fn blocks(a1: f64, d: &Vector3<f64>, s: &Scalars, mu: f64) -> [Matrix3<f64>; 6] {
+    let ddt = d * d.transpose();
+    let eps_d = -cross_matrix(d); // (eps . d) w = w x d
+    let (ka, kb, kc) = (6.0 * PI * mu * a1, 4.0 * PI * mu * a1 * a1, 8.0 * PI * mu * a1.powi(3));
+    [
+        axial(s.xa11, s.ya11, &ddt) * ka,
+        axial(s.xa12, s.ya12, &ddt) * ka,
+        eps_d * (kb * s.yb11),
+        eps_d * (kb * s.yb12),
+        axial(s.xc11, s.yc11, &ddt) * kc,
+        axial(s.xc12, s.yc12, &ddt) * kc,
+    ]
+}
+
+/// The exact 12x12 resistance of an isolated pair, rows `(F_i, T_i, F_j, T_j)` (forces on the fluid),
+/// columns `(U_i, W_i, U_j, W_j)`, `rij = x_i - x_j`, at regularised gap `xi` (PHYSICS.md §3).
+pub fn exact_pair(cache: &ScalarCache, ai: f64, aj: f64, rij: &Vector3<f64>, xi: f64, mu: f64) -> Mat12 {
+    let d = -rij.normalize();
+    let [a11, a12, b11, b12, c11, c12] = blocks(ai, &d, &cache.scalars(aj / ai, xi), mu);
+    let [a22, a21, b22, b21, c22, c21] = blocks(aj, &-d, &cache.scalars(ai / aj, xi), mu);
+    let mut m = Mat12::zeros();
+    put(&mut m, 0, 0, &a11);
+    put(&mut m, 0, 3, &b11.transpose());
+    put(&mut m, 0, 6, &a12);
+    put(&mut m, 0, 9, &b21.transpose());
+    put(&mut m, 3, 0, &b11);
+    put(&mut m, 3, 3, &c11);
+    put(&mut m, 3, 6, &b12);
+    put(&mut m, 3, 9, &c12);
+    put(&mut m, 6, 0, &a21);
+    put(&mut m, 6, 3, &b12.transpose());
+    put(&mut m, 6, 6, &a22);
+    put(&mut m, 6, 9, &b22.transpose());
+    put(&mut m, 9, 0, &b21);
+    put(&mut m, 9, 3, &c21);
+    put(&mut m, 9, 6, &b22);
+    put(&mut m, 9, 9, &c22);
+    m
+}
+
+/// The 12x12 RPY mobility of the isolated pair (§2), same ordering.
+pub fn rpy_pair_mobility(ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> Mat12 {
+    let (ti, ri) = self_mobility(ai, mu);
+    let (tj, rj) = self_mobility(aj, mu);
+    let id = Matrix3::identity();
+    let ij = pair_blocks(ai, aj, rij, mu);
+    let ji = pair_blocks(aj, ai, &-rij, mu);
+    let mut m = Mat12::zeros();
+    put(&mut m, 0, 0, &(id * ti));
+    put(&mut m, 3, 3, &(id * ri));
+    put(&mut m, 6, 6, &(id * tj));
+    put(&mut m, 9, 9, &(id * rj));
+    put(&mut m, 0, 6, &ij.tt);
+    put(&mut m, 0, 9, &ij.tr);
+    put(&mut m, 3, 6, &ij.rt);
+    put(&mut m, 3, 9, &ij.rr);
+    put(&mut m, 6, 0, &ji.tt);
+    put(&mut m, 6, 3, &ji.tr);
+    put(&mut m, 9, 0, &ji.rt);
+    put(&mut m, 9, 3, &ji.rr);
+    m
+}
+
+/// The isolated spheres' resistance, same ordering.
+pub fn self_resistance(ai: f64, aj: f64, mu: f64) -> Mat12 {
+    let mut m = Mat12::zeros();
+    for k in 0..3 {
+        m[(k, k)] = 6.0 * PI * mu * ai;
+        m[(3 + k, 3 + k)] = 8.0 * PI * mu * ai.powi(3);
+        m[(6 + k, 6 + k)] = 6.0 * PI * mu * aj;
+        m[(9 + k, 9 + k)] = 8.0 * PI * mu * aj.powi(3);
+    }
+    m
+}
+
+/// The lubrication pair correction, registered as a [`PairCorrection`].
+pub struct Lubrication {
+    pub params: LubricationParams,
+    pub baseline: Baseline,
+    cache: ScalarCache,
+}
+
+impl Lubrication {
+    pub fn new(params: LubricationParams, baseline: Baseline) -> Self {
+        Lubrication { params, baseline, cache: ScalarCache::default() }
+    }
+
+    /// Regularised gap `xi_eff = max(2 h / (a_i + a_j), roughness)`.
+    pub fn gap(&self, ai: f64, aj: f64, r: f64) -> f64 {
+        (2.0 * (r - ai - aj) / (ai + aj)).max(self.params.roughness).max(XI_MIN)
+    }
+
+    pub fn cache(&self) -> &ScalarCache {
+        &self.cache
+    }
+}
+
+impl PairCorrection for Lubrication {
+    fn cutoff(&self, ai: f64, aj: f64) -> f64 {
+        0.5 * (ai + aj) * (2.0 + self.params.cutoff)
+    }
+
+    fn correction(&self, ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> Option<[[f64; 12]; 12]> {
+        let r = rij.norm();
+        let xi = self.gap(ai, aj, r);
+        if xi > self.params.cutoff || r == 0.0 {
+            return None;
+        }
+        let exact = exact_pair(&self.cache, ai, aj, rij, xi, mu);
+        let base = match self.baseline {
+            Baseline::RpyPair => rpy_pair_mobility(ai, aj, rij, mu).cholesky()?.inverse(),
+            Baseline::SelfOnly => self_resistance(ai, aj, mu),
+        };
+        let d = exact - base;
+        Some(std::array::from_fn(|k| std::array::from_fn(|l| d[(k, l)])))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_pair_is_symmetric_positive_definite() {
+        let cache = ScalarCache::default();
+        for (ai, aj) in [(1.0, 1.0), (1.0, 2.0), (3.0, 0.7)] {
+            for xi in [1e-4, 0.05, 0.5, 1.5] {
+                let r = 0.5 * (ai + aj) * (2.0 + xi);
+                let rij = Vector3::new(0.3, -0.5, 0.8).normalize() * r;
+                let m = exact_pair(&cache, ai, aj, &rij, xi, 1.0);
+                let asym = (m - m.transpose()).abs().max() / m.abs().max();
+                assert!(asym < 1e-7, "asymmetry {asym:e} for ({ai}, {aj}) at xi = {xi}");
+                assert!(m.symmetric_eigenvalues().min() > 0.0);
+            }
+        }
+    }
+
+    /// Far apart the exact pair resistance tends to the inverse RPY pair mobility (the correction vanishes
+    /// like r^-4 or faster), so no far-field part is counted twice.
+    #[test]
+    fn correction_decays_with_distance() {
+        let cache = ScalarCache::default();
+        let (ai, aj) = (1.0, 2.0);
+        let mut last = f64::INFINITY;
+        for xi in [0.5, 1.0, 2.0, 3.5] {
+            let r = 0.5 * (ai + aj) * (2.0 + xi);
+            let rij = Vector3::new(r, 0.0, 0.0);
+            let d = exact_pair(&cache, ai, aj, &rij, xi, 1.0) - rpy_pair_mobility(ai, aj, &rij, 1.0).try_inverse().expect("inv");
+            let n = d.abs().max() / (6.0 * PI * ai);
+            assert!(n < last, "correction grows at xi = {xi}: {n:e}");
+            last = n;
+        }
+        assert!(last < 1e-3, "correction at s = 5.5 is {last:e}");
+    }
+}
