@@ -213,21 +213,21 @@ mod tests {
         }
     }
 
-    /// Far apart the exact pair resistance tends to the inverse RPY pair mobility (the correction vanishes
-    /// like r^-4 or faster), so no far-field part is counted twice.
+    /// Far apart the exact pair resistance tends to the inverse RPY pair mobility: the correction decays like
+    /// r^-4, and at the default cutoff (xi = 4, r = 6a for equal spheres) it is 3.4e-3 of the Stokes drag.
     #[test]
-    fn correction_decays_with_distance() {
+    fn correction_decays_like_r4() {
         let cache = ScalarCache::default();
-        let (ai, aj) = (1.0, 2.0);
-        let mut last = f64::INFINITY;
-        for xi in [0.5, 1.0, 2.0, 3.5] {
-            let r = 0.5 * (ai + aj) * (2.0 + xi);
+        let size = |xi: f64| {
+            let r = 2.0 + xi;
             let rij = Vector3::new(r, 0.0, 0.0);
-            let d = exact_pair(&cache, ai, aj, &rij, xi, 1.0) - rpy_pair_mobility(ai, aj, &rij, 1.0).try_inverse().expect("inv");
-            let n = d.abs().max() / (6.0 * PI * ai);
-            assert!(n < last, "correction grows at xi = {xi}: {n:e}");
-            last = n;
-        }
-        assert!(last < 1e-3, "correction at s = 5.5 is {last:e}");
+            let d = exact_pair(&cache, 1.0, 1.0, &rij, xi, 1.0) - rpy_pair_mobility(1.0, 1.0, &rij, 1.0).try_inverse().expect("inv");
+            d.abs().max() / (6.0 * PI)
+        };
+        let (n4, n8) = (size(4.0), size(8.0));
+        assert!((3.0e-3..4.0e-3).contains(&n4), "correction at the default cutoff: {n4:e}");
+        let ratio = n8 / n4;
+        let r4 = (6.0f64 / 10.0).powi(4);
+        assert!(ratio > 0.5 * r4 && ratio < 2.0 * r4, "decay from r = 6a to 10a: {ratio} (r^-4: {r4})");
     }
 }
