@@ -1,15 +1,12 @@
+use dhd::hydro::twobody::functions::singular;
+use dhd::hydro::twobody::Scalars;
+use nalgebra::Vector3;
 fn main() {
-    for ro in [2.0001f64, 2.01, 2.5, 4.0, 10.0] {
-        let al = (0.5 * ro).acosh();
-        let mut s = 0.0;
-        for n in 1..100000 {
-            let nf = n as f64; let k = 2.0*nf+1.0;
-            let num = 4.0 * ((nf+0.5)*al).cosh().powi(2) + k*k*al.sinh().powi(2);
-            let den = 2.0 * (k*al).sinh() - k * (2.0*al).sinh();
-            if !(num/den).is_finite() { break; }
-            let t = nf*(nf+1.0)/((2.0*nf-1.0)*(2.0*nf+3.0)) * (num/den - 1.0);
-            s += t; if t.abs() < 1e-16*s.abs() && n > 10 { break; }
-        }
-        println!("{ro}: {}", 4.0/3.0*al.sinh()*s);
+    for lam in [0.1f64, 0.5, 1.0, 2.0, 5.0] {
+        let mk = |l: f64| { let g = singular(l); Scalars { xa11: 0.0, xa12: 0.0, ya11: g[2][1], ya12: g[3][1], yb11: g[4][1], yb12: g[5][1], xc11: 0.0, xc12: 0.0, yc11: g[8][1], yc12: g[9][1] } };
+        let m = dhd::hydro::lubrication::assemble(1.0, lam, &Vector3::new(-(1.0+lam)*1.5, 0.0, 0.0), &mk(lam), &mk(1.0/lam), 1.0);
+        let ev = m.symmetric_eigenvalues();
+        let mut v: Vec<f64> = ev.iter().cloned().collect(); v.sort_by(|a,b| a.partial_cmp(b).unwrap());
+        println!("lambda {lam}: {:?}", &v[..4]);
     }
 }

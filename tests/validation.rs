@@ -49,3 +49,8 @@ fn two_spheres() {
 fn batchelor_mobility() {
     case("batchelor_mobility");
 }
+
+#[test]
+fn three_spheres() {
+    case("three_spheres");
+}

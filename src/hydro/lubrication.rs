@@ -1,5 +1,5 @@
-//! Near-field pair corrections of Stokesian dynamics (PHYSICS.md §3): `R2B_exact - R2B_inf` for
-//! `rpy+lubrication`, and `R2B_exact - R_self` for the pairwise `lubrication` model.
+//! Near-field pair corrections (PHYSICS.md §3): `R2B_exact - R2B_inf` for `rpy+lubrication` (Stokesian
+//! dynamics), and the singular lubrication terms only for the pairwise `lubrication` model.
 
 use super::rpy::{cross_matrix, pair_blocks, self_mobility};
 use super::twobody::table::{PairTable, XI_MIN};
@@ -12,13 +12,20 @@ use std::sync::{Arc, RwLock};
 
 pub type Mat12 = SMatrix<f64, 12, 12>;
 
-/// What the correction is taken relative to.
+/// Which pair correction.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Baseline {
-    /// The inverse of the pair's RPY mobility: no far-field part is counted twice (`rpy+lubrication`).
+    /// `R2B_exact - R2B_inf`, the inverse of the pair's RPY mobility subtracted so that no far-field
+    /// part is counted twice (`rpy+lubrication`).
     RpyPair,
-    /// The isolated spheres' Stokes resistance (`lubrication`: pairwise-additive resistance, no
-    /// many-body far field; an approximation for dense non-Brownian packings).
+    /// Only the singular near-contact terms (`1/xi` squeeze, `log(1/xi)` shear and rotation), added to the
+    /// isolated spheres' Stokes drag, as in Ball & Melrose (1997) and LF-DEM (Mari et al. 2014): the
+    /// `lubrication` model, an approximation for dense non-Brownian packings. Each pair's matrix is positive
+    /// semi-definite (the log-term coefficients form a PSD matrix for every size ratio, checked in the
+    /// tests), so `R` is positive definite for any packing. The full pairwise `R2B_exact - R_self` is not:
+    /// its far-field parts are negative for co-moving spheres, and a 4 x 4 x 3 lattice with gaps of 1e-4 a
+    /// already makes it indefinite. To be continuous at the cutoff `xi_c` the terms use `1/xi - 1/xi_c` and
+    /// `ln(xi_c / xi)`.
     SelfOnly,
 }
 
@@ -93,9 +100,15 @@ fn blocks(a1: f64, d: &Vector3<f64>, s: &Scalars, mu: f64) -> [Matrix3<f64>; 6] 
 /// The exact 12x12 resistance of an isolated pair, rows `(F_i, T_i, F_j, T_j)` (forces on the fluid),
 /// columns `(U_i, W_i, U_j, W_j)`, `rij = x_i - x_j`, at regularised gap `xi` (PHYSICS.md §3).
 pub fn exact_pair(cache: &ScalarCache, ai: f64, aj: f64, rij: &Vector3<f64>, xi: f64, mu: f64) -> Mat12 {
+    assemble(ai, aj, rij, &cache.scalars(aj / ai, xi), &cache.scalars(ai / aj, xi), mu)
+}
+
+/// The 12x12 pair resistance from the scalars of sphere i (`si`, ratio `a_j/a_i`) and of sphere j
+/// (`sj`, ratio `a_i/a_j`), ordering of [`exact_pair`].
+pub fn assemble(ai: f64, aj: f64, rij: &Vector3<f64>, si: &Scalars, sj: &Scalars, mu: f64) -> Mat12 {
     let d = -rij.normalize();
-    let [a11, a12, b11, b12, c11, c12] = blocks(ai, &d, &cache.scalars(aj / ai, xi), mu);
-    let [a22, a21, b22, b21, c22, c21] = blocks(aj, &-d, &cache.scalars(ai / aj, xi), mu);
+    let [a11, a12, b11, b12, c11, c12] = blocks(ai, &d, si, mu);
+    let [a22, a21, b22, b21, c22, c21] = blocks(aj, &-d, sj, mu);
     let mut m = Mat12::zeros();
     put(&mut m, 0, 0, &a11);
     put(&mut m, 0, 3, &b11.transpose());
@@ -139,16 +152,22 @@ pub fn rpy_pair_mobility(ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> Mat12
     m
 }
 
-/// The isolated spheres' resistance, same ordering.
-pub fn self_resistance(ai: f64, aj: f64, mu: f64) -> Mat12 {
-    let mut m = Mat12::zeros();
-    for k in 0..3 {
-        m[(k, k)] = 6.0 * PI * mu * ai;
-        m[(3 + k, 3 + k)] = 8.0 * PI * mu * ai.powi(3);
-        m[(6 + k, 6 + k)] = 6.0 * PI * mu * aj;
-        m[(9 + k, 9 + k)] = 8.0 * PI * mu * aj.powi(3);
+/// The singular near-contact parts of the scalars for ratio `lambda`, with `p1` in place of `1/xi` and
+/// `p2` in place of `ln(1/xi)` (PHYSICS.md §3.1; the `xi log(1/xi)` and O(1) terms dropped).
+pub fn singular_terms(lambda: f64, p1: f64, p2: f64) -> Scalars {
+    let g = crate::hydro::twobody::functions::singular(lambda);
+    Scalars {
+        xa11: g[0][0] * p1 + g[0][1] * p2,
+        xa12: g[1][0] * p1 + g[1][1] * p2,
+        ya11: g[2][1] * p2,
+        ya12: g[3][1] * p2,
+        yb11: g[4][1] * p2,
+        yb12: g[5][1] * p2,
+        xc11: 0.0,
+        xc12: 0.0,
+        yc11: g[8][1] * p2,
+        yc12: g[9][1] * p2,
     }
-    m
 }
 
 /// The lubrication pair correction, registered as a [`PairCorrection`].
@@ -184,12 +203,14 @@ impl PairCorrection for Lubrication {
         if xi > self.params.cutoff || r == 0.0 {
             return None;
         }
-        let exact = exact_pair(&self.cache, ai, aj, rij, xi, mu);
-        let base = match self.baseline {
-            Baseline::RpyPair => rpy_pair_mobility(ai, aj, rij, mu).cholesky()?.inverse(),
-            Baseline::SelfOnly => self_resistance(ai, aj, mu),
+        let d = match self.baseline {
+            Baseline::RpyPair => exact_pair(&self.cache, ai, aj, rij, xi, mu) - rpy_pair_mobility(ai, aj, rij, mu).cholesky()?.inverse(),
+            Baseline::SelfOnly => {
+                let c = self.params.cutoff;
+                let (p1, p2) = (1.0 / xi - 1.0 / c, (c / xi).ln());
+                assemble(ai, aj, rij, &singular_terms(aj / ai, p1, p2), &singular_terms(ai / aj, p1, p2), mu)
+            }
         };
-        let d = exact - base;
         Some(std::array::from_fn(|k| std::array::from_fn(|l| d[(k, l)])))
     }
 }
@@ -210,6 +231,17 @@ mod tests {
                 assert!(asym < 1e-7, "asymmetry {asym:e} for ({ai}, {aj}) at xi = {xi}");
                 assert!(m.symmetric_eigenvalues().min() > 0.0);
             }
+        }
+    }
+
+    /// The singular terms of every pair are positive semi-definite, whatever the size ratio.
+    #[test]
+    fn singular_terms_are_positive_semidefinite() {
+        for lambda in [0.1, 0.3, 1.0, 2.5, 10.0] {
+            let rij = Vector3::new(0.2, -0.9, 0.4).normalize() * (1.0 + lambda) * 1.01;
+            let m = assemble(1.0, lambda, &rij, &singular_terms(lambda, 10.0, 3.0), &singular_terms(1.0 / lambda, 10.0, 3.0), 1.0);
+            let min = m.symmetric_eigenvalues().min();
+            assert!(min > -1e-12 * m.abs().max(), "lambda {lambda}: eigenvalue {min:e}");
         }
     }
 

@@ -30,8 +30,9 @@ pub fn lattices(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
         }
         let (radius, density) = read_material(t)?;
         let spacing = t.f64_req("spacing", "centre-to-centre distance in m")?;
-        if spacing < 2.0 * radius {
-            return Err(t.error("spacing", format!("must be at least 2 * radius = {:e} m so spheres do not overlap", 2.0 * radius)));
+        let least = 2.0 * radius * (1.0 - super::MAX_INITIAL_OVERLAP);
+        if spacing < least {
+            return Err(t.error("spacing", format!("must be at least 2 * radius (less the accepted overlap) = {least:e} m")));
         }
         t.finish()?;
         let (nx, ny, nz) = (c[0] as usize, c[1] as usize, c[2] as usize);

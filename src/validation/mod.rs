@@ -71,7 +71,7 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 8] = [
+pub const CASES: [(&str, &str, CaseFn); 9] = [
     ("stokes_drag", "terminal velocity, angular velocity and settling of one sphere; discrete relaxation", drag::stokes_drag),
     ("rpy_pair", "velocities of two unequal spheres, one pushed or twisted, against the RPY tensors", pair::rpy_pair),
     ("rpy_positive_definite", "regularised RPY stays positive definite with overlaps", pair::positive_definite),
@@ -80,6 +80,7 @@ pub const CASES: [(&str, &str, CaseFn); 8] = [
     ("coupled_diffusion", "cross-correlated displacements of two spheres against 2 kT M_ij t", coupled::coupled_diffusion),
     ("two_spheres", "exact two-sphere hydrodynamics: Stimson-Jeffery, Brenner, JO series, broadside", nearfield::two_spheres),
     ("batchelor_mobility", "Batchelor's pair mobility functions from the inverted pair resistance", nearfield::batchelor),
+    ("three_spheres", "three settling spheres: symmetry, and rpy vs rpy+lubrication vs lubrication", nearfield::three_spheres),
 ];
 
 /// A validation scene from `validation/NAME.toml` with overrides.

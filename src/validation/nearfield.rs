@@ -273,3 +273,69 @@ pub fn batchelor(_effort: Effort, _out: Option<&Path>) -> Report {
     }
     rep
 }
+
+/// Three equal spheres, 1 % gaps, settling: in a line broadside and along the line, and as a horizontal
+/// equilateral triangle. Reported: mean settling speed over the isolated-sphere Stokes speed for each model.
+/// Checked: the symmetries of each configuration to round-off, and that every hydrodynamic model makes
+/// the cluster fall faster than one sphere and the axial line faster than the broadside one.
+/// (A comparison with a published multipole result is not made here: see the README.)
+pub fn three_spheres(_effort: Effort, _out: Option<&Path>) -> Report {
+    let mut rep = Report::new("three_spheres");
+    let (a, gap) = (A, 0.01 * A);
+    let d = 2.0 * a + gap;
+    let line = [Vector3::new(-d, 0.0, 0.0), Vector3::zeros(), Vector3::new(d, 0.0, 0.0)];
+    let tri = [Vector3::new(0.0, d / 3f64.sqrt(), 0.0), Vector3::new(-0.5 * d, -d / (2.0 * 3f64.sqrt()), 0.0), Vector3::new(0.5 * d, -d / (2.0 * 3f64.sqrt()), 0.0)];
+    let configs: [(&str, [Vector3<f64>; 3], Vector3<f64>); 3] = [
+        ("line, broadside", line, Vector3::new(0.0, 0.0, -1.0)),
+        ("line, axial", line, Vector3::new(-1.0, 0.0, 0.0)),
+        ("triangle, normal to its plane", tri, Vector3::new(0.0, 0.0, -1.0)),
+    ];
+    let us = 2.0 * 1500.0 * 9.81 * a * a / (9.0 * MU);
+    let mut table = String::from("| configuration | free-draining | rpy | rpy+lubrication | lubrication |\n|---|---|---|---|---|\n");
+    let mut speeds = std::collections::HashMap::new();
+    for (name, x, g) in configs {
+        let mut row = format!("| {name} |");
+        for model in ["free-draining", "rpy", "rpy+lubrication", "lubrication"] {
+            let parts: Vec<String> = x
+                .iter()
+                .map(|p| format!("[[particles]]\nposition = {}\nradius = {a:e}\ndensity = 2500.0\n", v3s(*p)))
+                .collect();
+            let text = format!(
+                "[fluid]\nviscosity = {MU:e}\ndensity = 1000.0\n[gravity]\nacceleration = {}\n[hydrodynamics]\nmodel = \"{model}\"\n\
+                 [integrator]\ndt = 1e3\nsteps = 1\n{}",
+                v3s(g * 9.81),
+                parts.join("")
+            );
+            let mut sim = Scene::parse(&text, "validation/three_spheres", &[]).expect("scene").simulation();
+            sim.step().expect("three-sphere step");
+            let s = &sim.system.state;
+            let v: Vec<f64> = (0..3).map(|i| s.translational(i).dot(&g) / us).collect();
+            let mean = v.iter().sum::<f64>() / 3.0;
+            row.push_str(&format!(" {mean:.5} |"));
+            speeds.insert((name, model), mean);
+            let (sym, what) = if name.starts_with("triangle") { ((v[0] - v[1]).abs().max((v[1] - v[2]).abs()), "all three equal") } else { ((v[0] - v[2]).abs(), "outer two equal") };
+            rep.checks.push(Check::new(format!("{name}, {model}: symmetry ({what}), |dU|/U_s"), 0.0, sym, 1e-9, "round-off"));
+            match model {
+                "rpy" | "rpy+lubrication" => rep.checks.push(Check::new(
+                    format!("{name}, {model}: falls faster than one sphere (1 = yes)"),
+                    1.0,
+                    f64::from(u8::from(mean > 1.0)),
+                    0.0,
+                    "physics",
+                )),
+                // singular terms resist only relative motion: a rigidly translating cluster feels Stokes drag
+                // alone, the known blind spot of pairwise lubrication models
+                "lubrication" => rep.checks.push(Check::new(format!("{name}, lubrication: U / U_s (rigid motion feels no lubrication)"), 1.0, mean, 1e-9, "exact for the model")),
+                _ => {}
+            }
+        }
+        table.push_str(&row);
+        table.push('\n');
+    }
+    for model in ["rpy", "rpy+lubrication"] {
+        let ok = speeds[&("line, axial", model)] > speeds[&("line, broadside", model)];
+        rep.checks.push(Check::new(format!("{model}: a line falls faster along its axis than broadside (1 = yes)"), 1.0, f64::from(u8::from(ok)), 0.0, "physics (slender-body drag anisotropy)"));
+    }
+    rep.notes.push(format!("mean settling speed / isolated Stokes speed, gaps 0.01 a:\n\n{table}"));
+    rep
+}
