@@ -143,3 +143,53 @@ pub fn theoretical_peak() -> Option<(f64, f64)> {
     let cores = rayon::current_num_threads() as f64;
     Some((mhz, cores * mhz * 1e-3 * per_cycle))
 }
+
+/// A random non-overlapping suspension of `n` spheres (radius 1 um) at volume fraction `phi`.
+pub fn suspension(n: usize, phi: f64, model: &str) -> crate::scene::Scene {
+    let a: f64 = 1e-6;
+    let side = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * a.powi(3) / phi).cbrt();
+    let text = format!(
+        "[fluid]\nviscosity = 1e-3\ntemperature = 298.15\n[hydrodynamics]\nmodel = \"{model}\"\n[integrator]\ndt = 1e-6\nsteps = 1\n\
+         [[random]]\ncount = {n}\nbox_min = [0.0, 0.0, 0.0]\nbox_max = [{side:e}, {side:e}, {side:e}]\nradius = {a:e}\ndensity = 1050.0\nseed = 4\n"
+    );
+    crate::scene::Scene::parse(&text, "bench", &[]).expect("bench suspension")
+}
+
+/// Cost of the near-field pair corrections against the whole Brownian `rpy+lubrication` step.
+#[derive(Clone, Debug)]
+pub struct LubricationRow {
+    pub n: usize,
+    pub pairs: usize,
+    pub corrections: f64,
+    pub step: f64,
+}
+
+pub fn measure_lubrication(n: usize, phi: f64) -> LubricationRow {
+    let scene = suspension(n, phi, "rpy+lubrication");
+    let mut sim = scene.simulation();
+    sim.step().expect("lubrication benchmark step");
+    let lub = crate::hydro::lubrication::Lubrication::new(scene.lubrication(), crate::hydro::lubrication::Baseline::RpyPair);
+    let x = &sim.system.state.positions;
+    let radii = sim.system.radii();
+    let reach = crate::hydro::PairCorrection::cutoff(&lub, radii[0], radii[0]);
+    let pairs = crate::hydro::neighbors::pairs_within(x, &radii, reach, |_, _| reach).len();
+    let corrections: Vec<Box<dyn crate::hydro::PairCorrection>> = vec![Box::new(lub)];
+    let mut r = Mat::<f64>::zeros(6 * n, 6 * n);
+    crate::hydro::add_corrections(&corrections, &mut r, &sim.system); // warm the table cache
+    let reps = if n <= 100 { 10 } else { 2 };
+    let corr = best(reps, || crate::hydro::add_corrections(&corrections, &mut r, &sim.system));
+    let step = best(reps.min(2), || sim.step().expect("step"));
+    LubricationRow { n, pairs, corrections: corr, step }
+}
+
+pub fn lubrication_table(rows: &[LubricationRow], phi: f64) -> String {
+    let mut s = format!(
+        "Near-field pair corrections (`rpy+lubrication`, random suspension at volume fraction {phi}, cutoff gap 4 \
+         mean radii, cell list) against one whole Brownian drag-implicit step.\n\n\
+         | N | corrected pairs | corrections (s) | whole step (s) | share of step |\n|---|---|---|---|---|\n"
+    );
+    for r in rows {
+        s.push_str(&format!("| {} | {} | {:.3e} | {:.3e} | {:.1} % |\n", r.n, r.pairs, r.corrections, r.step, 100.0 * r.corrections / r.step));
+    }
+    s
+}

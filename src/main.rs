@@ -146,7 +146,17 @@ fn cmd_bench(sizes: &[usize], out: &Path) -> Result<(), String> {
         eprintln!("N = {n}...");
         rows.push(bench::measure(n));
     }
-    let t = bench::table(&rows, peak);
+    let mut t = bench::table(&rows, peak);
+    let phi = 0.3;
+    let mut lub = Vec::new();
+    for n in [100, 1000].into_iter().filter(|n| sizes.iter().any(|s| s >= n)) {
+        eprintln!("lubrication, N = {n}...");
+        lub.push(bench::measure_lubrication(n, phi));
+    }
+    if !lub.is_empty() {
+        t.push('\n');
+        t.push_str(&bench::lubrication_table(&lub, phi));
+    }
     println!("{t}");
     dhd::io::write_text(&out.join("bench.md"), &t).map_err(|e| e.to_string())
 }

@@ -170,6 +170,53 @@ pub fn singular_terms(lambda: f64, p1: f64, p2: f64) -> Scalars {
     }
 }
 
+/// The resistance scalars of the inverted RPY pair mobility, for sphere i and for sphere j (ratios
+/// `a_j/a_i` and `a_i/a_j`), so that `assemble(.., &si, &sj, ..)` is `R2B_inf`. In the frame of the line
+/// of centres the 12x12 inverse splits into 2x2 (axial translation, axial rotation) and 4x4 (transverse
+/// translation with rotation) blocks, which are inverted here instead of the whole matrix.
+pub fn rpy_pair_scalars(ai: f64, aj: f64, r: f64, mu: f64) -> Option<(Scalars, Scalars)> {
+    // canonical frame: sphere j at +x from sphere i, so d = +x
+    let m = rpy_pair_mobility(ai, aj, &Vector3::new(-r, 0.0, 0.0), mu);
+    let sub2 = |a: usize, b: usize| nalgebra::Matrix2::new(m[(a, a)], m[(a, b)], m[(b, a)], m[(b, b)]).try_inverse();
+    let ax = sub2(0, 6)?;
+    let rot = sub2(3, 9)?;
+    let idx = [1, 7, 5, 11]; // U_iy, U_jy, W_iz, W_jz
+    let tr = nalgebra::Matrix4::from_fn(|k, l| m[(idx[k], idx[l])]).try_inverse()?;
+    let k = |a: f64| (6.0 * PI * mu * a, 4.0 * PI * mu * a * a, 8.0 * PI * mu * a.powi(3));
+    let ((kai, kbi, kci), (kaj, kbj, kcj)) = (k(ai), k(aj));
+    // (eps . d) w = w x d: with d = +x the (z, y) entry of B is -Y^B for sphere i, +Y^B for sphere j (d = -x)
+    let si = Scalars {
+        xa11: ax[(0, 0)] / kai,
+        xa12: ax[(0, 1)] / kai,
+        ya11: tr[(0, 0)] / kai,
+        ya12: tr[(0, 1)] / kai,
+        yb11: -tr[(2, 0)] / kbi,
+        yb12: -tr[(2, 1)] / kbi,
+        xc11: rot[(0, 0)] / kci,
+        xc12: rot[(0, 1)] / kci,
+        yc11: tr[(2, 2)] / kci,
+        yc12: tr[(2, 3)] / kci,
+    };
+    let sj = Scalars {
+        xa11: ax[(1, 1)] / kaj,
+        xa12: ax[(1, 0)] / kaj,
+        ya11: tr[(1, 1)] / kaj,
+        ya12: tr[(1, 0)] / kaj,
+        yb11: tr[(3, 1)] / kbj,
+        yb12: tr[(3, 0)] / kbj,
+        xc11: rot[(1, 1)] / kcj,
+        xc12: rot[(1, 0)] / kcj,
+        yc11: tr[(3, 3)] / kcj,
+        yc12: tr[(3, 2)] / kcj,
+    };
+    Some((si, sj))
+}
+
+fn minus(a: &Scalars, b: &Scalars) -> Scalars {
+    let (x, y) = (a.to_array(), b.to_array());
+    Scalars::from_array(std::array::from_fn(|k| x[k] - y[k]))
+}
+
 /// The lubrication pair correction, registered as a [`PairCorrection`].
 pub struct Lubrication {
     pub params: LubricationParams,
@@ -204,7 +251,11 @@ impl PairCorrection for Lubrication {
             return None;
         }
         let d = match self.baseline {
-            Baseline::RpyPair => exact_pair(&self.cache, ai, aj, rij, xi, mu) - rpy_pair_mobility(ai, aj, rij, mu).cholesky()?.inverse(),
+            Baseline::RpyPair => {
+                let (ri, rj) = rpy_pair_scalars(ai, aj, r, mu)?;
+                let (ei, ej) = (self.cache.scalars(aj / ai, xi), self.cache.scalars(ai / aj, xi));
+                assemble(ai, aj, rij, &minus(&ei, &ri), &minus(&ej, &rj), mu)
+            }
             Baseline::SelfOnly => {
                 let c = self.params.cutoff;
                 let (p1, p2) = (1.0 / xi - 1.0 / c, (c / xi).ln());
@@ -231,6 +282,19 @@ mod tests {
                 assert!(asym < 1e-7, "asymmetry {asym:e} for ({ai}, {aj}) at xi = {xi}");
                 assert!(m.symmetric_eigenvalues().min() > 0.0);
             }
+        }
+    }
+
+    /// The block-wise scalar inversion reproduces the full 12x12 inverse of the RPY pair mobility.
+    #[test]
+    fn rpy_pair_scalars_invert_the_pair_mobility() {
+        for (ai, aj, r) in [(1.0, 1.0, 2.05), (1.0, 2.5, 4.0), (3.0, 0.7, 3.5), (1.0, 1.0, 1.5)] {
+            let rij = Vector3::new(0.3, -0.5, 0.8).normalize() * r;
+            let (si, sj) = rpy_pair_scalars(ai, aj, r, 1.0).expect("invertible");
+            let blockwise = assemble(ai, aj, &rij, &si, &sj, 1.0);
+            let full = rpy_pair_mobility(ai, aj, &rij, 1.0).try_inverse().expect("inv");
+            let err = (blockwise - full).abs().max() / full.abs().max();
+            assert!(err < 1e-12, "({ai}, {aj}, {r}): {err:e}");
         }
     }
 

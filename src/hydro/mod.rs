@@ -255,7 +255,7 @@ impl Hydrodynamics {
 }
 
 /// Adds the registered pair corrections into the lower triangle of `r` (§3); pairs from a cell list.
-fn add_corrections(corrections: &[Box<dyn PairCorrection>], r: &mut Mat<f64>, system: &System) {
+pub fn add_corrections(corrections: &[Box<dyn PairCorrection>], r: &mut Mat<f64>, system: &System) {
     if corrections.is_empty() {
         return;
     }
@@ -266,18 +266,13 @@ fn add_corrections(corrections: &[Box<dyn PairCorrection>], r: &mut Mat<f64>, sy
     for c in corrections {
         let pairs = neighbors::pairs_within(x, &radii, c.cutoff(amax, amax), |ai, aj| c.cutoff(ai, aj));
         for (i, j) in pairs {
-            {
-                let (ai, aj) = (radii[i], radii[j]);
-                let rij = x[i] - x[j];
-                if let Some(d) = c.correction(ai, aj, &rij, mu) {
-                    let idx = |k: usize| if k < 6 { 6 * i + k } else { 6 * j + k - 6 };
-                    for (k, row) in d.iter().enumerate() {
-                        for (l, v) in row.iter().enumerate() {
-                            let (gi, gj) = (idx(k), idx(l));
-                            if gi >= gj {
-                                r[(gi, gj)] += v;
-                            }
-                        }
+            let Some(d) = c.correction(radii[i], radii[j], &(x[i] - x[j]), mu) else { continue };
+            let idx = |k: usize| if k < 6 { 6 * i + k } else { 6 * j + k - 6 };
+            for (k, row) in d.iter().enumerate() {
+                for (l, v) in row.iter().enumerate() {
+                    let (gi, gj) = (idx(k), idx(l));
+                    if gi >= gj {
+                        r[(gi, gj)] += v;
                     }
                 }
             }
