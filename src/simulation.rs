@@ -5,7 +5,7 @@ use crate::forces::Force;
 use crate::hydro::lubrication::LubricationParams;
 use crate::hydro::{Hydrodynamics, Model, NotPositiveDefinite};
 use crate::integrate::{Integrator, Noise};
-use crate::system::System;
+use crate::system::{State, System};
 
 /// Why a step failed. The state is left as it was after the failure; outputs already written are intact.
 #[derive(Debug, Clone, PartialEq)]
@@ -51,7 +51,16 @@ pub struct Simulation {
     pub integrator: Box<dyn Integrator>,
     pub noise: Noise,
     pub dt: f64,
+    /// Contact model, if the scene has one (also in `forces`); kept for output.
+    pub contact: Option<std::sync::Arc<crate::contact::Contact>>,
+    /// Fraction of a radius a particle may move during sub-steps before the hydrodynamics is refreshed.
+    pub refresh: f64,
+    /// Sub-steps taken so far (equal to the steps when no force asked for sub-stepping).
+    pub substeps: u64,
+    /// Hydrodynamic refreshes within steps so far.
+    pub refreshes: u64,
     qp: Vec<f64>,
+    saved: State,
 }
 
 impl Simulation {
@@ -68,7 +77,21 @@ impl Simulation {
         let hydro = Hydrodynamics::new(model, &system, brownian, lubrication);
         integrator.setup(&system);
         let qp = vec![0.0; 6 * system.len()];
-        Simulation { system, hydro, forces, integrator, noise: Noise::new(seed), dt, qp }
+        let saved = system.state.clone();
+        Simulation {
+            system,
+            hydro,
+            forces,
+            integrator,
+            noise: Noise::new(seed),
+            dt,
+            contact: None,
+            refresh: 0.1,
+            substeps: 0,
+            refreshes: 0,
+            qp,
+            saved,
+        }
     }
 
     /// The non-hydrodynamic forces and torques `Q_p` at the current configuration (6N).
@@ -80,23 +103,59 @@ impl Simulation {
         &self.qp
     }
 
-    /// Advances one step of `dt`.
+    /// Advances one step of `dt` (PHYSICS.md §5.6): hydrodynamics once at the start, then as many
+    /// sub-steps as the stiffest force asks for (contact: `t_c / 50`), with the hydrodynamic matrices held
+    /// and refreshed only when a particle has moved more than `refresh` of its radius. On failure the
+    /// state is restored to the start of the step.
     pub fn step(&mut self) -> Result<(), StepFailure> {
-        let fail = |s: &System, kind| StepFailure { step: s.state.step, time: s.state.time, kind };
-        self.hydro
-            .update(&self.system)
-            .map_err(|e| fail(&self.system, FailureKind::NotPositiveDefinite(e)))?;
-        self.forces_now();
-        self.integrator
-            .integrate(&mut self.system, &mut self.hydro, &self.qp, self.dt, &mut self.noise)
-            .map_err(|e| fail(&self.system, FailureKind::NotPositiveDefinite(e)))?;
-        if let Some(kind) = non_finite(&self.system) {
-            let mut f = fail(&self.system, kind);
-            f.step -= 1;
-            f.time -= self.dt;
-            return Err(f);
+        self.saved.clone_from(&self.system.state);
+        let result = self.advance();
+        if result.is_err() {
+            self.system.state.clone_from(&self.saved);
         }
+        result
+    }
+
+    fn advance(&mut self) -> Result<(), StepFailure> {
+        let (step, time) = (self.system.state.step, self.system.state.time);
+        let fail = |kind| StepFailure { step, time, kind };
+        let pd = |e| fail(FailureKind::NotPositiveDefinite(e));
+        self.hydro.update(&self.system).map_err(pd)?;
+        let mut anchor = self.system.state.positions.clone();
+        let mut done = 0.0;
+        let mut h = self.dt;
+        let mut first = true;
+        while done < self.dt * (1.0 - 1e-12) {
+            let remaining = self.dt - done;
+            if let Some(limit) = self.forces.iter().filter_map(|f| f.step_limit(&self.system, remaining)).reduce(f64::min) {
+                if limit < h.min(remaining) {
+                    h = remaining / (remaining / limit).ceil();
+                }
+            }
+            h = h.min(remaining);
+            if !first && self.moved_beyond(&anchor) {
+                self.hydro.update(&self.system).map_err(pd)?;
+                anchor.clone_from(&self.system.state.positions);
+                self.refreshes += 1;
+            }
+            first = false;
+            self.forces_now();
+            self.integrator.integrate(&mut self.system, &mut self.hydro, &self.qp, h, &mut self.noise).map_err(pd)?;
+            if let Some(kind) = non_finite(&self.system) {
+                return Err(fail(kind));
+            }
+            done += h;
+            self.substeps += 1;
+        }
+        self.system.state.step += 1;
+        self.system.state.time = time + self.dt;
         Ok(())
+    }
+
+    /// Whether a particle has moved more than `refresh` of its radius since `anchor`.
+    fn moved_beyond(&self, anchor: &[nalgebra::Vector3<f64>]) -> bool {
+        let s = &self.system;
+        (0..s.len()).any(|i| (s.state.positions[i] - anchor[i]).norm() > self.refresh * s.particles[i].radius)
     }
 }
 

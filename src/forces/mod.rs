@@ -8,6 +8,23 @@ pub trait Force: Send + Sync {
     fn name(&self) -> &'static str;
     /// Adds this force's contribution to `q` (length 6N, `(F_1, T_1, F_2, T_2, ...)`).
     fn add(&self, system: &System, q: &mut [f64]);
+    /// The largest step that resolves this force over the next `dt` (stiff forces such as contact);
+    /// `None` if any step will do. The simulation sub-steps to honour it.
+    fn step_limit(&self, _system: &System, _dt: f64) -> Option<f64> {
+        None
+    }
+}
+
+impl<T: Force> Force for std::sync::Arc<T> {
+    fn name(&self) -> &'static str {
+        (**self).name()
+    }
+    fn add(&self, system: &System, q: &mut [f64]) {
+        (**self).add(system, q)
+    }
+    fn step_limit(&self, system: &System, dt: f64) -> Option<f64> {
+        (**self).step_limit(system, dt)
+    }
 }
 
 /// Gravity with buoyancy, `F_i = (m_i - rho_f V_i) g` (§7).

@@ -18,6 +18,8 @@ use std::f64::consts::PI;
 /// Which hydrodynamic model a scene uses (`hydrodynamics.model`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Model {
+    /// No fluid: `R = 0` (dry granular matter).
+    None,
     /// Stokes drag and torque on each sphere alone: `R` is diagonal and costs O(N).
     FreeDraining,
     /// Full 6N x 6N RPY grand mobility with translation-rotation coupling, inverted densely (§2, §4).
@@ -30,8 +32,8 @@ pub enum Model {
 }
 
 impl Model {
-    pub const NAMES: [&'static str; 4] = ["free-draining", "rpy", "rpy+lubrication", "lubrication"];
-    const ALL: [Model; 4] = [Model::FreeDraining, Model::Rpy, Model::RpyLubrication, Model::Lubrication];
+    pub const NAMES: [&'static str; 5] = ["none", "free-draining", "rpy", "rpy+lubrication", "lubrication"];
+    const ALL: [Model; 5] = [Model::None, Model::FreeDraining, Model::Rpy, Model::RpyLubrication, Model::Lubrication];
     pub fn parse(s: &str) -> Option<Model> {
         Model::NAMES.iter().position(|n| *n == s).map(|i| Model::ALL[i])
     }
@@ -124,7 +126,7 @@ impl Hydrodynamics {
     pub fn new(model: Model, system: &System, brownian: bool, lub: lubrication::LubricationParams) -> Self {
         let n = 6 * system.len();
         let storage = match model {
-            Model::FreeDraining => Storage::Diagonal { r: vec![0.0; n] },
+            Model::None | Model::FreeDraining => Storage::Diagonal { r: vec![0.0; n] },
             _ => Storage::Dense(Box::new(DenseBuffers {
                 mobility: if model.far_field() { Mat::zeros(n, n) } else { Mat::zeros(0, 0) },
                 resistance: Mat::zeros(n, n),
@@ -156,6 +158,7 @@ impl Hydrodynamics {
     pub fn update(&mut self, system: &System) -> Result<(), NotPositiveDefinite> {
         let mu = system.fluid.viscosity;
         match &mut self.storage {
+            Storage::Diagonal { r } if self.model == Model::None => r.fill(0.0),
             Storage::Diagonal { r } => {
                 for (i, p) in system.particles.iter().enumerate() {
                     let ft = 6.0 * PI * mu * p.radius;

@@ -46,8 +46,8 @@ pub trait Integrator: Send {
     fn name(&self) -> &'static str;
     /// Sizes buffers for `system`; called once before the first step.
     fn setup(&mut self, system: &System);
-    /// Advances `system.state` by `dt`, with `hydro` already updated for the current configuration
-    /// and `qp` the non-hydrodynamic forces and torques at the start of the step.
+    /// Advances positions, orientations and velocities by `dt` (the simulation keeps step and time),
+    /// with `hydro` already updated and `qp` the non-hydrodynamic forces and torques at the start.
     fn integrate(
         &mut self,
         system: &mut System,
@@ -68,8 +68,6 @@ pub fn advance_configuration(system: &mut System, dt: f64) {
         s.positions[i] += u * dt;
         s.orientations[i] = UnitQuaternion::from_scaled_axis(w * dt) * s.orientations[i];
     }
-    s.step += 1;
-    s.time += dt;
 }
 
 /// The background velocity as a 6N generalised vector, `u_inf = (U_f, 0, U_f, 0, ...)`.

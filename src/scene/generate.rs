@@ -6,7 +6,7 @@ use super::{read_material, ParticleSpec, SceneError};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-fn particle(position: [f64; 3], radius: f64, density: f64) -> ParticleSpec {
+fn particle(position: [f64; 3], radius: f64, density: f64, material: &Option<String>) -> ParticleSpec {
     ParticleSpec {
         position,
         radius,
@@ -16,6 +16,7 @@ fn particle(position: [f64; 3], radius: f64, density: f64) -> ParticleSpec {
         force: [0.0; 3],
         torque: [0.0; 3],
         orientation: [0.0, 0.0, 0.0, 1.0],
+        material: material.clone(),
     }
 }
 
@@ -34,13 +35,14 @@ pub fn lattices(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
         if spacing < least {
             return Err(t.error("spacing", format!("must be at least 2 * radius (less the accepted overlap) = {least:e} m")));
         }
+        let material = t.opt_str("material")?;
         t.finish()?;
         let (nx, ny, nz) = (c[0] as usize, c[1] as usize, c[2] as usize);
         for k in 0..nz {
             for j in 0..ny {
                 for i in 0..nx {
                     let p = [i, j, k].map(|n| n as f64 * spacing);
-                    out.push(particle([origin[0] + p[0], origin[1] + p[1], origin[2] + p[2]], radius, density));
+                    out.push(particle([origin[0] + p[0], origin[1] + p[1], origin[2] + p[2]], radius, density, &material));
                 }
             }
         }
@@ -65,6 +67,7 @@ pub fn random(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
         let (radius, density) = read_material(t)?;
         let gap = t.f64_or("min_gap", 0.0)?;
         let seed = t.u64_or("seed", 1)?;
+        let material = t.opt_str("material")?;
         t.finish()?;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let start = out.len();
@@ -84,7 +87,7 @@ pub fn random(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
                 d2 >= (q.radius + radius + gap).powi(2)
             });
             if free {
-                out.push(particle(x, radius, density));
+                out.push(particle(x, radius, density, &material));
             }
         }
     }

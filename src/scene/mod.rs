@@ -62,6 +62,33 @@ pub struct IntegratorSpec {
     pub steps: u64,
     /// default 1.
     pub seed: u64,
+    /// Sub-steps per Hertz collision time while contacts are active or imminent, default 50 (at least 50).
+    pub substeps_per_collision: f64,
+    /// Fraction of its radius a particle may move during sub-steps before hydrodynamics is recomputed, default 0.1.
+    pub hydro_refresh: f64,
+}
+
+/// `[materials.NAME]`.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct MaterialSpec {
+    /// Young's modulus, Pa.
+    pub young: f64,
+    pub poisson: f64,
+    /// Viscoelastic dissipative constant A, s; default 0.
+    pub damping: f64,
+    /// Coulomb friction coefficient; default 0.
+    pub friction: f64,
+    /// Viscous tangential coefficient gamma_t, N s/m; default 0.
+    pub tangential_damping: f64,
+}
+
+/// `[[walls]]`.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct WallSpec {
+    pub point: [f64; 3],
+    /// Unit normal pointing into the particles' region (normalised on reading).
+    pub normal: [f64; 3],
+    pub material: String,
 }
 
 /// `[output]`.
@@ -83,6 +110,9 @@ pub struct ParticleSpec {
     pub torque: [f64; 3],
     /// Orientation quaternion (x, y, z, w), default identity.
     pub orientation: [f64; 4],
+    /// Contact material name; without one the particle has no contact forces.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub material: Option<String>,
 }
 
 /// A fully resolved scene: every default filled in, every generator expanded.
@@ -93,6 +123,8 @@ pub struct Scene {
     pub hydrodynamics: HydroSpec,
     pub integrator: IntegratorSpec,
     pub output: OutputSpec,
+    pub materials: std::collections::BTreeMap<String, MaterialSpec>,
+    pub walls: Vec<WallSpec>,
     pub particles: Vec<ParticleSpec>,
 }
 
@@ -139,12 +171,36 @@ impl Scene {
         LubricationParams { roughness: self.hydrodynamics.roughness, cutoff: self.hydrodynamics.lubrication_cutoff }
     }
 
+    /// The contact model, if any particle has a material.
+    pub fn contact(&self) -> Option<crate::contact::Contact> {
+        use crate::contact::{Contact, Material, Wall};
+        let mat = |name: &str| {
+            let m = &self.materials[name];
+            Material { young: m.young, poisson: m.poisson, damping: m.damping, friction: m.friction, tangential_damping: m.tangential_damping }
+        };
+        let materials: Vec<Option<Material>> = self.particles.iter().map(|p| p.material.as_deref().map(mat)).collect();
+        if materials.iter().all(|m| m.is_none()) {
+            return None;
+        }
+        let v3 = |a: [f64; 3]| Vector3::new(a[0], a[1], a[2]);
+        let walls = self.walls.iter().map(|w| Wall { point: v3(w.point), normal: v3(w.normal), material: mat(&w.material) }).collect();
+        Some(Contact { materials, walls, substeps_per_collision: self.integrator.substeps_per_collision })
+    }
+
     /// The simulation this scene describes, at time 0.
     pub fn simulation(&self) -> crate::simulation::Simulation {
         let system = self.system();
-        let forces = crate::forces::for_system(&system);
+        let mut forces = crate::forces::for_system(&system);
+        let contact = self.contact().map(std::sync::Arc::new);
+        if let Some(c) = &contact {
+            forces.push(Box::new(c.clone()));
+        }
         let scheme = crate::integrate::by_name(&self.integrator.scheme).expect("scheme checked at parse time");
-        crate::simulation::Simulation::new(system, self.model(), self.lubrication(), forces, scheme, self.integrator.dt, self.integrator.seed)
+        let mut sim =
+            crate::simulation::Simulation::new(system, self.model(), self.lubrication(), forces, scheme, self.integrator.dt, self.integrator.seed);
+        sim.contact = contact;
+        sim.refresh = self.integrator.hydro_refresh;
+        sim
     }
 
     /// The resolved scene as TOML: loading it gives the same scene.
@@ -192,6 +248,41 @@ impl Scene {
     /// Two particles that start overlapped by more than [`MAX_INITIAL_OVERLAP`] are an error.
     /// Uses a uniform grid of cell size `2 a_max`, so the check is O(N).
     fn check_geometry(&self, file: &str) -> Result<(), SceneError> {
+        let known = || self.materials.keys().map(|k| k.as_str()).collect::<Vec<_>>().join(", ");
+        let unknown = |key: String, name: &str| {
+            let hint = match error::nearest(name, self.materials.keys().map(|k| k.as_str())) {
+                Some(n) => format!("no [materials.{name}]; did you mean \"{n}\"? (known: {})", known()),
+                None => format!("no [materials.{name}]; define it, e.g. [materials.{name}] young = 4.0e7, poisson = 0.4"),
+            };
+            SceneError::new(file, &key, Some(format!("\"{name}\"")), hint)
+        };
+        for (i, q) in self.particles.iter().enumerate() {
+            if let Some(m) = &q.material {
+                if !self.materials.contains_key(m) {
+                    return Err(unknown(format!("particles.{i}.material"), m));
+                }
+            }
+        }
+        for (k, w) in self.walls.iter().enumerate() {
+            if !self.materials.contains_key(&w.material) {
+                return Err(unknown(format!("walls.{k}.material"), &w.material));
+            }
+            for (i, q) in self.particles.iter().enumerate() {
+                let dist: f64 = (0..3).map(|c| (q.position[c] - w.point[c]) * w.normal[c]).sum();
+                if dist < q.radius * (1.0 - MAX_INITIAL_OVERLAP) {
+                    return Err(SceneError::new(
+                        file,
+                        &format!("particles.{i}.position"),
+                        None,
+                        format!(
+                            "particle {i} starts {} wall {k} (centre {dist:e} m from the plane, radius {:e} m); move it to the side the normal points to",
+                            if dist < 0.0 { "behind" } else { "overlapping" },
+                            q.radius
+                        ),
+                    ));
+                }
+            }
+        }
         let p = &self.particles;
         let cell = 2.0 * p.iter().map(|q| q.radius).fold(0.0, f64::max);
         let key = |x: &[f64; 3]| x.map(|c| (c / cell).floor() as i64);
@@ -282,14 +373,30 @@ fn read(root: &Tab) -> Result<Scene, SceneError> {
     let missing = |name: &str, hint: &str| {
         SceneError::new(&root.error(name, "").source, name, None, format!("missing table [{name}]; {hint}"))
     };
-    let f = root.table("fluid")?.ok_or_else(|| missing("fluid", "add [fluid] with viscosity = ... (Pa s)"))?;
-    let fluid = FluidSpec {
-        viscosity: positive(&f, "viscosity", f.f64_req("viscosity", "Pa s, e.g. 1.0e-3 for water")?, "Pa s")?,
-        density: non_negative(&f, "density", f.f64_or("density", 0.0)?, "kg/m^3")?,
-        temperature: non_negative(&f, "temperature", f.f64_or("temperature", 0.0)?, "K; 0 means non-Brownian")?,
-        velocity: f.vec3_or("velocity", [0.0; 3])?,
+    let hydrodynamics = read_hydro(root)?;
+    let dry = hydrodynamics.model == "none";
+    let fluid = match root.table("fluid")? {
+        Some(f) => {
+            let viscosity = if dry {
+                non_negative(&f, "viscosity", f.f64_or("viscosity", 0.0)?, "Pa s")?
+            } else {
+                positive(&f, "viscosity", f.f64_req("viscosity", "Pa s, e.g. 1.0e-3 for water")?, "Pa s")?
+            };
+            let spec = FluidSpec {
+                viscosity,
+                density: non_negative(&f, "density", f.f64_or("density", 0.0)?, "kg/m^3")?,
+                temperature: non_negative(&f, "temperature", f.f64_or("temperature", 0.0)?, "K; 0 means non-Brownian")?,
+                velocity: f.vec3_or("velocity", [0.0; 3])?,
+            };
+            if dry && spec.temperature > 0.0 {
+                return Err(f.error("temperature", "hydrodynamics.model = \"none\" has no fluid to be Brownian in; set 0 or choose a model"));
+            }
+            f.finish()?;
+            spec
+        }
+        None if dry => FluidSpec { viscosity: 0.0, density: 0.0, temperature: 0.0, velocity: [0.0; 3] },
+        None => return Err(missing("fluid", "add [fluid] with viscosity = ... (Pa s), or hydrodynamics.model = \"none\" for dry grains")),
     };
-    f.finish()?;
 
     let gravity = match root.table("gravity")? {
         Some(g) => {
@@ -300,6 +407,61 @@ fn read(root: &Tab) -> Result<Scene, SceneError> {
         None => GravitySpec { acceleration: [0.0; 3] },
     };
 
+    let it = root.table("integrator")?.ok_or_else(|| missing("integrator", "add [integrator] with dt and steps"))?;
+    let scheme = it.str_or("scheme", "drag-implicit")?;
+    if integrate::by_name(&scheme).is_none() {
+        return Err(it.error("scheme", format!("unknown scheme; use one of {}", integrate::SCHEMES.join(", "))));
+    }
+    let dt = positive(&it, "dt", it.f64_req("dt", "time step in s, e.g. 1.0e-7")?, "time step in s")?;
+    let steps = it.u64_or("steps", 0)?;
+    if steps == 0 {
+        return Err(it.error("steps", "must be a positive whole number of steps; add e.g. `steps = 1000`"));
+    }
+    let seed = it.u64_or("seed", 1)?;
+    if seed > i64::MAX as u64 {
+        return Err(it.error("seed", "must be below 2^63"));
+    }
+    let substeps_per_collision = it.f64_or("substeps_per_collision", 50.0)?;
+    if substeps_per_collision < 50.0 {
+        return Err(it.error("substeps_per_collision", "must be at least 50 (PHYSICS.md §5.6: sub-steps of at most t_c / 50)"));
+    }
+    let hydro_refresh = positive(&it, "hydro_refresh", it.f64_or("hydro_refresh", 0.1)?, "fraction of a radius")?;
+    it.finish()?;
+    let integrator = IntegratorSpec { scheme, dt, steps, seed, substeps_per_collision, hydro_refresh };
+
+    let output = match root.table("output")? {
+        Some(o) => {
+            let every = o.u64_or("every", 100)?;
+            if every == 0 {
+                return Err(o.error("every", "must be at least 1 (steps between frames)"));
+            }
+            o.finish()?;
+            OutputSpec { every }
+        }
+        None => OutputSpec { every: 100 },
+    };
+
+    let mut particles = Vec::new();
+    for p in root.tables("particles")? {
+        particles.push(read_particle(&p)?);
+    }
+    particles.extend(generate::lattices(&root.tables("lattice")?)?);
+    particles.extend(generate::random(&root.tables("random")?)?);
+    let materials = read_materials(root)?;
+    let walls = read_walls(root)?;
+    if particles.is_empty() {
+        return Err(SceneError::new(
+            &root.error("particles", "").source,
+            "particles",
+            None,
+            "the scene has no particles; add at least one [[particles]] table (or a [[lattice]] / [[random]] generator)",
+        ));
+    }
+    root.finish()?;
+    Ok(Scene { fluid, gravity, hydrodynamics, integrator, output, materials, walls, particles })
+}
+
+fn read_hydro(root: &Tab) -> Result<HydroSpec, SceneError> {
     let lub = LubricationParams::default();
     let hydrodynamics = match root.table("hydrodynamics")? {
         Some(h) => {
@@ -320,52 +482,7 @@ fn read(root: &Tab) -> Result<Scene, SceneError> {
         }
         None => HydroSpec { model: "rpy".into(), roughness: lub.roughness, lubrication_cutoff: lub.cutoff },
     };
-
-    let it = root.table("integrator")?.ok_or_else(|| missing("integrator", "add [integrator] with dt and steps"))?;
-    let scheme = it.str_or("scheme", "drag-implicit")?;
-    if integrate::by_name(&scheme).is_none() {
-        return Err(it.error("scheme", format!("unknown scheme; use one of {}", integrate::SCHEMES.join(", "))));
-    }
-    let dt = positive(&it, "dt", it.f64_req("dt", "time step in s, e.g. 1.0e-7")?, "time step in s")?;
-    let steps = it.u64_or("steps", 0)?;
-    if steps == 0 {
-        return Err(it.error("steps", "must be a positive whole number of steps; add e.g. `steps = 1000`"));
-    }
-    let seed = it.u64_or("seed", 1)?;
-    if seed > i64::MAX as u64 {
-        return Err(it.error("seed", "must be below 2^63"));
-    }
-    it.finish()?;
-    let integrator = IntegratorSpec { scheme, dt, steps, seed };
-
-    let output = match root.table("output")? {
-        Some(o) => {
-            let every = o.u64_or("every", 100)?;
-            if every == 0 {
-                return Err(o.error("every", "must be at least 1 (steps between frames)"));
-            }
-            o.finish()?;
-            OutputSpec { every }
-        }
-        None => OutputSpec { every: 100 },
-    };
-
-    let mut particles = Vec::new();
-    for p in root.tables("particles")? {
-        particles.push(read_particle(&p)?);
-    }
-    particles.extend(generate::lattices(&root.tables("lattice")?)?);
-    particles.extend(generate::random(&root.tables("random")?)?);
-    if particles.is_empty() {
-        return Err(SceneError::new(
-            &root.error("particles", "").source,
-            "particles",
-            None,
-            "the scene has no particles; add at least one [[particles]] table (or a [[lattice]] / [[random]] generator)",
-        ));
-    }
-    root.finish()?;
-    Ok(Scene { fluid, gravity, hydrodynamics, integrator, output, particles })
+    Ok(hydrodynamics)
 }
 
 /// The material keys shared by `[[particles]]` and generators: radius (m) and density (kg/m^3).
@@ -388,9 +505,48 @@ fn read_particle(p: &Tab) -> Result<ParticleSpec, SceneError> {
         force: p.vec3_or("force", [0.0; 3])?,
         torque: p.vec3_or("torque", [0.0; 3])?,
         orientation,
+        material: p.opt_str("material")?,
     };
     p.finish()?;
     Ok(spec)
+}
+
+fn read_materials(root: &Tab) -> Result<std::collections::BTreeMap<String, MaterialSpec>, SceneError> {
+    let mut out = std::collections::BTreeMap::new();
+    let Some(t) = root.table("materials")? else { return Ok(out) };
+    for (name, m) in t.any_tables()? {
+        let young = positive(&m, "young", m.f64_req("young", "Young's modulus in Pa, e.g. 4.0e7")?, "Young's modulus in Pa")?;
+        let poisson = m.f64_req("poisson", "Poisson ratio, e.g. 0.4")?;
+        if !(poisson > -1.0 && poisson <= 0.5) {
+            return Err(m.error("poisson", "must lie in (-1, 0.5]"));
+        }
+        let spec = MaterialSpec {
+            young,
+            poisson,
+            damping: non_negative(&m, "damping", m.f64_or("damping", 0.0)?, "dissipative constant A in s")?,
+            friction: non_negative(&m, "friction", m.f64_or("friction", 0.0)?, "Coulomb coefficient")?,
+            tangential_damping: non_negative(&m, "tangential_damping", m.f64_or("tangential_damping", 0.0)?, "N s/m")?,
+        };
+        m.finish()?;
+        out.insert(name, spec);
+    }
+    Ok(out)
+}
+
+fn read_walls(root: &Tab) -> Result<Vec<WallSpec>, SceneError> {
+    let mut out = Vec::new();
+    for w in root.tables("walls")? {
+        let point = w.vec3_req("point", "a point of the plane, m")?;
+        let n = w.vec3_req("normal", "normal pointing into the particles' region")?;
+        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        if !(len > 0.0) {
+            return Err(w.error("normal", "must be a non-zero vector"));
+        }
+        let material = w.opt_str("material")?.ok_or_else(|| w.error("material", "missing; name a [materials.NAME] table"))?;
+        w.finish()?;
+        out.push(WallSpec { point, normal: n.map(|c| c / len), material });
+    }
+    Ok(out)
 }
 
 fn read_quaternion(p: &Tab) -> Result<[f64; 4], SceneError> {

@@ -18,6 +18,7 @@ pub struct Tab<'a> {
     path: String,
     table: &'a Table,
     known: RefCell<Vec<&'static str>>,
+    all_known: std::cell::Cell<bool>,
 }
 
 /// Short rendering of a value for error messages.
@@ -44,7 +45,7 @@ fn type_name(v: &Value) -> &'static str {
 
 impl<'a> Tab<'a> {
     pub fn root(origin: &'a Origin, table: &'a Table) -> Self {
-        Tab { origin, path: String::new(), table, known: RefCell::new(Vec::new()) }
+        Tab { origin, path: String::new(), table, known: RefCell::new(Vec::new()), all_known: std::cell::Cell::new(false) }
     }
 
     /// Full dotted path of `key` in this table.
@@ -141,6 +142,28 @@ impl<'a> Tab<'a> {
         }
     }
 
+    /// An optional string.
+    pub fn opt_str(&self, key: &'static str) -> Result<Option<String>, SceneError> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(Value::String(s)) => Ok(Some(s.clone())),
+            Some(other) => Err(self.error(key, format!("expected a string, found {}", type_name(other)))),
+        }
+    }
+
+    /// Every entry of this table as a named sub-table (`[materials.NAME]`); marks them all known.
+    pub fn any_tables(&self) -> Result<Vec<(String, Tab<'a>)>, SceneError> {
+        let mut out = Vec::new();
+        for (k, v) in self.table.iter() {
+            match v {
+                Value::Table(t) => out.push((k.clone(), self.child(k.clone(), t))),
+                other => return Err(self.error(k, format!("expected a table [{}.{k}], found {}", self.path, type_name(other)))),
+            }
+        }
+        self.all_known.set(true);
+        Ok(out)
+    }
+
     /// A sub-table, if present.
     pub fn table(&self, key: &'static str) -> Result<Option<Tab<'a>>, SceneError> {
         match self.get(key) {
@@ -168,11 +191,14 @@ impl<'a> Tab<'a> {
 
     fn child(&self, name: String, t: &'a Table) -> Tab<'a> {
         let path = if self.path.is_empty() { name } else { format!("{}.{}", self.path, name) };
-        Tab { origin: self.origin, path, table: t, known: RefCell::new(Vec::new()) }
+        Tab { origin: self.origin, path, table: t, known: RefCell::new(Vec::new()), all_known: std::cell::Cell::new(false) }
     }
 
     /// Fails on the first key that no getter asked for, suggesting the nearest known key.
     pub fn finish(&self) -> Result<(), SceneError> {
+        if self.all_known.get() {
+            return Ok(());
+        }
         let known = self.known.borrow();
         for key in self.table.keys() {
             if !known.iter().any(|k| k == key) {

@@ -1,0 +1,26 @@
+//! Contact materials and walls (scene tables `[materials.NAME]` and `[[walls]]`).
+
+use nalgebra::Vector3;
+
+/// Elastic and dissipative constants of a material (PHYSICS.md §6).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    /// Young's modulus `Y`, Pa.
+    pub young: f64,
+    /// Poisson ratio `nu`, in (-1, 0.5].
+    pub poisson: f64,
+    /// Dissipative constant `A` of viscoelastic Hertz contact, s.
+    pub damping: f64,
+    /// Coulomb friction coefficient.
+    pub friction: f64,
+    /// Viscous tangential coefficient `gamma_t`, N s/m.
+    pub tangential_damping: f64,
+}
+
+/// A plane through `point` with unit `normal` pointing into the region where particles live.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Wall {
+    pub point: Vector3<f64>,
+    pub normal: Vector3<f64>,
+    pub material: Material,
+}
