@@ -54,3 +54,8 @@ fn batchelor_mobility() {
 fn three_spheres() {
     case("three_spheres");
 }
+
+#[test]
+fn contact() {
+    case("contact");
+}

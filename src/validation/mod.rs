@@ -2,6 +2,7 @@
 //! (PHYSICS.md §8), with a tolerance derived from the method's error. The base scenes live in
 //! `validation/*.toml` at the top of the repository and are compiled in.
 
+mod contact;
 mod coupled;
 mod drag;
 mod nearfield;
@@ -71,7 +72,7 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 9] = [
+pub const CASES: [(&str, &str, CaseFn); 10] = [
     ("stokes_drag", "terminal velocity, angular velocity and settling of one sphere; discrete relaxation", drag::stokes_drag),
     ("rpy_pair", "velocities of two unequal spheres, one pushed or twisted, against the RPY tensors", pair::rpy_pair),
     ("rpy_positive_definite", "regularised RPY stays positive definite with overlaps", pair::positive_definite),
@@ -80,6 +81,7 @@ pub const CASES: [(&str, &str, CaseFn); 9] = [
     ("coupled_diffusion", "cross-correlated displacements of two spheres against 2 kT M_ij t", coupled::coupled_diffusion),
     ("two_spheres", "exact two-sphere hydrodynamics: Stimson-Jeffery, Brenner, JO series, broadside", nearfield::two_spheres),
     ("batchelor_mobility", "Batchelor's pair mobility functions from the inverted pair resistance", nearfield::batchelor),
+    ("contact", "Hertz impacts, viscoelastic restitution, friction, sub-stepping, Newton's third law", contact::impacts),
     ("three_spheres", "three settling spheres: symmetry, and rpy vs rpy+lubrication vs lubrication", nearfield::three_spheres),
 ];
 
