@@ -131,3 +131,37 @@ pub fn xy_chart(path: &Path, axes: &Axes, series: &[Series]) -> Result<(), Strin
     }
     root.present().map_err(|e| e.to_string())
 }
+
+/// A force network: discs `(x, z, radius)` in data units and segments `((x1, z1), (x2, z2), force)`, drawn
+/// with widths proportional to the force.
+pub fn force_network(path: &Path, title: &str, discs: &[(f64, f64, f64)], segments: &[((f64, f64), (f64, f64), f64)]) -> Result<(), String> {
+    register_font();
+    let x0 = discs.iter().map(|d| d.0 - d.2).fold(f64::INFINITY, f64::min);
+    let x1 = discs.iter().map(|d| d.0 + d.2).fold(f64::NEG_INFINITY, f64::max);
+    let z0 = discs.iter().map(|d| d.1 - d.2).fold(f64::INFINITY, f64::min);
+    let z1 = discs.iter().map(|d| d.1 + d.2).fold(f64::NEG_INFINITY, f64::max);
+    let (w, h) = (1000u32, (1000.0 * (z1 - z0) / (x1 - x0)).clamp(300.0, 1600.0) as u32 + 80);
+    let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 18))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0..x1, z0..z1)
+        .map_err(|e| e.to_string())?;
+    chart.configure_mesh().x_desc("x (m)").y_desc("z (m)").x_label_formatter(&|v| fmt_tick(*v)).y_label_formatter(&|v| fmt_tick(*v)).draw().map_err(|e| e.to_string())?;
+    let px = (w as f64 - 100.0) / (x1 - x0);
+    chart
+        .draw_series(discs.iter().map(|d| Circle::new((d.0, d.1), (d.2 * px).max(1.0) as i32, RGBColor(170, 170, 170).stroke_width(1))))
+        .map_err(|e| e.to_string())?;
+    let fmax = segments.iter().map(|s| s.2).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+    chart
+        .draw_series(segments.iter().map(|s| {
+            let t = s.2 / fmax;
+            let c = RGBColor((255.0 * t) as u8, 0, (255.0 * (1.0 - t)) as u8);
+            PathElement::new(vec![s.0, s.1], c.stroke_width((1.0 + 9.0 * t) as u32))
+        }))
+        .map_err(|e| e.to_string())?;
+    root.present().map_err(|e| e.to_string())
+}

@@ -1,6 +1,6 @@
 //! Running a scene to its output folder: the glue between a [`Scene`] and the writers in `io`.
 
-use crate::io::{self, observables::ObservablesWriter, xyz::XyzWriter};
+use crate::io::{self, contacts::ContactsWriter, observables::ObservablesWriter, xyz::XyzWriter};
 use crate::scene::Scene;
 use crate::simulation::{Simulation, StepFailure};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -125,12 +125,33 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool) -> Resu
         ProgressStyle::with_template("{bar:40} {pos}/{len} steps  {per_sec}  ETA {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
+    let mut contacts_out = match &sim.contact {
+        Some(_) => Some(ContactsWriter::create(&out.join("contacts.csv"))?),
+        None => None,
+    };
+    // the frame with the strongest contact force, drawn as a force network at the end
+    let mut strongest: Option<(f64, crate::system::System, Vec<crate::contact::ContactRecord>)> = None;
     let start = Instant::now();
     let mut frames = 0u64;
     let mut write = |sim: &mut Simulation, frames: &mut u64| -> Result<(), RunError> {
         let qp = sim.forces_now().to_vec();
-        xyz.write_frame(&sim.system, &qp)?;
+        let (records, per_particle) = match &sim.contact {
+            Some(c) => {
+                let r = c.contacts(&sim.system);
+                let f = c.per_particle(&sim.system, &r);
+                (r, f)
+            }
+            None => (Vec::new(), vec![0.0; 3 * sim.system.len()]),
+        };
+        xyz.write_frame(&sim.system, &qp, &per_particle)?;
         obs.write_frame(&sim.system)?;
+        if let Some(w) = contacts_out.as_mut() {
+            w.write_frame(sim.system.state.step, sim.system.state.time, &records)?;
+            let fmax = records.iter().map(|c| c.normal).fold(0.0, f64::max);
+            if fmax > strongest.as_ref().map_or(0.0, |s| s.0) {
+                strongest = Some((fmax, sim.system.clone(), records));
+            }
+        }
         *frames += 1;
         Ok(())
     };
@@ -149,6 +170,21 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool) -> Resu
         }
     }
     bar.finish_and_clear();
+    drop(write);
+    if let (Some((fmax, system, records)), Some(c)) = (strongest, &sim.contact) {
+        let segments: Vec<_> = records
+            .iter()
+            .map(|r| {
+                let (a, b) = c.ends(&system, r);
+                ((a.x, a.z), (b.x, b.z), r.normal)
+            })
+            .collect();
+        let discs: Vec<_> = (0..system.len()).map(|i| (system.state.positions[i].x, system.state.positions[i].z, system.particles[i].radius)).collect();
+        let title = format!("Contact force network at t = {:.4e} s (strongest normal force {fmax:.3e} N), x-z projection", system.state.time);
+        if let Err(e) = crate::plot::force_network(&out.join("force_network.png"), &title, &discs, &segments) {
+            eprintln!("warning: force network plot failed: {e}");
+        }
+    }
     let wall = start.elapsed().as_secs_f64();
     let done = sim.system.state.step;
     let status = match &failure {
@@ -170,6 +206,8 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool) -> Resu
         "frames": frames,
         "wall_time_s": wall,
         "steps_per_second": done as f64 / wall.max(1e-12),
+        "substeps": sim.substeps,
+        "hydrodynamic_updates_within_steps": sim.refreshes,
         "status": status,
     });
     io::write_text(&out.join("run.json"), &serde_json::to_string_pretty(&info).expect("json"))?;

@@ -46,7 +46,7 @@ fn brownian_pair_runs_and_writes_every_output() {
     assert!(header.contains("Properties=species:S:1:pos:R:3:radius:R:1:velo:R:3:omega:R:3:orientation:R:4:force:R:3"));
     assert!(header.contains("Time=") && header.contains("Step=1000"));
     assert_eq!(rows.len(), 2);
-    assert_eq!(rows[0].len(), 17);
+    assert_eq!(rows[0].len(), 20);
     let q = &rows[0][10..14];
     let norm: f64 = q.iter().map(|v| v * v).sum();
     assert!((norm - 1.0).abs() < 1e-12, "unit quaternion, |q|^2 = {norm}");

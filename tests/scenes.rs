@@ -121,3 +121,56 @@ fn bad_scenes_give_one_line_errors() {
         }
     }
 }
+
+const DRY: &str = r#"
+[hydrodynamics]
+model = "none"
+[integrator]
+dt = 1e-5
+steps = 10
+[materials.glass]
+young = 4.0e7
+poisson = 0.4
+damping = 2.5e-5
+friction = 0.3
+[[walls]]
+point = [0.0, 0.0, 0.0]
+normal = [0.0, 0.0, 1.0]
+material = "glass"
+[[particles]]
+position = [0.0, 0.0, 2.0e-3]
+radius = 1.0e-3
+density = 2750.0
+material = "glass"
+"#;
+
+#[test]
+fn dry_scene_with_materials_and_walls_is_valid() {
+    let s = Scene::parse(DRY, "dry.toml", &[]).expect("valid");
+    assert!(s.contact().is_some());
+    let again = Scene::parse(&s.to_toml(), "resolved.toml", &[]).expect("resolved scene parses");
+    assert_eq!(s, again);
+}
+
+#[test]
+fn bad_contact_input_gives_one_line_errors() {
+    let cases: Vec<(&str, String, Vec<&str>)> = vec![
+        ("negative modulus", DRY.replace("young = 4.0e7", "young = -4.0e7"), vec!["materials.glass.young", "positive"]),
+        ("poisson too large", DRY.replace("poisson = 0.4", "poisson = 0.6"), vec!["materials.glass.poisson", "(-1, 0.5]"]),
+        ("poisson too small", DRY.replace("poisson = 0.4", "poisson = -1.0"), vec!["materials.glass.poisson", "(-1, 0.5]"]),
+        ("negative friction", DRY.replace("friction = 0.3", "friction = -0.1"), vec!["materials.glass.friction", "zero or positive"]),
+        ("inside a wall", DRY.replace("position = [0.0, 0.0, 2.0e-3]", "position = [0.0, 0.0, 0.5e-3]"), vec!["particles.0.position", "wall 0"]),
+        ("behind a wall", DRY.replace("position = [0.0, 0.0, 2.0e-3]", "position = [0.0, 0.0, -5.0e-3]"), vec!["behind wall 0"]),
+        ("unknown material", DRY.replace("material = \"glass\"\n[[particles]]", "material = \"glas\"\n[[particles]]"), vec!["walls.0.material", "did you mean \"glass\""]),
+        ("zero wall normal", DRY.replace("normal = [0.0, 0.0, 1.0]", "normal = [0.0, 0.0, 0.0]"), vec!["walls.0.normal", "non-zero"]),
+        ("Brownian without fluid", DRY.replace("[hydrodynamics]", "[fluid]\ntemperature = 300.0\n[hydrodynamics]"), vec!["fluid.temperature", "no fluid"]),
+        ("too few sub-steps", DRY.replace("steps = 10", "steps = 10\nsubsteps_per_collision = 10"), vec!["integrator.substeps_per_collision", "at least 50"]),
+    ];
+    for (what, text, want) in cases {
+        let e = err(&text, &[]);
+        assert!(!e.contains('\n'), "{what}: not one line: {e}");
+        for w in want {
+            assert!(e.contains(w), "{what}: error `{e}` lacks `{w}`");
+        }
+    }
+}

@@ -185,6 +185,33 @@ impl Contact {
     }
 }
 
+impl Contact {
+    /// Total contact force on each particle (3 per particle), from a list of contacts.
+    pub fn per_particle(&self, sys: &System, contacts: &[ContactRecord]) -> Vec<f64> {
+        let mut f = vec![0.0; 3 * sys.len()];
+        for c in contacts {
+            let v = self.normal_of(sys, c) * c.normal + c.tangential;
+            for k in 0..3 {
+                f[3 * c.i + k] += v[k];
+                if let Some(j) = c.j {
+                    f[3 * j + k] -= v[k];
+                }
+            }
+        }
+        f
+    }
+
+    /// Positions of the two ends of a contact for drawing: centre of `i`, and centre of `j` or the
+    /// contact point on the wall.
+    pub fn ends(&self, sys: &System, c: &ContactRecord) -> (Vector3<f64>, Vector3<f64>) {
+        let xi = sys.state.positions[c.i];
+        match c.j {
+            Some(j) => (xi, sys.state.positions[j]),
+            None => (xi, xi - self.walls[c.wall].normal * sys.particles[c.i].radius),
+        }
+    }
+}
+
 impl Force for Contact {
     fn name(&self) -> &'static str {
         "contact"

@@ -1,6 +1,7 @@
 //! Output files at the edge of the program: extended XYZ trajectories, observables CSV, run metadata.
 //! Every writer flushes each frame, so a killed run keeps all frames written before.
 
+pub mod contacts;
 pub mod observables;
 pub mod xyz;
 

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 /// The per-atom columns, in order.
 pub const PROPERTIES: &str =
-    "species:S:1:pos:R:3:radius:R:1:velo:R:3:omega:R:3:orientation:R:4:force:R:3";
+    "species:S:1:pos:R:3:radius:R:1:velo:R:3:omega:R:3:orientation:R:4:force:R:3:contact:R:3";
 
 pub struct XyzWriter {
     path: PathBuf,
@@ -22,8 +22,9 @@ impl XyzWriter {
     }
 
     /// One frame: positions (m), radii (m), velocities (m/s), angular velocities (rad/s), orientation
-    /// quaternions (x, y, z, w) and the total non-hydrodynamic force `qp` (N). Flushed before returning.
-    pub fn write_frame(&mut self, system: &System, qp: &[f64]) -> Result<()> {
+    /// quaternions (x, y, z, w), the total non-hydrodynamic force `qp` (N) and the total contact force
+    /// per particle (N, 3 per particle). Flushed before returning.
+    pub fn write_frame(&mut self, system: &System, qp: &[f64], contact: &[f64]) -> Result<()> {
         let s = &system.state;
         let mut b = String::with_capacity(200 * (system.len() + 1));
         use std::fmt::Write as _;
@@ -40,9 +41,9 @@ impl XyzWriter {
             let f = &qp[6 * i..6 * i + 3];
             let _ = writeln!(
                 b,
-                "P {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e}",
+                "P {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e}",
                 x[0], x[1], x[2], system.particles[i].radius, u[0], u[1], u[2], u[3], u[4], u[5],
-                q[0], q[1], q[2], q[3], f[0], f[1], f[2]
+                q[0], q[1], q[2], q[3], f[0], f[1], f[2], contact[3 * i], contact[3 * i + 1], contact[3 * i + 2]
             );
         }
         at(&self.path, self.out.write_all(b.as_bytes()))?;

@@ -20,7 +20,8 @@ fn particle(position: [f64; 3], radius: f64, density: f64, material: &Option<Str
     }
 }
 
-/// `[[lattice]]`: `origin` (m), `count = [nx, ny, nz]`, `spacing` (m, centre to centre), `radius`, `density`.
+/// `[[lattice]]`: `origin` (m), `count = [nx, ny, nz]`, `spacing` (m, centre to centre: one number, or
+/// `[sx, sy, sz]`), `radius`, `density`, optional `material`.
 pub fn lattices(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
     let mut out = Vec::new();
     for t in tabs {
@@ -30,10 +31,18 @@ pub fn lattices(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
             return Err(t.error("count", "expected three whole numbers >= 1"));
         }
         let (radius, density) = read_material(t)?;
-        let spacing = t.f64_req("spacing", "centre-to-centre distance in m")?;
+        let sp = t.f64s_or("spacing", &[])?;
+        let spacing: [f64; 3] = match sp.len() {
+            1 => [sp[0]; 3],
+            3 => [sp[0], sp[1], sp[2]],
+            0 => return Err(t.error("spacing", "missing; add `spacing = ...` (centre-to-centre distance in m, or [sx, sy, sz])")),
+            n => return Err(t.error("spacing", format!("expected one number or three, found {n}"))),
+        };
         let least = 2.0 * radius * (1.0 - super::MAX_INITIAL_OVERLAP);
-        if spacing < least {
-            return Err(t.error("spacing", format!("must be at least 2 * radius (less the accepted overlap) = {least:e} m")));
+        for (k, &s) in spacing.iter().enumerate() {
+            if s < least && c[k] > 1.0 {
+                return Err(t.error("spacing", format!("must be at least 2 * radius (less the accepted overlap) = {least:e} m")));
+            }
         }
         let material = t.opt_str("material")?;
         t.finish()?;
@@ -41,7 +50,7 @@ pub fn lattices(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
         for k in 0..nz {
             for j in 0..ny {
                 for i in 0..nx {
-                    let p = [i, j, k].map(|n| n as f64 * spacing);
+                    let p = [i as f64 * spacing[0], j as f64 * spacing[1], k as f64 * spacing[2]];
                     out.push(particle([origin[0] + p[0], origin[1] + p[1], origin[2] + p[2]], radius, density, &material));
                 }
             }
