@@ -131,6 +131,7 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool) -> Resu
     };
     // the frame with the strongest contact force, drawn as a force network at the end
     let mut strongest: Option<(f64, crate::system::System, Vec<crate::contact::ContactRecord>)> = None;
+    let network_time = scene.output.network_time;
     let start = Instant::now();
     let mut frames = 0u64;
     let mut write = |sim: &mut Simulation, frames: &mut u64| -> Result<(), RunError> {
@@ -148,8 +149,13 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool) -> Resu
         if let Some(w) = contacts_out.as_mut() {
             w.write_frame(sim.system.state.step, sim.system.state.time, &records)?;
             let fmax = records.iter().map(|c| c.normal).fold(0.0, f64::max);
-            if fmax > strongest.as_ref().map_or(0.0, |s| s.0) {
-                strongest = Some((fmax, sim.system.clone(), records));
+            // score: closeness to the requested time, else the strength of the strongest contact
+            let score = match network_time {
+                Some(t) => -(sim.system.state.time - t).abs(),
+                None => fmax,
+            };
+            if strongest.as_ref().is_none_or(|s| score > s.0) {
+                strongest = Some((score, sim.system.clone(), records));
             }
         }
         *frames += 1;
@@ -171,7 +177,8 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool) -> Resu
     }
     bar.finish_and_clear();
     drop(write);
-    if let (Some((fmax, system, records)), Some(c)) = (strongest, &sim.contact) {
+    if let (Some((_, system, records)), Some(c)) = (strongest, &sim.contact) {
+        let fmax = records.iter().map(|r| r.normal).fold(0.0, f64::max);
         let segments: Vec<_> = records
             .iter()
             .map(|r| {

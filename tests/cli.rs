@@ -140,3 +140,35 @@ fn a_diverging_run_stops_with_step_and_particle_and_keeps_its_frames() {
     let info = std::fs::read_to_string(out.join("run.json")).expect("run.json");
     assert!(info.contains("failed"), "{info}");
 }
+
+#[test]
+fn a_dry_collision_writes_the_contact_network_and_sub_steps() {
+    let dir = tmp("dry");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let scene = dir.join("drop.toml");
+    std::fs::write(
+        &scene,
+        "[hydrodynamics]\nmodel = \"none\"\n[gravity]\nacceleration = [0.0, 0.0, -9.81]\n[integrator]\ndt = 1e-3\nsteps = 40\n\
+         [output]\nevery = 2\n[materials.glass]\nyoung = 4.0e7\npoisson = 0.4\ndamping = 2.5e-5\nfriction = 0.3\ntangential_damping = 1e-3\n\
+         [[walls]]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\nmaterial = \"glass\"\n\
+         [[particles]]\nposition = [0.0, 0.0, 1.05e-3]\nradius = 1e-3\ndensity = 2750.0\nvelocity = [0.0, 0.0, -0.05]\nmaterial = \"glass\"\n\
+         [[particles]]\nposition = [0.0, 0.0, 3.2e-3]\nradius = 1e-3\ndensity = 2750.0\nmaterial = \"glass\"\n",
+    )
+    .expect("write");
+    let out = dir.join("out");
+    let (ok, _, err) = run(&["run", scene.to_str().expect("utf8"), "--out", out.to_str().expect("utf8")]);
+    assert!(ok, "{err}");
+    let contacts = std::fs::read_to_string(out.join("contacts.csv")).expect("contacts.csv");
+    assert!(contacts.starts_with("step,time,i,j,wall,overlap,normal_force"));
+    assert!(contacts.lines().skip(1).any(|l| l.split(',').nth(3) == Some("-1")), "a wall contact is listed");
+    assert!(std::fs::metadata(out.join("force_network.png")).expect("png").len() > 1000);
+    let info = std::fs::read_to_string(out.join("run.json")).expect("run.json");
+    let substeps: u64 = info.split("\"substeps\": ").nth(1).and_then(|s| s.split(',').next()).and_then(|s| s.trim().parse().ok()).expect("substeps");
+    assert!(substeps > 40 * 10, "contacts are sub-stepped: {substeps} sub-steps for 40 steps");
+    // and a scene without contacts takes one sub-step per step
+    let plain = tmp("plain");
+    let (ok, _, err) = run(&["run", "configs/settling_doublet.toml", "--out", plain.to_str().expect("utf8"), "--set", "integrator.steps=30"]);
+    assert!(ok, "{err}");
+    let info = std::fs::read_to_string(plain.join("run.json")).expect("run.json");
+    assert!(info.contains("\"substeps\": 30,"), "{info}");
+}

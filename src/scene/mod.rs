@@ -96,6 +96,9 @@ pub struct WallSpec {
 pub struct OutputSpec {
     /// Steps between frames, default 100 (frame 0 is always written).
     pub every: u64,
+    /// Time (s) of the frame drawn in `force_network.png`; default: the frame with the strongest contact force.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub network_time: Option<f64>,
 }
 
 /// One `[[particles]]` entry (generators expand into these).
@@ -435,10 +438,14 @@ fn read(root: &Tab) -> Result<Scene, SceneError> {
             if every == 0 {
                 return Err(o.error("every", "must be at least 1 (steps between frames)"));
             }
+            let network_time = match o.f64_or("network_time", -1.0)? {
+                t if t < 0.0 => None,
+                t => Some(t),
+            };
             o.finish()?;
-            OutputSpec { every }
+            OutputSpec { every, network_time }
         }
-        None => OutputSpec { every: 100 },
+        None => OutputSpec { every: 100, network_time: None },
     };
 
     let mut particles = Vec::new();

@@ -100,9 +100,12 @@ impl<'a> Tab<'a> {
         self.get(key).map_or(Ok(default), |v| self.number(key, v))
     }
 
-    /// An array of numbers of any length.
+    /// An array of numbers of any length (a single number counts as an array of one).
     pub fn f64s_or(&self, key: &'static str, default: &[f64]) -> Result<Vec<f64>, SceneError> {
         let Some(v) = self.get(key) else { return Ok(default.to_vec()) };
+        if matches!(v, Value::Float(_) | Value::Integer(_)) {
+            return Ok(vec![self.number(key, v)?]);
+        }
         let Value::Array(a) = v else {
             return Err(self.error(key, format!("expected an array of numbers, found {}", type_name(v))));
         };
