@@ -4,13 +4,16 @@
 use crate::forces::Force;
 use crate::hydro::lubrication::LubricationParams;
 use crate::hydro::{Hydrodynamics, Model, NotPositiveDefinite};
-use crate::integrate::{Integrator, Noise};
+use crate::integrate::{Integrator, Noise, SchemeError};
 use crate::system::{State, System};
 
 /// Why a step failed. The state is left as it was after the failure; outputs already written are intact.
 #[derive(Debug, Clone, PartialEq)]
 pub enum FailureKind {
     NotPositiveDefinite(NotPositiveDefinite),
+    /// The scheme is outside its stable range.
+    Unstable { scheme: &'static str, quantity: &'static str, value: f64, limit: f64, advice: &'static str },
+    Other(String),
     /// A NaN or infinity appeared in the state.
     NonFinite { particle: usize, quantity: &'static str },
 }
@@ -32,6 +35,11 @@ impl std::fmt::Display for StepFailure {
                 "{e}; check for overlapping or coincident particles near particle {}, or a NaN in the scene",
                 e.particle()
             ),
+            FailureKind::Unstable { scheme, quantity, value, limit, advice } => write!(
+                f,
+                "scheme `{scheme}` is unstable here: {quantity} = {value:.4} exceeds its bound {limit}; {advice}"
+            ),
+            FailureKind::Other(m) => write!(f, "{m}"),
             FailureKind::NonFinite { particle, quantity } => write!(
                 f,
                 "the {quantity} of particle {particle} is not finite; the step is unstable or a force diverged: \
@@ -74,8 +82,8 @@ impl Simulation {
         seed: u64,
     ) -> Self {
         let brownian = system.fluid.kt() > 0.0;
-        let hydro = Hydrodynamics::new(model, &system, brownian, lubrication);
-        integrator.setup(&system);
+        let mut hydro = Hydrodynamics::new(model, &system, brownian, lubrication);
+        integrator.setup(&system, &mut hydro);
         let qp = vec![0.0; 6 * system.len()];
         let saved = system.state.clone();
         Simulation {
@@ -140,7 +148,13 @@ impl Simulation {
             }
             first = false;
             self.forces_now();
-            self.integrator.integrate(&mut self.system, &mut self.hydro, &self.qp, h, &mut self.noise).map_err(pd)?;
+            self.integrator.integrate(&mut self.system, &mut self.hydro, &self.qp, h, &mut self.noise).map_err(|e| {
+                fail(match e {
+                    SchemeError::NotPositiveDefinite(e) => FailureKind::NotPositiveDefinite(e),
+                    SchemeError::Unstable { scheme, quantity, value, limit, advice } => FailureKind::Unstable { scheme, quantity, value, limit, advice },
+                    SchemeError::Other(m) => FailureKind::Other(m),
+                })
+            })?;
             if let Some(kind) = non_finite(&self.system) {
                 return Err(fail(kind));
             }

@@ -59,3 +59,8 @@ fn three_spheres() {
 fn contact() {
     case("contact");
 }
+
+#[test]
+fn schemes() {
+    case("schemes");
+}

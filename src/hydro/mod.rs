@@ -115,6 +115,8 @@ struct DenseBuffers {
 /// Owns every buffer; [`Hydrodynamics::update`] refills them for a new configuration without allocating.
 pub struct Hydrodynamics {
     model: Model,
+    lub: lubrication::LubricationParams,
+    /// Whether `R` is factored (for the noise, or for schemes that solve with `R`).
     brownian: bool,
     corrections: Vec<Box<dyn PairCorrection>>,
     storage: Storage,
@@ -136,7 +138,7 @@ impl Hydrodynamics {
                 stack: dense::scratch(n),
             })),
         };
-        let mut h = Hydrodynamics { model, brownian, corrections: Vec::new(), storage };
+        let mut h = Hydrodynamics { model, lub, brownian, corrections: Vec::new(), storage };
         match model {
             Model::RpyLubrication => h.add_correction(Box::new(lubrication::Lubrication::new(lub, lubrication::Baseline::RpyPair))),
             Model::Lubrication => h.add_correction(Box::new(lubrication::Lubrication::new(lub, lubrication::Baseline::SelfOnly))),
@@ -147,6 +149,88 @@ impl Hydrodynamics {
 
     pub fn model(&self) -> Model {
         self.model
+    }
+
+    /// A second, independent set of buffers for the same model (for evaluations at displaced configurations).
+    pub fn fresh(&self, system: &System) -> Hydrodynamics {
+        Hydrodynamics::new(self.model, system, self.brownian, self.lub)
+    }
+
+    /// Makes [`update`](Self::update) factor `R` even without noise (schemes that solve with `R`).
+    pub fn require_resistance_factor(&mut self, system: &System) {
+        if !self.brownian {
+            *self = Hydrodynamics::new(self.model, system, true, self.lub);
+        }
+    }
+
+    /// `x = R^-1 rhs` in place, from the Cholesky factor of `R` (needs the factor).
+    pub fn solve_resistance(&mut self, rhs: &mut [f64]) {
+        assert!(self.brownian, "R was not factored");
+        match &mut self.storage {
+            Storage::Diagonal { r } => rhs.iter_mut().zip(r.iter()).for_each(|(x, r)| *x /= r),
+            Storage::Dense(b) => dense::cholesky_solve(b.noise.as_ref(), rhs, &mut b.stack),
+        }
+    }
+
+    /// `y = L^-T xi` in place, `L L^T = R`: for `xi ~ N(0, I)`, `y` has covariance `R^-1 = M` (§4).
+    pub fn noise_displacement(&mut self, xi: &mut [f64]) {
+        assert!(self.brownian, "R was not factored");
+        match &mut self.storage {
+            Storage::Diagonal { r } => xi.iter_mut().zip(r.iter()).for_each(|(x, r)| *x /= r.sqrt()),
+            Storage::Dense(b) => {
+                let n = xi.len();
+                let rhs = faer::MatMut::from_column_major_slice_mut(xi, n, 1);
+                faer::linalg::triangular_solve::solve_upper_triangular_in_place(b.noise.as_ref().transpose(), rhs, faer::Par::Seq);
+            }
+        }
+    }
+
+    /// Largest eigenvalue of `M_m^-1 R` (the fastest relaxation rate, 1/s): exact for diagonal models,
+    /// by 30 power iterations on `M_m^-1/2 R M_m^-1/2` otherwise.
+    pub fn max_rate(&self, m: &[f64]) -> f64 {
+        match &self.storage {
+            Storage::Diagonal { r } => r.iter().zip(m).map(|(r, m)| r / m).fold(0.0, f64::max),
+            Storage::Dense(b) => {
+                let n = m.len();
+                let s: Vec<f64> = m.iter().map(|v| 1.0 / v.sqrt()).collect();
+                let mut v: Vec<f64> = (0..n).map(|k| 1.0 + (k % 7) as f64 * 0.1).collect();
+                let (mut w, mut tmp) = (vec![0.0; n], vec![0.0; n]);
+                let mut lambda = 0.0;
+                for _ in 0..30 {
+                    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    v.iter_mut().for_each(|x| *x /= norm);
+                    for k in 0..n {
+                        tmp[k] = s[k] * v[k];
+                    }
+                    dense::symmetric_lower_mul(b.resistance.as_ref(), &tmp, &mut w);
+                    for k in 0..n {
+                        w[k] *= s[k];
+                    }
+                    lambda = v.iter().zip(&w).map(|(a, b)| a * b).sum();
+                    std::mem::swap(&mut v, &mut w);
+                }
+                lambda
+            }
+        }
+    }
+
+    /// Eigen-decomposition `M_m^-1/2 R M_m^-1/2 = V diag(lambda) V^T` (§5.3). Diagonal models return no `V`
+    /// (the modes are the components).
+    pub fn modes(&self, m: &[f64]) -> Result<(Vec<f64>, Option<Mat<f64>>), String> {
+        match &self.storage {
+            Storage::Diagonal { r } => Ok((r.iter().zip(m).map(|(r, m)| r / m).collect(), None)),
+            Storage::Dense(b) => {
+                let n = m.len();
+                let s: Vec<f64> = m.iter().map(|v| 1.0 / v.sqrt()).collect();
+                let a = Mat::from_fn(n, n, |i, j| {
+                    let v = if i >= j { b.resistance[(i, j)] } else { b.resistance[(j, i)] };
+                    v * s[i] * s[j]
+                });
+                let e = a.self_adjoint_eigen(faer::Side::Lower).map_err(|e| format!("eigendecomposition failed: {e:?}"))?;
+                let lambda = (0..n).map(|k| e.S()[k].max(0.0)).collect();
+                Ok((lambda, Some(e.U().to_owned())))
+            }
+        }
     }
 
     /// Registers a near-field pair correction (§3); applies from the next [`update`](Self::update).

@@ -1,7 +1,7 @@
 //! Drag-implicit (semi-implicit) Euler, PHYSICS.md §5.2.
 
-use super::{advance_configuration, background_velocity, Integrator, Noise};
-use crate::hydro::{Hydrodynamics, NotPositiveDefinite};
+use super::{advance_configuration, background_velocity, Integrator, Noise, SchemeError};
+use crate::hydro::Hydrodynamics;
 use crate::system::System;
 
 /// `(M_m + dt R) u' = M_m u + dt (Q_p + R u_inf) + sqrt(2 kT dt) L xi`, then `x' = x + U' dt`.
@@ -29,7 +29,7 @@ impl Integrator for DragImplicit {
         "drag-implicit"
     }
 
-    fn setup(&mut self, system: &System) {
+    fn setup(&mut self, system: &System, _hydro: &mut Hydrodynamics) {
         let n = 6 * system.len();
         self.mass = system.mass_diagonal();
         self.u_inf = background_velocity(system);
@@ -46,7 +46,7 @@ impl Integrator for DragImplicit {
         qp: &[f64],
         dt: f64,
         noise: &mut Noise,
-    ) -> Result<(), NotPositiveDefinite> {
+    ) -> Result<(), SchemeError> {
         let u = &system.state.velocity;
         for k in 0..u.len() {
             self.rhs[k] = self.mass[k] * u[k] + dt * qp[k];

@@ -2,8 +2,14 @@
 //! [`Integrator`] trait; forces and hydrodynamics arrive already evaluated at the start of the step.
 
 mod drag_implicit;
+mod explicit;
+mod exponential;
+mod overdamped;
 
 pub use drag_implicit::DragImplicit;
+pub use explicit::Explicit;
+pub use exponential::Exponential;
+pub use overdamped::Overdamped;
 
 use crate::hydro::{Hydrodynamics, NotPositiveDefinite};
 use crate::system::System;
@@ -31,21 +37,39 @@ impl Noise {
 }
 
 /// Names accepted by `integrator.scheme`.
-pub const SCHEMES: [&str; 1] = ["drag-implicit"];
+pub const SCHEMES: [&str; 4] = ["drag-implicit", "explicit", "exponential", "overdamped"];
 
 /// Builds the scheme named in a scene (names from [`SCHEMES`]).
 pub fn by_name(name: &str) -> Option<Box<dyn Integrator>> {
     match name {
         "drag-implicit" => Some(Box::new(DragImplicit::default())),
+        "explicit" => Some(Box::new(Explicit::default())),
+        "exponential" => Some(Box::new(Exponential::default())),
+        "overdamped" => Some(Box::new(Overdamped::default())),
         _ => None,
+    }
+}
+
+/// Why a scheme could not take a step.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SchemeError {
+    NotPositiveDefinite(NotPositiveDefinite),
+    /// The scheme is outside its stable range: `value` (e.g. `dt lambda_max`) exceeds `limit`.
+    Unstable { scheme: &'static str, quantity: &'static str, value: f64, limit: f64, advice: &'static str },
+    Other(String),
+}
+
+impl From<NotPositiveDefinite> for SchemeError {
+    fn from(e: NotPositiveDefinite) -> Self {
+        SchemeError::NotPositiveDefinite(e)
     }
 }
 
 /// One time-integration scheme for `M_m du = [Q_p - R (u - u_inf)] dt + B dW` (§1).
 pub trait Integrator: Send {
     fn name(&self) -> &'static str;
-    /// Sizes buffers for `system`; called once before the first step.
-    fn setup(&mut self, system: &System);
+    /// Sizes buffers for `system` and tells `hydro` what it must provide; called once before the first step.
+    fn setup(&mut self, system: &System, hydro: &mut Hydrodynamics);
     /// Advances positions, orientations and velocities by `dt` (the simulation keeps step and time),
     /// with `hydro` already updated and `qp` the non-hydrodynamic forces and torques at the start.
     fn integrate(
@@ -55,7 +79,7 @@ pub trait Integrator: Send {
         qp: &[f64],
         dt: f64,
         noise: &mut Noise,
-    ) -> Result<(), NotPositiveDefinite>;
+    ) -> Result<(), SchemeError>;
 }
 
 /// `x' = x + U dt`, `q' = exp(W dt / 2) q` with the new velocities (§1): the orientation update is the
@@ -67,6 +91,17 @@ pub fn advance_configuration(system: &mut System, dt: f64) {
         let w = Vector3::from_column_slice(&s.velocity[6 * i + 3..6 * i + 6]);
         s.positions[i] += u * dt;
         s.orientations[i] = UnitQuaternion::from_scaled_axis(w * dt) * s.orientations[i];
+    }
+}
+
+/// Rotates each orientation by the rotation vector `theta` (3 per particle, from the 6N vector's
+/// rotational part) and moves positions by the translational part: `x' = x + d`, `q' = exp(theta/2) q`.
+pub fn displace(system: &mut System, d: &[f64]) {
+    let s = &mut system.state;
+    for i in 0..s.positions.len() {
+        s.positions[i] += Vector3::from_column_slice(&d[6 * i..6 * i + 3]);
+        let th = Vector3::from_column_slice(&d[6 * i + 3..6 * i + 6]);
+        s.orientations[i] = UnitQuaternion::from_scaled_axis(th) * s.orientations[i];
     }
 }
 

@@ -345,6 +345,31 @@ impl Scene {
                 re_max = (re, i);
             }
         }
+        // relaxation times of the fastest particle (free-sphere estimates; near-field hydrodynamics is stiffer)
+        let tau_min = sys
+            .particles
+            .iter()
+            .map(|p| {
+                let zeta = 6.0 * std::f64::consts::PI * mu * p.radius;
+                let zeta_r = 8.0 * std::f64::consts::PI * mu * p.radius.powi(3);
+                (p.mass() / zeta).min(p.inertia() / zeta_r)
+            })
+            .fold(f64::INFINITY, f64::min);
+        let dt = self.integrator.dt;
+        if self.model() != Model::None && mu > 0.0 {
+            match self.integrator.scheme.as_str() {
+                "explicit" if dt > 2.0 * tau_min => w.push(format!(
+                    "scheme \"explicit\" is unstable for dt > 2 tau_min = {:e} s (dt / tau_min = {:.3}): the run will be refused; use \"drag-implicit\" or \"exponential\"",
+                    2.0 * tau_min,
+                    dt / tau_min
+                )),
+                "overdamped" if dt < 10.0 * tau_min => w.push(format!(
+                    "scheme \"overdamped\" assumes dt >> tau, but dt / tau_min = {:.3}: inertia (the ballistic regime) is missed; use an inertial scheme",
+                    dt / tau_min
+                )),
+                _ => {}
+            }
+        }
         if re_max.0 > 0.1 {
             w.push(format!(
                 "particle Reynolds number reaches {:.3} (particle {}): Stokes flow (fluid inertia neglected, PHYSICS.md §1) \

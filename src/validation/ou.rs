@@ -283,3 +283,103 @@ pub fn stokes_einstein(effort: Effort, _out: Option<&Path>) -> Report {
     ));
     rep
 }
+
+/// Kinetic temperature a scheme should give for a free sphere at `r = dt/tau` (§5; derivations in the
+/// schemes' docs): drag-implicit `1/(1 + r/2)`, explicit `1/(1 - r/2)` (r < 2), exponential 1.
+pub fn temperature_ratio(scheme: &str, r: f64) -> Option<f64> {
+    match scheme {
+        "drag-implicit" => Some(1.0 / (1.0 + 0.5 * r)),
+        "explicit" => Some(1.0 / (1.0 - 0.5 * r)),
+        "exponential" => Some(1.0),
+        _ => None,
+    }
+}
+
+/// `schemes`: every scheme on free Brownian spheres: kinetic temperature against its exact discrete value,
+/// long-time diffusion against `kT/zeta`, explicit refused beyond its bound, overdamped missing the
+/// ballistic regime by the expected factor.
+pub fn schemes(effort: Effort, _out: Option<&Path>) -> Report {
+    let mut rep = Report::new("schemes");
+    let tau = 2.0 * RHO * A * A / (9.0 * MU);
+    let k = 3.5;
+    let window = if effort == Effort::Quick { 2000 } else { 10000 };
+    for (si, scheme) in ["drag-implicit", "explicit", "exponential", "overdamped"].into_iter().enumerate() {
+        // explicit: the rotational relaxation (tau_r = 0.3 tau) sets its bound, dt < 0.6 tau
+        let ratios: &[f64] = if scheme == "explicit" { &[0.1, 0.5] } else { &[0.1, 1.0, 10.0] };
+        for (ri, &ratio) in ratios.iter().enumerate() {
+            let mut e = ensemble(effort, ratio * tau, 300 + (10 * si + ri) as u64);
+            e.sim.integrator = crate::integrate::by_name(scheme).expect("scheme");
+            e.sim.integrator.setup(&e.sim.system, &mut e.sim.hydro);
+            let n = e.n;
+            for _ in 0..((30.0 / ratio) as usize).max(30) {
+                e.step();
+            }
+            let lag = ((20.0 / ratio).ceil() as usize).max(5);
+            let mut ring: Ring<Vec<Vector3<f64>>> = Ring::new(2);
+            let (mut temp, mut msd, mut count) = (vec![0.0; n], vec![0.0; n], 0usize);
+            for step in 0..window {
+                e.step();
+                let s = &e.sim.system.state;
+                for i in 0..n {
+                    temp[i] += e.m * s.translational(i).norm_squared() / (3.0 * e.kt);
+                }
+                if step % lag == 0 {
+                    ring.push(s.positions.clone());
+                    if let (Some(new), Some(old)) = (ring.back(0), ring.back(1)) {
+                        for i in 0..n {
+                            msd[i] += (new[i] - old[i]).norm_squared() / 3.0;
+                        }
+                        count += 1;
+                    }
+                }
+            }
+            let label = format!("{n} spheres x {window} steps");
+            if let Some(want) = temperature_ratio(scheme, ratio) {
+                let (m, se) = mean_se(&temp.iter().map(|t| t / window as f64).collect::<Vec<_>>());
+                rep.checks.push(Check::within_se(format!("{scheme}, dt/tau = {ratio}: T_trans / T"), want, m, se, k, &label));
+            }
+            // MSD over a lag of >= 20 tau: 2 D (t - tau) for inertial schemes (offset from the OU formula,
+            // exact discrete offsets differ by O(dt)); overdamped: 2 D t.
+            let t = lag as f64 * ratio * tau;
+            let d = e.kt / (6.0 * PI * MU * A);
+            let offset = if scheme == "overdamped" { 0.0 } else { tau };
+            let (m, se) = mean_se(&msd.iter().map(|v| v / count as f64).collect::<Vec<_>>());
+            let want = 2.0 * d * (t - offset);
+            let tol_offset = if scheme == "overdamped" { 0.0 } else { 2.0 * d * ratio * tau };
+            rep.checks.push(Check::new(
+                format!("{scheme}, dt/tau = {ratio}: MSD/axis over {t:.2e} s, m^2 (long-time diffusion kT/zeta)"),
+                want,
+                m,
+                (k * se + tol_offset) / want,
+                format!("{k} SE + discrete O(dt) offset of the ballistic start, SE = {se:.2e}, {label}"),
+            ));
+        }
+    }
+    // explicit beyond its bound: the run is refused with the stability error
+    let mut e = ensemble(Effort::Quick, 3.0 * tau, 9);
+    e.sim.integrator = crate::integrate::by_name("explicit").expect("scheme");
+    e.sim.integrator.setup(&e.sim.system, &mut e.sim.hydro);
+    let refused = matches!(e.sim.step(), Err(f) if matches!(f.kind, crate::simulation::FailureKind::Unstable { .. }));
+    rep.checks.push(Check::new("explicit at dt = 3 tau: refused with the stability error (1 = yes)", 1.0, f64::from(u8::from(refused)), 0.0, "dt lambda_max = 3 > 2"));
+    // overdamped misses the ballistic regime: MSD over one step of 0.1 tau is 2 D t instead of 2 D (t - tau (1 - e^-t/tau))
+    let mut e = ensemble(Effort::Quick, 0.1 * tau, 11);
+    e.sim.integrator = crate::integrate::by_name("overdamped").expect("scheme");
+    e.sim.integrator.setup(&e.sim.system, &mut e.sim.hydro);
+    let x0 = e.sim.system.state.positions.clone();
+    e.step();
+    let n = e.n;
+    let msd: Vec<f64> = (0..n).map(|i| (e.sim.system.state.positions[i] - x0[i]).norm_squared() / 3.0).collect();
+    let (m, se) = mean_se(&msd);
+    let d = e.kt / (6.0 * PI * MU * A);
+    let t = 0.1 * tau;
+    let exact = 2.0 * d * (t - tau * (1.0 - (-t / tau).exp()));
+    rep.checks.push(Check::within_se(
+        format!("overdamped MSD at t = 0.1 tau over the exact OU value (expected factor {:.2})", 2.0 * d * t / exact),
+        2.0 * d * t / exact,
+        m / exact,
+        se / exact,
+        3.0,
+        &format!("{n} spheres, one step"),
+    ));
+    rep
+}

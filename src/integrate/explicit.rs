@@ -1,0 +1,71 @@
+//! Explicit Euler-Maruyama on the inertial equation, PHYSICS.md §5.1.
+
+use super::{advance_configuration, background_velocity, Integrator, Noise, SchemeError};
+use crate::hydro::Hydrodynamics;
+use crate::system::System;
+
+/// `u' = u + M_m^-1 [(Q_p - R (u - u_inf)) dt + sqrt(2 kT dt) L xi]`, `x' = x + U' dt`.
+///
+/// Properties (free sphere, `r = dt / tau`): the velocity map `u' = (1 - r) u + ...` is stable only for
+/// `r < 2`, generally `dt lambda_max(M_m^-1 R) < 2`: checked every step, and the step is refused beyond it;
+/// kinetic temperature `T / (1 - r/2)` (too hot); long-time diffusion `kT/zeta` exact; first order.
+/// Cheapest per step (no factorisation beyond the noise factor), and the scheme that fails.
+#[derive(Default)]
+pub struct Explicit {
+    mass: Vec<f64>,
+    u_inf: Vec<f64>,
+    rel: Vec<f64>,
+    xi: Vec<f64>,
+    work: Vec<f64>,
+    du: Vec<f64>,
+}
+
+impl Integrator for Explicit {
+    fn name(&self) -> &'static str {
+        "explicit"
+    }
+
+    fn setup(&mut self, system: &System, _hydro: &mut Hydrodynamics) {
+        let n = 6 * system.len();
+        self.mass = system.mass_diagonal();
+        self.u_inf = background_velocity(system);
+        self.rel = vec![0.0; n];
+        self.xi = vec![0.0; n];
+        self.work = vec![0.0; n];
+        self.du = vec![0.0; n];
+    }
+
+    fn integrate(&mut self, system: &mut System, hydro: &mut Hydrodynamics, qp: &[f64], dt: f64, noise: &mut Noise) -> Result<(), SchemeError> {
+        let rate = hydro.max_rate(&self.mass);
+        if rate * dt > 2.0 {
+            return Err(SchemeError::Unstable {
+                scheme: "explicit",
+                quantity: "dt * lambda_max(M_m^-1 R) (about 2 dt / tau_min)",
+                value: rate * dt,
+                limit: 2.0,
+                advice: "reduce integrator.dt below 2 tau_min, or use scheme \"drag-implicit\" or \"exponential\" (stable for any dt)",
+            });
+        }
+        let u = &system.state.velocity;
+        for k in 0..u.len() {
+            self.rel[k] = u[k] - self.u_inf[k];
+        }
+        hydro.resistance_mul(&self.rel, &mut self.work);
+        for k in 0..u.len() {
+            self.du[k] = (qp[k] - self.work[k]) * dt;
+        }
+        let kt = system.fluid.kt();
+        if kt > 0.0 {
+            noise.fill_normal(&mut self.xi);
+            hydro.noise_mul(&self.xi, &mut self.work);
+            let s = (2.0 * kt * dt).sqrt();
+            self.du.iter_mut().zip(&self.work).for_each(|(d, w)| *d += s * w);
+        }
+        let u = &mut system.state.velocity;
+        for k in 0..u.len() {
+            u[k] += self.du[k] / self.mass[k];
+        }
+        advance_configuration(system, dt);
+        Ok(())
+    }
+}

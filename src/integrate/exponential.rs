@@ -1,0 +1,113 @@
+//! Exact Ornstein-Uhlenbeck update at frozen `R` and forces, PHYSICS.md §5.3 (Chandrasekhar 1943;
+//! Ermak & Buckholz 1980).
+
+use super::{background_velocity, displace, Integrator, Noise, SchemeError};
+use crate::hydro::Hydrodynamics;
+use crate::system::System;
+
+/// With `S = M_m^-1/2 R M_m^-1/2 = V diag(lambda) V^T` and modal velocities `y = V^T M_m^1/2 u`, each mode is
+/// an independent OU process `dy = (-lambda y + g) dt + sqrt(2 kT lambda) dW`, `g = V^T M_m^-1/2 (Q_p + R u_inf)`.
+/// The new velocity and the displacement `int y dt` are drawn from their exact joint Gaussian:
+/// `Var y' = kT (1 - e^2)`, `Var Y = (2 kT / lambda^2) [lambda h - 2 (1 - e) + (1 - e^2)/2]`,
+/// `Cov = kT (1 - e)^2 / lambda`, `e = exp(-lambda h)`.
+///
+/// Properties: exact equipartition, velocity autocorrelation and diffusion at any `dt` for frozen `R` and
+/// forces; stable for every `dt`. Cost: a symmetric eigendecomposition per hydrodynamic update (about ten
+/// Cholesky factorisations), nothing for diagonal models.
+#[derive(Default)]
+pub struct Exponential {
+    mass: Vec<f64>,
+    u_inf: Vec<f64>,
+    buf: [Vec<f64>; 4],
+}
+
+/// `(1 - e^-x)/x`, accurate for small x.
+fn phi1(x: f64) -> f64 {
+    if x < 1e-8 { 1.0 - 0.5 * x } else { -(-x).exp_m1() / x }
+}
+
+impl Integrator for Exponential {
+    fn name(&self) -> &'static str {
+        "exponential"
+    }
+
+    fn setup(&mut self, system: &System, _hydro: &mut Hydrodynamics) {
+        let n = 6 * system.len();
+        self.mass = system.mass_diagonal();
+        self.u_inf = background_velocity(system);
+        self.buf = std::array::from_fn(|_| vec![0.0; n]);
+    }
+
+    fn integrate(&mut self, system: &mut System, hydro: &mut Hydrodynamics, qp: &[f64], h: f64, noise: &mut Noise) -> Result<(), SchemeError> {
+        let n = self.mass.len();
+        let (lambda, v) = hydro.modes(&self.mass).map_err(SchemeError::Other)?;
+        let [force, y, g, xi] = &mut self.buf;
+        hydro.resistance_mul(&self.u_inf, force);
+        for k in 0..n {
+            force[k] = (force[k] + qp[k]) / self.mass[k].sqrt();
+            y[k] = system.state.velocity[k] * self.mass[k].sqrt();
+        }
+        // to modal coordinates
+        let to_modes = |x: &[f64], out: &mut [f64]| match &v {
+            None => out.copy_from_slice(x),
+            Some(v) => {
+                for k in 0..n {
+                    out[k] = (0..n).map(|i| v[(i, k)] * x[i]).sum();
+                }
+            }
+        };
+        let mut ym = vec![0.0; n];
+        to_modes(y, &mut ym);
+        to_modes(force, g);
+        let kt = system.fluid.kt();
+        noise.fill_normal(xi);
+        let mut xi2 = vec![0.0; n];
+        noise.fill_normal(&mut xi2);
+        let mut disp = vec![0.0; n];
+        for k in 0..n {
+            let l = lambda[k];
+            let x = l * h;
+            let (one_minus_e, e) = (-(-x).exp_m1(), (-x).exp());
+            let p1 = phi1(x) * h; // (1 - e)/lambda
+            let y0 = ym[k];
+            let (y1, int_y) = if x == 0.0 {
+                (y0 + g[k] * h, y0 * h + 0.5 * g[k] * h * h)
+            } else {
+                (y0 * e + g[k] * p1, y0 * p1 + g[k] * (h - p1) / l)
+            };
+            let (mut ny, mut nint) = (0.0, 0.0);
+            if kt > 0.0 && x > 0.0 {
+                let var_y = kt * (-(-2.0 * x).exp_m1());
+                let bracket = if x < 1e-3 { x.powi(3) / 3.0 - x.powi(4) / 4.0 + 7.0 * x.powi(5) / 60.0 } else { x - 2.0 * one_minus_e - 0.5 * (-2.0 * x).exp_m1() };
+                let var_int = 2.0 * kt * bracket / (l * l);
+                let cov = kt * one_minus_e * one_minus_e / l;
+                // 2x2 Cholesky of [[var_y, cov], [cov, var_int]]
+                let l11 = var_y.sqrt();
+                let l21 = if l11 > 0.0 { cov / l11 } else { 0.0 };
+                let l22 = (var_int - l21 * l21).max(0.0).sqrt();
+                ny = l11 * xi[k];
+                nint = l21 * xi[k] + l22 * xi2[k];
+            }
+            ym[k] = y1 + ny;
+            disp[k] = int_y + nint;
+        }
+        // back: u = M^-1/2 V y
+        let from_modes = |x: &[f64], out: &mut [f64]| match &v {
+            None => out.copy_from_slice(x),
+            Some(v) => {
+                for i in 0..n {
+                    out[i] = (0..n).map(|k| v[(i, k)] * x[k]).sum();
+                }
+            }
+        };
+        from_modes(&ym, y);
+        from_modes(&disp, xi);
+        for k in 0..n {
+            let s = 1.0 / self.mass[k].sqrt();
+            system.state.velocity[k] = y[k] * s;
+            xi[k] *= s;
+        }
+        displace(system, xi);
+        Ok(())
+    }
+}
