@@ -64,3 +64,8 @@ fn contact() {
 fn schemes() {
     case("schemes");
 }
+
+#[test]
+fn deterministic_limit() {
+    case("deterministic_limit");
+}

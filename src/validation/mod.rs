@@ -72,13 +72,14 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 11] = [
+pub const CASES: [(&str, &str, CaseFn); 12] = [
     ("stokes_drag", "terminal velocity, angular velocity and settling of one sphere; discrete relaxation", drag::stokes_drag),
     ("rpy_pair", "velocities of two unequal spheres, one pushed or twisted, against the RPY tensors", pair::rpy_pair),
     ("rpy_positive_definite", "regularised RPY stays positive definite with overlaps", pair::positive_definite),
     ("stokes_einstein", "translational and rotational diffusion coefficients", ou::stokes_einstein),
     ("ou_process", "equipartition, velocity autocorrelation and MSD against the OU process for dt/tau = 0.01..100", ou::ou_process),
     ("schemes", "explicit, drag-implicit, exponential, overdamped on free spheres: temperature, diffusion, failures", ou::schemes),
+    ("deterministic_limit", "settling doublet at kT = 0: every inertial scheme converges, order measured", ou::deterministic_limit),
     ("coupled_diffusion", "cross-correlated displacements of two spheres against 2 kT M_ij t", coupled::coupled_diffusion),
     ("two_spheres", "exact two-sphere hydrodynamics: Stimson-Jeffery, Brenner, JO series, broadside", nearfield::two_spheres),
     ("batchelor_mobility", "Batchelor's pair mobility functions from the inverted pair resistance", nearfield::batchelor),

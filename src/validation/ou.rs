@@ -383,3 +383,60 @@ pub fn schemes(effort: Effort, _out: Option<&Path>) -> Report {
     ));
     rep
 }
+
+/// Duration of the doublet runs, in units of the larger sphere's tau.
+const DOUBLET_TAUS: f64 = 400.0;
+
+/// Final position of the small sphere of a settling unequal doublet (glass spheres of 10 and 6 um, RPY,
+/// kT = 0; the large one overtakes the small one, so the configuration and `R` change) after
+/// `DOUBLET_TAUS` tau, with `scheme` at `dt = tau / per_tau`.
+fn doublet_end(scheme: &str, per_tau: f64) -> Vector3<f64> {
+    let (a, rho) = (1e-5, 2500.0);
+    let tau = 2.0 * rho * a * a / (9.0 * MU);
+    let dt = tau / per_tau;
+    let steps = (DOUBLET_TAUS * per_tau).round() as u64;
+    let text = format!(
+        "[fluid]\nviscosity = {MU:e}\ndensity = 1000.0\n[gravity]\nacceleration = [0.0, 0.0, -9.81]\n[hydrodynamics]\nmodel = \"rpy\"\n\
+         [integrator]\nscheme = \"{scheme}\"\ndt = {dt:e}\nsteps = {steps}\n\
+         [[particles]]\nposition = [0.0, 0.0, 0.0]\nradius = {a:e}\ndensity = {rho}\n\
+         [[particles]]\nposition = [3.0e-5, 0.0, 1.0e-5]\nradius = {:e}\ndensity = {rho}\n",
+        0.6 * a
+    );
+    let mut sim = crate::scene::Scene::parse(&text, "validation/doublet", &[]).expect("doublet").simulation();
+    for _ in 0..steps {
+        sim.step().expect("doublet step");
+    }
+    sim.system.state.positions[1]
+}
+
+/// `deterministic_limit`: at kT = 0 every inertial scheme converges to the same settling trajectory of an
+/// unequal doublet as dt -> 0; the observed order of convergence is measured from dt = tau/8 .. tau/64
+/// against a Richardson-extrapolated reference (drag-implicit at tau/512 and tau/1024). (For a constant
+/// `R` and force, drag-implicit and exponential positions are exact after a few tau: the error measured
+/// here comes from the configuration dependence of `R`.) Overdamped converges to the inertia-free
+/// trajectory, which lags the inertial one by about U_s tau.
+pub fn deterministic_limit(effort: Effort, _out: Option<&Path>) -> Report {
+    let mut rep = Report::new("deterministic_limit");
+    let fine = if effort == Effort::Quick { 256.0 } else { 1024.0 };
+    let r1 = doublet_end("drag-implicit", fine / 2.0);
+    let r2 = doublet_end("drag-implicit", fine);
+    let reference = r2 * 2.0 - r1; // first-order Richardson
+    let (a, rho) = (1e-5, 2500.0);
+    let us = 2.0 * (rho - 1000.0) * 9.81 * a * a / (9.0 * MU);
+    let tau = 2.0 * rho * a * a / (9.0 * MU);
+    let travelled = 0.36 * us * DOUBLET_TAUS * tau;
+    let schemes: &[&str] = if effort == Effort::Quick { &["drag-implicit", "explicit"] } else { &["drag-implicit", "explicit", "exponential"] };
+    for &scheme in schemes {
+        let errs: Vec<f64> = [8.0, 16.0, 32.0, 64.0].iter().map(|&p| (doublet_end(scheme, p) - reference).norm() / travelled).collect();
+        let order = (errs[2] / errs[3]).log2();
+        rep.checks.push(Check::new(format!("{scheme}: position error at dt = tau/64, over the distance settled"), 0.0, errs[3], 0.01, "converging: below 1 % at tau/64"));
+        rep.checks.push(Check::new(format!("{scheme}: observed order between dt = tau/32 and tau/64 (errors {:.2e} ... {:.2e})", errs[0], errs[3]), 1.0, order, 0.25, "first-order schemes"));
+    }
+    let od = doublet_end("overdamped", 8.0);
+    rep.notes.push(format!(
+        "overdamped at dt = tau/8 ends {:.3e} m from the inertial reference ({:.3} U_s tau; the inertial lag is ~U_s tau)",
+        (od - reference).norm(),
+        (od - reference).norm() / (us * tau)
+    ));
+    rep
+}
