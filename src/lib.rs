@@ -5,6 +5,7 @@
 //! [`simulation`]; [`io`], [`runner`] and the binary sit at the edges.
 
 pub mod bench;
+pub mod chart;
 pub mod contact;
 pub mod dense;
 pub mod forces;

@@ -44,6 +44,11 @@ enum Command {
         #[arg(long)]
         quick: bool,
     },
+    /// Speed against accuracy of every scheme over dt/tau = 1e-3 .. 1e3: CSV and PNG charts.
+    Chart {
+        #[arg(long, default_value = "chart-report")]
+        out: PathBuf,
+    },
     /// Time the dense kernels of an rpy step and report GFLOP/s.
     Bench {
         /// Particle numbers to time.
@@ -72,6 +77,7 @@ fn main() -> ExitCode {
         Command::Check { scene, sets } => cmd_check(&scene, &sets),
         Command::Validate { cases, out, quick } => cmd_validate(&cases, &out, quick),
         Command::Bench { sizes, out } => cmd_bench(&sizes, &out),
+        Command::Chart { out } => cmd_chart(&out),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -132,6 +138,17 @@ fn cmd_validate(names: &[String], out: &Path, quick: bool) -> Result<(), String>
     } else {
         Err(format!("validation failed: {}", failed.join(", ")))
     }
+}
+
+fn cmd_chart(out: &Path) -> Result<(), String> {
+    dhd::io::prepare_dir(out).map_err(|e| e.to_string())?;
+    let points = dhd::chart::run(true);
+    let files = dhd::chart::write(&points, out)?;
+    for p in &points {
+        println!("{:14} dt/tau = {:7.0e}  {:38} error {:9.2e}  cost {:9.2e} s/s  {}", p.scheme, p.ratio, p.quantity, p.error, p.cost, p.status);
+    }
+    eprintln!("wrote {} in {}", files.join(", "), out.display());
+    Ok(())
 }
 
 fn cmd_bench(sizes: &[usize], out: &Path) -> Result<(), String> {

@@ -172,3 +172,27 @@ fn a_dry_collision_writes_the_contact_network_and_sub_steps() {
     let info = std::fs::read_to_string(plain.join("run.json")).expect("run.json");
     assert!(info.contains("\"substeps\": 30,"), "{info}");
 }
+
+#[test]
+fn chart_maps_stability_and_cost() {
+    let out = tmp("chart");
+    let (ok, stdout, err) = run(&["chart", "--out", out.to_str().expect("utf8")]);
+    assert!(ok, "{err}");
+    for f in ["chart.csv", "stability_map.png", "error_vs_cost_kinetic_temperature.png"] {
+        assert!(out.join(f).exists(), "{f} missing");
+    }
+    let csv = std::fs::read_to_string(out.join("chart.csv")).expect("csv");
+    let status = |scheme: &str, ratio: &str, q: &str| {
+        csv.lines()
+            .find(|l| l.starts_with(&format!("{scheme},{ratio},{q},")))
+            .and_then(|l| l.rsplit(',').next())
+            .map(str::to_string)
+            .unwrap_or_else(|| panic!("no row {scheme} {ratio} {q}\n{stdout}"))
+    };
+    assert_eq!(status("explicit", "1e0", "kinetic temperature"), "unstable");
+    assert_eq!(status("explicit", "1e-2", "kinetic temperature"), "accurate");
+    assert_eq!(status("drag-implicit", "1e1", "kinetic temperature"), "biased");
+    for r in ["1e-2", "1e0", "1e2"] {
+        assert_eq!(status("exponential", r, "kinetic temperature"), "accurate", "exponential at dt/tau = {r}");
+    }
+}

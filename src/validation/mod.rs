@@ -10,6 +10,8 @@ mod ou;
 mod pair;
 mod stats;
 
+pub use stats::mean_se;
+
 use crate::scene::Scene;
 use crate::simulation::Simulation;
 use indicatif::{ProgressBar, ProgressStyle};
