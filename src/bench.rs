@@ -193,3 +193,42 @@ pub fn lubrication_table(rows: &[LubricationRow], phi: f64) -> String {
     }
     s
 }
+
+/// Wall time of one Brownian `rpy` step of each scheme at `n` particles, relative to drag-implicit.
+pub fn scheme_costs(n: usize) -> Vec<(&'static str, f64)> {
+    let mut out = Vec::new();
+    for scheme in crate::integrate::SCHEMES {
+        let sys = lattice_system(n, 298.15);
+        let forces = forces::for_system(&sys);
+        let integ = crate::integrate::by_name(scheme).expect("scheme");
+        // explicit needs dt below its bound; the cost does not depend on dt
+        let dt = if scheme == "explicit" { 1e-8 } else { 1e-6 };
+        let mut sim = Simulation::new(sys, Model::Rpy, Default::default(), forces, integ, dt, 1);
+        let _ = sim.step();
+        let reps = if n <= 100 { 5 } else { 1 };
+        out.push((scheme, best(reps, || {
+            let _ = sim.step();
+        })));
+    }
+    out
+}
+
+pub fn scheme_table(rows: &[(usize, Vec<(&'static str, f64)>)]) -> String {
+    let mut s = String::from("Cost of one Brownian `rpy` step per scheme (s, and relative to drag-implicit).\n\n| N |");
+    let names: Vec<&str> = rows.first().map(|r| r.1.iter().map(|x| x.0).collect()).unwrap_or_default();
+    for n in &names {
+        s.push_str(&format!(" {n} |"));
+    }
+    s.push_str("\n|---|");
+    s.push_str(&"---|".repeat(names.len()));
+    s.push('\n');
+    for (n, costs) in rows {
+        let base = costs.iter().find(|c| c.0 == "drag-implicit").map_or(1.0, |c| c.1);
+        s.push_str(&format!("| {n} |"));
+        for (_, t) in costs {
+            s.push_str(&format!(" {t:.3e} ({:.2}) |", t / base));
+        }
+        s.push('\n');
+    }
+    s
+}

@@ -174,6 +174,15 @@ fn cmd_bench(sizes: &[usize], out: &Path) -> Result<(), String> {
         t.push('\n');
         t.push_str(&bench::lubrication_table(&lub, phi));
     }
+    let mut schemes = Vec::new();
+    for n in [100, 1000].into_iter().filter(|n| sizes.iter().any(|s| s >= n)) {
+        eprintln!("schemes, N = {n}...");
+        schemes.push((n, bench::scheme_costs(n)));
+    }
+    if !schemes.is_empty() {
+        t.push('\n');
+        t.push_str(&bench::scheme_table(&schemes));
+    }
     println!("{t}");
     dhd::io::write_text(&out.join("bench.md"), &t).map_err(|e| e.to_string())
 }
