@@ -27,6 +27,9 @@ enum Command {
         /// Override a scene key: --set fluid.viscosity=2e-3 --set particles.0.radius=2e-6
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
+        /// Continue from DIR/checkpoint.json, appending to the outputs (bit-identical to an uninterrupted run).
+        #[arg(long)]
+        resume: bool,
     },
     /// Check a scene without running it; prints what the run would do.
     Check {
@@ -73,7 +76,7 @@ fn main() -> ExitCode {
         }
     }
     let result = match cli.command {
-        Command::Run { scene, out, sets } => cmd_run(&scene, &out, &sets),
+        Command::Run { scene, out, sets, resume } => cmd_run(&scene, &out, &sets, resume),
         Command::Check { scene, sets } => cmd_check(&scene, &sets),
         Command::Validate { cases, out, quick } => cmd_validate(&cases, &out, quick),
         Command::Bench { sizes, out } => cmd_bench(&sizes, &out),
@@ -88,7 +91,7 @@ fn main() -> ExitCode {
     }
 }
 
-fn cmd_run(path: &Path, out: &Path, sets: &[String]) -> Result<(), String> {
+fn cmd_run(path: &Path, out: &Path, sets: &[String], resume: bool) -> Result<(), String> {
     let scene = load(path, sets)?;
     runner::check_memory(&scene)?;
     dhd::io::prepare_dir(out).map_err(|e| format!("cannot write output: {e}"))?;
@@ -99,7 +102,8 @@ fn cmd_run(path: &Path, out: &Path, sets: &[String]) -> Result<(), String> {
         eprintln!("dhd: {line}");
     }
     let progress = std::io::stderr().is_terminal();
-    let s = runner::run(&scene, path, out, progress).map_err(|e| e.to_string())?;
+    let _ = ctrlc::set_handler(|| runner::INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst));
+    let s = runner::run(&scene, path, out, progress, resume).map_err(|e| e.to_string())?;
     eprintln!(
         "dhd: {} steps, {} frames in {:.2} s ({:.1} steps/s) -> {}",
         s.steps,

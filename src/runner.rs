@@ -1,5 +1,6 @@
 //! Running a scene to its output folder: the glue between a [`Scene`] and the writers in `io`.
 
+use crate::io::checkpoint::{self, Checkpoint};
 use crate::io::{self, contacts::ContactsWriter, observables::ObservablesWriter, xyz::XyzWriter};
 use crate::scene::Scene;
 use crate::simulation::{Simulation, StepFailure};
@@ -13,15 +14,27 @@ pub enum RunError {
     Output(io::OutputError),
     /// The run stopped on a numerical failure; every frame before it is on disk.
     Step { failure: StepFailure, frames: u64 },
+    /// SIGINT or SIGTERM: the step finished, outputs flushed, a checkpoint written.
+    Interrupted { step: u64 },
+    /// `--resume` could not continue.
+    Resume(String),
 }
+
+/// Set by the SIGINT/SIGTERM handler; the run loop stops cleanly after the current step.
+pub static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
 impl std::fmt::Display for RunError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             RunError::Output(e) => write!(f, "cannot write output: {e}"),
             RunError::Step { failure, frames } => {
-                write!(f, "run stopped at {failure} ({frames} frames kept on disk)")
+                write!(f, "run stopped at {failure} ({frames} frames kept on disk; last good state in checkpoint-failed.json)")
             }
+            RunError::Interrupted { step } => write!(
+                f,
+                "interrupted after step {step}; outputs flushed and checkpoint.json written: continue with the same command plus --resume"
+            ),
+            RunError::Resume(m) => write!(f, "cannot resume: {m}"),
         }
     }
 }
@@ -112,28 +125,57 @@ pub fn check_memory(scene: &Scene) -> Result<(), String> {
 
 /// Runs `scene`, writing `trajectory.xyz`, `observables.csv`, `scene.resolved.toml` and `run.json`
 /// into `out`. `progress` shows a progress bar on stderr.
-pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool) -> Result<RunSummary, RunError> {
+pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume: bool) -> Result<RunSummary, RunError> {
     io::prepare_dir(out)?;
-    io::write_text(&out.join("scene.resolved.toml"), &scene.to_toml())?;
+    let resolved = scene.to_toml();
+    let scene_hash = checkpoint::hash(&resolved);
     let spec = &scene.integrator;
     let mut sim = scene.simulation();
-    let mut xyz = XyzWriter::create(&out.join("trajectory.xyz"))?;
-    let mut obs = ObservablesWriter::create(&out.join("observables.csv"))?;
+    let files = ["trajectory.xyz", "observables.csv", "contacts.csv"];
+    let ck = if resume {
+        let ck = Checkpoint::read(&out.join("checkpoint.json")).map_err(RunError::Resume)?;
+        if ck.scene_hash != scene_hash {
+            return Err(RunError::Resume(format!(
+                "{} was written by a different scene (hash {} here, {} there); resume with the same scene and --set options",
+                out.join("checkpoint.json").display(),
+                scene_hash,
+                ck.scene_hash
+            )));
+        }
+        sim.system.state = ck.state();
+        sim.noise.seek(ck.noise_position.parse().map_err(|_| RunError::Resume("bad noise position in checkpoint".into()))?);
+        sim.substeps = ck.substeps;
+        sim.refreshes = ck.refreshes;
+        Some(ck)
+    } else {
+        io::write_text(&out.join("scene.resolved.toml"), &resolved)?;
+        None
+    };
+    let len_of = |name: &str| ck.as_ref().and_then(|c| c.file_lengths.iter().find(|f| f.0 == name).map(|f| f.1)).unwrap_or(0);
+    let (mut xyz, mut obs) = match &ck {
+        Some(_) => (
+            XyzWriter::resume(&out.join(files[0]), len_of(files[0]))?,
+            ObservablesWriter::resume(&out.join(files[1]), len_of(files[1]))?,
+        ),
+        None => (XyzWriter::create(&out.join(files[0]))?, ObservablesWriter::create(&out.join(files[1]))?),
+    };
+    let first_step = sim.system.state.step + 1;
 
     let bar = if progress { ProgressBar::new(spec.steps) } else { ProgressBar::hidden() };
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} steps  {per_sec}  ETA {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let mut contacts_out = match &sim.contact {
-        Some(_) => Some(ContactsWriter::create(&out.join("contacts.csv"))?),
-        None => None,
+    let mut contacts_out = match (&sim.contact, &ck) {
+        (Some(_), Some(_)) => Some(ContactsWriter::resume(&out.join(files[2]), len_of(files[2]))?),
+        (Some(_), None) => Some(ContactsWriter::create(&out.join(files[2]))?),
+        (None, _) => None,
     };
     // the frame with the strongest contact force, drawn as a force network at the end
     let mut strongest: Option<(f64, crate::system::System, Vec<crate::contact::ContactRecord>)> = None;
     let network_time = scene.output.network_time;
     let start = Instant::now();
-    let mut frames = 0u64;
+    let mut frames = ck.as_ref().map_or(0, |c| c.frames);
     let mut write = |sim: &mut Simulation, frames: &mut u64| -> Result<(), RunError> {
         let qp = sim.forces_now().to_vec();
         let (records, per_particle) = match &sim.contact {
@@ -161,9 +203,30 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool) -> Resu
         *frames += 1;
         Ok(())
     };
-    write(&mut sim, &mut frames)?;
+    if ck.is_none() {
+        write(&mut sim, &mut frames)?;
+    }
+    let save = |sim: &Simulation, frames: u64, name: &str| -> Result<(), RunError> {
+        let (positions, orientations) = Checkpoint::positions_of(&sim.system.state);
+        let c = Checkpoint {
+            scene_hash: scene_hash.clone(),
+            step: sim.system.state.step,
+            time: sim.system.state.time,
+            positions,
+            orientations,
+            velocity: sim.system.state.velocity.clone(),
+            noise_position: sim.noise.position().to_string(),
+            substeps: sim.substeps,
+            refreshes: sim.refreshes,
+            frames,
+            file_lengths: files.iter().map(|f| (f.to_string(), io::length(&out.join(f)))).collect(),
+        };
+        c.write(&out.join(name))?;
+        Ok(())
+    };
     let mut failure = None;
-    for step in 1..=spec.steps {
+    let mut interrupted = None;
+    for step in first_step..=spec.steps {
         if let Err(f) = sim.step() {
             failure = Some(f);
             break;
@@ -171,9 +234,21 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool) -> Resu
         if step % scene.output.every == 0 || step == spec.steps {
             write(&mut sim, &mut frames)?;
         }
+        let every = scene.output.checkpoint_every;
+        if every > 0 && step % every == 0 {
+            save(&sim, frames, "checkpoint.json")?;
+        }
+        if INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst) {
+            save(&sim, frames, "checkpoint.json")?;
+            interrupted = Some(step);
+            break;
+        }
         if step % 64 == 0 {
             bar.set_position(step);
         }
+    }
+    if failure.is_some() {
+        save(&sim, frames, "checkpoint-failed.json")?;
     }
     bar.finish_and_clear();
     drop(write);
@@ -194,9 +269,10 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool) -> Resu
     }
     let wall = start.elapsed().as_secs_f64();
     let done = sim.system.state.step;
-    let status = match &failure {
-        None => "completed".to_string(),
-        Some(f) => format!("failed: {f}"),
+    let status = match (&failure, interrupted) {
+        (Some(f), _) => format!("failed: {f}"),
+        (None, Some(s)) => format!("interrupted after step {s}"),
+        (None, None) => "completed".to_string(),
     };
     let info = serde_json::json!({
         "program": "dhd",
@@ -218,8 +294,9 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool) -> Resu
         "status": status,
     });
     io::write_text(&out.join("run.json"), &serde_json::to_string_pretty(&info).expect("json"))?;
-    match failure {
-        Some(failure) => Err(RunError::Step { failure, frames }),
-        None => Ok(RunSummary { steps: done, frames, wall_seconds: wall }),
+    match (failure, interrupted) {
+        (Some(failure), _) => Err(RunError::Step { failure, frames }),
+        (None, Some(step)) => Err(RunError::Interrupted { step }),
+        (None, None) => Ok(RunSummary { steps: done, frames, wall_seconds: wall }),
     }
 }

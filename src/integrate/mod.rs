@@ -28,6 +28,14 @@ impl Noise {
     pub fn new(seed: u64) -> Self {
         Noise { rng: ChaCha8Rng::seed_from_u64(seed) }
     }
+    /// Position in the random stream (with the seed, the generator's whole state).
+    pub fn position(&self) -> u128 {
+        self.rng.get_word_pos()
+    }
+    /// Moves to a position previously read with [`position`](Self::position).
+    pub fn seek(&mut self, pos: u128) {
+        self.rng.set_word_pos(pos);
+    }
     /// Fills `out` with independent standard normal numbers.
     pub fn fill_normal(&mut self, out: &mut [f64]) {
         for v in out.iter_mut() {

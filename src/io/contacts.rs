@@ -21,6 +21,11 @@ impl ContactsWriter {
         Ok(ContactsWriter { path: path.to_path_buf(), out })
     }
 
+    /// Continues an existing file from byte `len` (resume).
+    pub fn resume(path: &Path, len: u64) -> Result<Self> {
+        Ok(ContactsWriter { path: path.to_path_buf(), out: super::append_at(path, len)? })
+    }
+
     pub fn write_frame(&mut self, step: u64, time: f64, contacts: &[ContactRecord]) -> Result<()> {
         let mut b = String::new();
         for c in contacts {

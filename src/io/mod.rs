@@ -1,6 +1,7 @@
 //! Output files at the edge of the program: extended XYZ trajectories, observables CSV, run metadata.
 //! Every writer flushes each frame, so a killed run keeps all frames written before.
 
+pub mod checkpoint;
 pub mod contacts;
 pub mod observables;
 pub mod xyz;
@@ -43,6 +44,19 @@ pub fn prepare_dir(dir: &Path) -> Result<()> {
     at(&probe, fs::write(&probe, b"ok"))?;
     let _ = fs::remove_file(&probe);
     Ok(())
+}
+
+/// Opens `path` for appending after truncating it to `len` bytes (resuming a run).
+pub fn append_at(path: &Path, len: u64) -> Result<BufWriter<File>> {
+    let f = at(path, fs::OpenOptions::new().write(true).open(path))?;
+    at(path, f.set_len(len))?;
+    drop(f);
+    Ok(BufWriter::new(at(path, fs::OpenOptions::new().append(true).open(path))?))
+}
+
+/// Current length of a file in bytes (0 if absent).
+pub fn length(path: &Path) -> u64 {
+    fs::metadata(path).map(|m| m.len()).unwrap_or(0)
 }
 
 /// A buffered file created (truncated) at `path`.

@@ -44,6 +44,11 @@ impl ObservablesWriter {
         Ok(ObservablesWriter { path: path.to_path_buf(), out })
     }
 
+    /// Continues an existing file from byte `len` (resume).
+    pub fn resume(path: &Path, len: u64) -> Result<Self> {
+        Ok(ObservablesWriter { path: path.to_path_buf(), out: super::append_at(path, len)? })
+    }
+
     pub fn write_frame(&mut self, system: &System) -> Result<()> {
         let mut line = format!("{},{:e}", system.state.step, system.state.time);
         for v in observe(system) {

@@ -21,6 +21,11 @@ impl XyzWriter {
         Ok(XyzWriter { path: path.to_path_buf(), out: create(path)? })
     }
 
+    /// Continues an existing file from byte `len` (resume).
+    pub fn resume(path: &Path, len: u64) -> Result<Self> {
+        Ok(XyzWriter { path: path.to_path_buf(), out: super::append_at(path, len)? })
+    }
+
     /// One frame: positions (m), radii (m), velocities (m/s), angular velocities (rad/s), orientation
     /// quaternions (x, y, z, w), the total non-hydrodynamic force `qp` (N) and the total contact force
     /// per particle (N, 3 per particle). Flushed before returning.

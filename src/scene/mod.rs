@@ -96,6 +96,8 @@ pub struct WallSpec {
 pub struct OutputSpec {
     /// Steps between frames, default 100 (frame 0 is always written).
     pub every: u64,
+    /// Steps between checkpoints (`checkpoint.json`), default 1000; 0 writes none (an interrupt still does).
+    pub checkpoint_every: u64,
     /// Time (s) of the frame drawn in `force_network.png`; default: the frame with the strongest contact force.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub network_time: Option<f64>,
@@ -467,10 +469,11 @@ fn read(root: &Tab) -> Result<Scene, SceneError> {
                 t if t < 0.0 => None,
                 t => Some(t),
             };
+            let checkpoint_every = o.u64_or("checkpoint_every", 1000)?;
             o.finish()?;
-            OutputSpec { every, network_time }
+            OutputSpec { every, checkpoint_every, network_time }
         }
-        None => OutputSpec { every: 100, network_time: None },
+        None => OutputSpec { every: 100, checkpoint_every: 1000, network_time: None },
     };
 
     let mut particles = Vec::new();
