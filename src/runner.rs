@@ -18,6 +18,8 @@ pub enum RunError {
     Interrupted { step: u64 },
     /// `--resume` could not continue.
     Resume(String),
+    /// The H5MD file could not be written.
+    Hdf5(String),
 }
 
 /// Set by the SIGINT/SIGTERM handler; the run loop stops cleanly after the current step.
@@ -35,6 +37,7 @@ impl std::fmt::Display for RunError {
                 "interrupted after step {step}; outputs flushed and checkpoint.json written: continue with the same command plus --resume"
             ),
             RunError::Resume(m) => write!(f, "cannot resume: {m}"),
+            RunError::Hdf5(m) => write!(f, "cannot write H5MD output: {m}"),
         }
     }
 }
@@ -160,6 +163,17 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
         None => (XyzWriter::create(&out.join(files[0]))?, ObservablesWriter::create(&out.join(files[1]))?),
     };
     let first_step = sim.system.state.step + 1;
+    let wants = |f: &str| scene.output.format.iter().any(|x| x == f);
+    if resume && wants("h5md") {
+        return Err(RunError::Resume("resuming H5MD output is not supported yet; drop \"h5md\" from output.format".into()));
+    }
+    #[cfg(feature = "hdf5")]
+    let mut h5 = if wants("h5md") {
+        Some(io::h5md::H5mdWriter::create(&out.join("trajectory.h5"), &sim.system, &resolved, sim.contact.is_some()).map_err(RunError::Hdf5)?)
+    } else {
+        None
+    };
+    let (use_xyz, use_csv) = (wants("xyz"), wants("csv"));
 
     let bar = if progress { ProgressBar::new(spec.steps) } else { ProgressBar::hidden() };
     bar.set_style(
@@ -186,10 +200,20 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
             }
             None => (Vec::new(), vec![0.0; 3 * sim.system.len()]),
         };
-        xyz.write_frame(&sim.system, &qp, &per_particle)?;
-        obs.write_frame(&sim.system)?;
+        if use_xyz {
+            xyz.write_frame(&sim.system, &qp, &per_particle)?;
+        }
+        if use_csv {
+            obs.write_frame(&sim.system)?;
+        }
+        #[cfg(feature = "hdf5")]
+        if let Some(h) = h5.as_mut() {
+            h.write_frame(&sim.system, &qp, &per_particle, &crate::io::observables::observe(&sim.system), &records).map_err(RunError::Hdf5)?;
+        }
         if let Some(w) = contacts_out.as_mut() {
-            w.write_frame(sim.system.state.step, sim.system.state.time, &records)?;
+            if use_csv {
+                w.write_frame(sim.system.state.step, sim.system.state.time, &records)?;
+            }
             let fmax = records.iter().map(|c| c.normal).fold(0.0, f64::max);
             // score: closeness to the requested time, else the strength of the strongest contact
             let score = match network_time {

@@ -3,6 +3,8 @@
 
 pub mod checkpoint;
 pub mod contacts;
+#[cfg(feature = "hdf5")]
+pub mod h5md;
 pub mod observables;
 pub mod xyz;
 

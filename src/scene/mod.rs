@@ -96,6 +96,8 @@ pub struct WallSpec {
 pub struct OutputSpec {
     /// Steps between frames, default 100 (frame 0 is always written).
     pub every: u64,
+    /// Output formats: any of "xyz", "csv", "h5md" (the last needs the `hdf5` build feature); default xyz, csv.
+    pub format: Vec<String>,
     /// Steps between checkpoints (`checkpoint.json`), default 1000; 0 writes none (an interrupt still does).
     pub checkpoint_every: u64,
     /// Time (s) of the frame drawn in `force_network.png`; default: the frame with the strongest contact force.
@@ -470,10 +472,11 @@ fn read(root: &Tab) -> Result<Scene, SceneError> {
                 t => Some(t),
             };
             let checkpoint_every = o.u64_or("checkpoint_every", 1000)?;
+            let format = read_formats(&o)?;
             o.finish()?;
-            OutputSpec { every, checkpoint_every, network_time }
+            OutputSpec { every, format, checkpoint_every, network_time }
         }
-        None => OutputSpec { every: 100, checkpoint_every: 1000, network_time: None },
+        None => OutputSpec { every: 100, format: vec!["xyz".into(), "csv".into()], checkpoint_every: 1000, network_time: None },
     };
 
     let mut particles = Vec::new();
@@ -544,6 +547,29 @@ fn read_particle(p: &Tab) -> Result<ParticleSpec, SceneError> {
     };
     p.finish()?;
     Ok(spec)
+}
+
+fn read_formats(o: &Tab) -> Result<Vec<String>, SceneError> {
+    let Some(v) = o.raw("format") else { return Ok(vec!["xyz".into(), "csv".into()]) };
+    let list: Vec<String> = match v {
+        toml::Value::String(s) => vec![s.clone()],
+        toml::Value::Array(a) => a.iter().map(|x| x.as_str().map(str::to_string)).collect::<Option<Vec<_>>>().ok_or_else(|| o.error("format", "expected strings, e.g. [\"xyz\", \"csv\", \"h5md\"]"))?,
+        _ => return Err(o.error("format", "expected a list of formats, e.g. [\"xyz\", \"csv\", \"h5md\"]")),
+    };
+    for f in &list {
+        match f.as_str() {
+            "xyz" | "csv" => {}
+            "h5md" if cfg!(feature = "hdf5") => {}
+            "h5md" => {
+                return Err(o.error(
+                    "format",
+                    "\"h5md\" needs the hdf5 feature: build with `cargo build --release --features hdf5` (needs libhdf5-dev)",
+                ))
+            }
+            other => return Err(o.error("format", format!("unknown format \"{other}\"; use xyz, csv or h5md"))),
+        }
+    }
+    Ok(list)
 }
 
 fn read_materials(root: &Tab) -> Result<std::collections::BTreeMap<String, MaterialSpec>, SceneError> {

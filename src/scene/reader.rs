@@ -145,6 +145,11 @@ impl<'a> Tab<'a> {
         }
     }
 
+    /// The raw value of a key, if present (for keys with several accepted shapes).
+    pub fn raw(&self, key: &'static str) -> Option<&'a Value> {
+        self.get(key)
+    }
+
     /// An optional string.
     pub fn opt_str(&self, key: &'static str) -> Result<Option<String>, SceneError> {
         match self.get(key) {
