@@ -164,14 +164,13 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
     };
     let first_step = sim.system.state.step + 1;
     let wants = |f: &str| scene.output.format.iter().any(|x| x == f);
-    if resume && wants("h5md") {
-        return Err(RunError::Resume("resuming H5MD output is not supported yet; drop \"h5md\" from output.format".into()));
-    }
     #[cfg(feature = "hdf5")]
-    let mut h5 = if wants("h5md") {
-        Some(io::h5md::H5mdWriter::create(&out.join("trajectory.h5"), &sim.system, &resolved, sim.contact.is_some()).map_err(RunError::Hdf5)?)
-    } else {
-        None
+    let mut h5 = match (wants("h5md"), &ck) {
+        (false, _) => None,
+        (true, Some(c)) => Some(io::h5md::H5mdWriter::resume(&out.join("trajectory.h5"), c.frames as usize).map_err(RunError::Hdf5)?),
+        (true, None) => {
+            Some(io::h5md::H5mdWriter::create(&out.join("trajectory.h5"), &sim.system, &resolved, sim.contact.is_some()).map_err(RunError::Hdf5)?)
+        }
     };
     let (use_xyz, use_csv) = (wants("xyz"), wants("csv"));
 

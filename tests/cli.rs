@@ -196,3 +196,25 @@ fn chart_maps_stability_and_cost() {
         assert_eq!(status("exponential", r, "kinetic temperature"), "accurate", "exponential at dt/tau = {r}");
     }
 }
+
+#[test]
+fn a_full_disk_is_reported_as_such() {
+    let out = tmp("full");
+    std::fs::create_dir_all(&out).expect("dir");
+    // trajectory.xyz is a link to /dev/full: every write fails with ENOSPC
+    if std::os::unix::fs::symlink("/dev/full", out.join("trajectory.xyz")).is_err() || !Path::new("/dev/full").exists() {
+        return;
+    }
+    let (ok, _, err) = run(&["run", "configs/settling_doublet.toml", "--out", out.to_str().expect("utf8"), "--set", "integrator.steps=10"]);
+    assert!(!ok);
+    assert!(err.contains("disk is full") && !err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn an_empty_scene_file_is_an_error() {
+    let dir = tmp("empty");
+    std::fs::create_dir_all(&dir).expect("dir");
+    std::fs::write(dir.join("empty.toml"), "").expect("write");
+    let (ok, _, err) = run(&["check", dir.join("empty.toml").to_str().expect("utf8")]);
+    assert!(!ok && err.lines().count() == 1 && err.contains("empty.toml") && err.contains("missing table [fluid]"), "{err}");
+}

@@ -36,3 +36,43 @@ print("ok")
     let o = Command::new("python3").args(["-c", script, out.join("trajectory.h5").to_str().expect("utf8")]).output().expect("python3");
     assert!(o.status.success(), "h5py check failed: {}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
 }
+
+#[test]
+fn h5md_resume_is_bit_identical() {
+    let base = std::env::temp_dir().join(format!("dhd-h5md-resume-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    let args = |out: &std::path::Path| -> Vec<String> {
+        let mut v: Vec<String> = ["run", "configs/colloid_cloud.toml", "--out"].iter().map(|s| s.to_string()).collect();
+        v.push(out.to_str().expect("utf8").into());
+        for s in ["integrator.steps=60", "output.every=5", "output.checkpoint_every=10", "output.format=[\"xyz\", \"csv\", \"h5md\"]"] {
+            v.push("--set".into());
+            v.push(s.into());
+        }
+        v
+    };
+    let (a, b) = (base.join("a"), base.join("b"));
+    let bin = env!("CARGO_BIN_EXE_dhd");
+    assert!(Command::new(bin).args(args(&a)).output().expect("run").status.success());
+    let mut child = Command::new(bin).args(args(&b)).stdout(std::process::Stdio::null()).stderr(std::process::Stdio::null()).spawn().expect("spawn");
+    let t = std::time::Instant::now();
+    while !b.join("checkpoint.json").exists() && t.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(30));
+    let _ = child.kill();
+    let _ = child.wait();
+    let mut resume = args(&b);
+    resume.push("--resume".into());
+    let o = Command::new(bin).args(&resume).output().expect("resume");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let script = r#"
+import sys, h5py, numpy as np
+a, b = h5py.File(sys.argv[1], 'r'), h5py.File(sys.argv[2], 'r')
+for k in ['particles/all/position/value', 'particles/all/velocity/value', 'particles/all/position/step', 'observables/temperature_kinetic/value']:
+    assert a[k].shape == b[k].shape, (k, a[k].shape, b[k].shape)
+    assert np.array_equal(a[k][()], b[k][()]), k
+print("ok")
+"#;
+    let o = Command::new("python3").args(["-c", script, a.join("trajectory.h5").to_str().expect("utf8"), b.join("trajectory.h5").to_str().expect("utf8")]).output().expect("python3");
+    assert!(o.status.success(), "{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+}

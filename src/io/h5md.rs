@@ -132,6 +132,58 @@ impl H5mdWriter {
         build().map_err(&err)
     }
 
+    /// Reopens a file written by [`create`](Self::create) and cuts every dataset back to its first `frames`
+    /// frames (resuming from a checkpoint), so that appending continues it exactly.
+    pub fn resume(path: &Path, frames: usize) -> Result<Self> {
+        let err = e(path);
+        let file = File::open_rw(path).map_err(&err)?;
+        let open = || -> hdf5::Result<H5mdWriter> {
+            let n = file.dataset("particles/all/radius")?.shape()[0];
+            let el = |base: &str, width: usize| -> hdf5::Result<Element> {
+                Ok(Element {
+                    step: file.dataset(&format!("{base}/step"))?,
+                    time: file.dataset(&format!("{base}/time"))?,
+                    value: file.dataset(&format!("{base}/value"))?,
+                    width,
+                })
+            };
+            let mut particles = Vec::new();
+            for (name, w) in [("position", 3), ("velocity", 3), ("angular_velocity", 3), ("orientation", 4), ("force", 3), ("contact_force", 3)] {
+                let x = el(&format!("particles/all/{name}"), w)?;
+                x.step.resize(frames)?;
+                x.time.resize(frames)?;
+                x.value.resize((frames, n, w))?;
+                particles.push(x);
+            }
+            let mut observables = Vec::new();
+            for (name, _) in OBSERVABLES {
+                let x = el(&format!("observables/{name}"), 1)?;
+                for d in [&x.step, &x.time, &x.value] {
+                    d.resize(frames)?;
+                }
+                observables.push(x);
+            }
+            let (contacts, rows) = if file.link_exists("contacts") {
+                let d = |name: &str| file.dataset(&format!("contacts/{name}"));
+                let sets = [d("step")?, d("time")?, d("offset")?, d("pair")?, d("overlap")?, d("normal_force")?, d("tangential_force")?];
+                let offsets: Vec<i64> = sets[2].read_raw()?;
+                let rows = offsets.get(frames).map_or(sets[3].shape()[0], |&o| o as usize);
+                for k in 0..3 {
+                    sets[k].resize(frames)?;
+                }
+                sets[3].resize((rows, 2))?;
+                sets[4].resize(rows)?;
+                sets[5].resize(rows)?;
+                sets[6].resize((rows, 3))?;
+                (Some(sets), rows)
+            } else {
+                (None, 0)
+            };
+            Ok(H5mdWriter { file: file.clone(), path: path.to_path_buf(), n, frames, particles, observables, contacts, contact_rows: rows })
+        };
+        open().map_err(&err)
+    }
+
     /// Appends one frame; `qp` (6N) and `contact` (3N) as in the XYZ writer.
     pub fn write_frame(&mut self, system: &System, qp: &[f64], contact: &[f64], obs: &[f64; 11], contacts: &[ContactRecord]) -> Result<()> {
         let path = self.path.clone();
