@@ -169,7 +169,17 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
         (false, _) => None,
         (true, Some(c)) => Some(io::h5md::H5mdWriter::resume(&out.join("trajectory.h5"), c.frames as usize).map_err(RunError::Hdf5)?),
         (true, None) => {
-            Some(io::h5md::H5mdWriter::create(&out.join("trajectory.h5"), &sim.system, &resolved, sim.contact.is_some()).map_err(RunError::Hdf5)?)
+            let p = [
+                ("dt", spec.dt.to_string()),
+                ("steps", spec.steps.to_string()),
+                ("seed", spec.seed.to_string()),
+                ("scheme", spec.scheme.clone()),
+                ("model", scene.hydrodynamics.model.clone()),
+                ("viscosity", scene.fluid.viscosity.to_string()),
+                ("temperature", scene.fluid.temperature.to_string()),
+                ("fluid_density", scene.fluid.density.to_string()),
+            ];
+            Some(io::h5md::H5mdWriter::create(&out.join("trajectory.h5"), &sim.system, &resolved, &p, sim.contact.is_some()).map_err(RunError::Hdf5)?)
         }
     };
     let (use_xyz, use_csv) = (wants("xyz"), wants("csv"));
@@ -301,6 +311,10 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
         "program": "dhd",
         "version": env!("CARGO_PKG_VERSION"),
         "scene": scene_path.display().to_string(),
+        "resolved_scene": "scene.resolved.toml",
+        "scene_hash": scene_hash,
+        "command": std::env::args().collect::<Vec<_>>(),
+        "resumed_from_step": ck.as_ref().map(|c| c.step),
         "seed": spec.seed,
         "threads": rayon::current_num_threads(),
         "particles": scene.particles.len(),

@@ -55,7 +55,7 @@ fn brownian_pair_runs_and_writes_every_output() {
     assert!(lines.next().expect("header").starts_with("step,time,kinetic_translational,kinetic_rotational,temperature_kinetic"));
     assert_eq!(lines.count(), 11);
     let info: String = std::fs::read_to_string(out.join("run.json")).expect("run.json");
-    for key in ["\"version\"", "\"seed\": 1", "\"threads\"", "\"wall_time_s\"", "\"steps_per_second\"", "\"completed\""] {
+    for key in ["\"version\"", "\"seed\": 1", "\"threads\"", "\"wall_time_s\"", "\"steps_per_second\"", "\"completed\"", "\"scene_hash\"", "\"command\""] {
         assert!(info.contains(key), "run.json lacks {key}: {info}");
     }
     // the resolved scene repeats the run exactly
@@ -139,6 +139,7 @@ fn a_diverging_run_stops_with_step_and_particle_and_keeps_its_frames() {
     assert_eq!(read_xyz(&out.join("trajectory.xyz")).len(), 1, "frame 0 kept");
     let info = std::fs::read_to_string(out.join("run.json")).expect("run.json");
     assert!(info.contains("failed"), "{info}");
+    assert!(out.join("checkpoint-failed.json").exists(), "diagnostic checkpoint of the last good state");
 }
 
 #[test]

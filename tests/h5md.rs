@@ -28,6 +28,7 @@ assert f['particles/all/orientation/value'].shape == (21, 2, 4)
 assert f['particles/all/radius'][0] == 1e-3
 assert f['observables/kinetic_translational/value'].shape == (21,)
 assert 'young' in f['parameters'].attrs['scene']
+assert f['parameters'].attrs['dt'] == 1e-3 and f['parameters'].attrs['steps'] == 40
 c = f['contacts']
 assert c['pair'].shape[1] == 2 and c['pair'].shape[0] == c['normal_force'].shape[0] > 0
 assert (c['pair'][:, 1] == -1).any()   # a wall contact

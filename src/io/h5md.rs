@@ -78,7 +78,8 @@ const OBSERVABLES: [(&str, &str); 11] = [
 ];
 
 impl H5mdWriter {
-    pub fn create(path: &Path, system: &System, scene_toml: &str, with_contacts: bool) -> Result<Self> {
+    /// `parameters`: scalar scene parameters stored as attributes of `/parameters` beside the scene text.
+    pub fn create(path: &Path, system: &System, scene_toml: &str, parameters: &[(&str, String)], with_contacts: bool) -> Result<Self> {
         let err = e(path);
         let file = File::create(path).map_err(&err)?;
         let build = || -> hdf5::Result<H5mdWriter> {
@@ -112,6 +113,12 @@ impl H5mdWriter {
             let params = file.create_group("parameters")?;
             text_attr(&params, "scene", scene_toml)?;
             params.new_attr::<i64>().shape(()).create("particles")?.write_scalar(&(n as i64))?;
+            for (name, value) in parameters {
+                match value.parse::<f64>() {
+                    Ok(x) => params.new_attr::<f64>().shape(()).create(*name)?.write_scalar(&x)?,
+                    Err(_) => text_attr(&params, name, value)?,
+                }
+            }
             let contacts = if with_contacts {
                 let c = file.create_group("contacts")?;
                 let d1 = |name: &str| c.new_dataset::<f64>().chunk(1024).shape(0..).create(name);
