@@ -119,11 +119,14 @@ fn free_spheres(scheme: &'static str, ratio: f64, out: &mut Vec<Point>) {
     push("long-time diffusion coefficient", mx / (2.0 * t), sx / (2.0 * t), d * (1.0 - (1.0 - (-t / tau).exp()) * tau / t));
 }
 
-fn doublet(scheme: &'static str, per_tau: f64) -> Option<(nalgebra::Vector3<f64>, f64)> {
+/// The settling unequal doublet shared by `dhd chart` and the `deterministic_limit` case: glass spheres
+/// of 10 and 6 um (RPY, kT = 0), the large one overtaking the small one so that `R` changes, run for
+/// `taus` relaxation times of the large sphere at `dt = tau / per_tau`. Returns the scene, the steps and dt.
+pub fn doublet_scene(scheme: &str, per_tau: f64, taus: f64) -> (Scene, u64, f64) {
     let (a, rho) = (1e-5, 2500.0);
     let tau = 2.0 * rho * a * a / (9.0 * MU);
     let dt = tau / per_tau;
-    let steps = (DOUBLET_TAUS * per_tau).round().max(1.0) as u64;
+    let steps = (taus * per_tau).round().max(1.0) as u64;
     let text = format!(
         "[fluid]\nviscosity = {MU:e}\ndensity = 1000.0\n[gravity]\nacceleration = [0.0, 0.0, -9.81]\n[hydrodynamics]\nmodel = \"rpy\"\n\
          [integrator]\nscheme = \"{scheme}\"\ndt = {dt:e}\nsteps = {steps}\n\
@@ -131,7 +134,12 @@ fn doublet(scheme: &'static str, per_tau: f64) -> Option<(nalgebra::Vector3<f64>
          [[particles]]\nposition = [3.0e-5, 0.0, 1.0e-5]\nradius = {:e}\ndensity = {rho}\n",
         0.6 * a
     );
-    let mut sim = Scene::parse(&text, "chart", &[]).expect("doublet").simulation();
+    (Scene::parse(&text, "doublet", &[]).expect("doublet scene"), steps, dt)
+}
+
+fn doublet(scheme: &'static str, per_tau: f64) -> Option<(nalgebra::Vector3<f64>, f64)> {
+    let (scene, steps, dt) = doublet_scene(scheme, per_tau, DOUBLET_TAUS);
+    let mut sim = scene.simulation();
     let t0 = Instant::now();
     for _ in 0..steps {
         sim.step().ok()?;

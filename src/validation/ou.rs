@@ -391,18 +391,8 @@ const DOUBLET_TAUS: f64 = 400.0;
 /// kT = 0; the large one overtakes the small one, so the configuration and `R` change) after
 /// `DOUBLET_TAUS` tau, with `scheme` at `dt = tau / per_tau`.
 fn doublet_end(scheme: &str, per_tau: f64) -> Vector3<f64> {
-    let (a, rho) = (1e-5, 2500.0);
-    let tau = 2.0 * rho * a * a / (9.0 * MU);
-    let dt = tau / per_tau;
-    let steps = (DOUBLET_TAUS * per_tau).round() as u64;
-    let text = format!(
-        "[fluid]\nviscosity = {MU:e}\ndensity = 1000.0\n[gravity]\nacceleration = [0.0, 0.0, -9.81]\n[hydrodynamics]\nmodel = \"rpy\"\n\
-         [integrator]\nscheme = \"{scheme}\"\ndt = {dt:e}\nsteps = {steps}\n\
-         [[particles]]\nposition = [0.0, 0.0, 0.0]\nradius = {a:e}\ndensity = {rho}\n\
-         [[particles]]\nposition = [3.0e-5, 0.0, 1.0e-5]\nradius = {:e}\ndensity = {rho}\n",
-        0.6 * a
-    );
-    let mut sim = crate::scene::Scene::parse(&text, "validation/doublet", &[]).expect("doublet").simulation();
+    let (scene, steps, _) = crate::chart::doublet_scene(scheme, per_tau, DOUBLET_TAUS);
+    let mut sim = scene.simulation();
     for _ in 0..steps {
         sim.step().expect("doublet step");
     }
