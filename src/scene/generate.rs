@@ -2,7 +2,8 @@
 //! placement in a box). Both expand into plain particles in `scene.resolved.toml`.
 
 use super::reader::Tab;
-use super::{read_material, ParticleSpec, SceneError};
+use super::parse::read_material;
+use super::{ParticleSpec, SceneError};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

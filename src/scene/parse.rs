@@ -1,0 +1,244 @@
+//! Reading a scene table into a [`Scene`]: every key, its default and its check.
+
+use super::error::SceneError;
+use super::generate;
+use super::reader::Tab;
+use super::*;
+
+fn positive(t: &Tab, key: &'static str, v: f64, what: &str) -> Result<f64, SceneError> {
+    if v > 0.0 {
+        Ok(v)
+    } else {
+        Err(t.error(key, format!("must be positive ({what})")))
+    }
+}
+
+fn non_negative(t: &Tab, key: &'static str, v: f64, what: &str) -> Result<f64, SceneError> {
+    if v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(t.error(key, format!("must be zero or positive ({what})")))
+    }
+}
+
+pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
+    let missing = |name: &str, hint: &str| {
+        SceneError::new(&root.error(name, "").source, name, None, format!("missing table [{name}]; {hint}"))
+    };
+    let hydrodynamics = read_hydro(root)?;
+    let dry = hydrodynamics.model == "none";
+    let fluid = match root.table("fluid")? {
+        Some(f) => {
+            let viscosity = if dry {
+                non_negative(&f, "viscosity", f.f64_or("viscosity", 0.0)?, "Pa s")?
+            } else {
+                positive(&f, "viscosity", f.f64_req("viscosity", "Pa s, e.g. 1.0e-3 for water")?, "Pa s")?
+            };
+            let spec = FluidSpec {
+                viscosity,
+                density: non_negative(&f, "density", f.f64_or("density", 0.0)?, "kg/m^3")?,
+                temperature: non_negative(&f, "temperature", f.f64_or("temperature", 0.0)?, "K; 0 means non-Brownian")?,
+                velocity: f.vec3_or("velocity", [0.0; 3])?,
+            };
+            if dry && spec.temperature > 0.0 {
+                return Err(f.error("temperature", "hydrodynamics.model = \"none\" has no fluid to be Brownian in; set 0 or choose a model"));
+            }
+            f.finish()?;
+            spec
+        }
+        None if dry => FluidSpec { viscosity: 0.0, density: 0.0, temperature: 0.0, velocity: [0.0; 3] },
+        None => return Err(missing("fluid", "add [fluid] with viscosity = ... (Pa s), or hydrodynamics.model = \"none\" for dry grains")),
+    };
+
+    let gravity = match root.table("gravity")? {
+        Some(g) => {
+            let a = g.vec3_or("acceleration", [0.0; 3])?;
+            g.finish()?;
+            GravitySpec { acceleration: a }
+        }
+        None => GravitySpec { acceleration: [0.0; 3] },
+    };
+
+    let it = root.table("integrator")?.ok_or_else(|| missing("integrator", "add [integrator] with dt and steps"))?;
+    let scheme = it.str_or("scheme", "drag-implicit")?;
+    if integrate::by_name(&scheme).is_none() {
+        return Err(it.error("scheme", format!("unknown scheme; use one of {}", integrate::SCHEMES.join(", "))));
+    }
+    let dt = positive(&it, "dt", it.f64_req("dt", "time step in s, e.g. 1.0e-7")?, "time step in s")?;
+    let steps = it.u64_or("steps", 0)?;
+    if steps == 0 {
+        return Err(it.error("steps", "must be a positive whole number of steps; add e.g. `steps = 1000`"));
+    }
+    let seed = it.u64_or("seed", 1)?;
+    if seed > i64::MAX as u64 {
+        return Err(it.error("seed", "must be below 2^63"));
+    }
+    let substeps_per_collision = it.f64_or("substeps_per_collision", 50.0)?;
+    if substeps_per_collision < 50.0 {
+        return Err(it.error("substeps_per_collision", "must be at least 50 (PHYSICS.md §5.6: sub-steps of at most t_c / 50)"));
+    }
+    let hydro_refresh = positive(&it, "hydro_refresh", it.f64_or("hydro_refresh", 0.1)?, "fraction of a radius")?;
+    it.finish()?;
+    let integrator = IntegratorSpec { scheme, dt, steps, seed, substeps_per_collision, hydro_refresh };
+
+    let output = match root.table("output")? {
+        Some(o) => {
+            let every = o.u64_or("every", 100)?;
+            if every == 0 {
+                return Err(o.error("every", "must be at least 1 (steps between frames)"));
+            }
+            let network_time = match o.f64_or("network_time", -1.0)? {
+                t if t < 0.0 => None,
+                t => Some(t),
+            };
+            let checkpoint_every = o.u64_or("checkpoint_every", 1000)?;
+            let format = read_formats(&o)?;
+            o.finish()?;
+            OutputSpec { every, format, checkpoint_every, network_time }
+        }
+        None => OutputSpec { every: 100, format: vec!["xyz".into(), "csv".into()], checkpoint_every: 1000, network_time: None },
+    };
+
+    let mut particles = Vec::new();
+    for p in root.tables("particles")? {
+        particles.push(read_particle(&p)?);
+    }
+    particles.extend(generate::lattices(&root.tables("lattice")?)?);
+    particles.extend(generate::random(&root.tables("random")?)?);
+    let materials = read_materials(root)?;
+    let walls = read_walls(root)?;
+    if particles.is_empty() {
+        return Err(SceneError::new(
+            &root.error("particles", "").source,
+            "particles",
+            None,
+            "the scene has no particles; add at least one [[particles]] table (or a [[lattice]] / [[random]] generator)",
+        ));
+    }
+    root.finish()?;
+    Ok(Scene { fluid, gravity, hydrodynamics, integrator, output, materials, walls, particles })
+}
+
+fn read_hydro(root: &Tab) -> Result<HydroSpec, SceneError> {
+    let lub = LubricationParams::default();
+    let hydrodynamics = match root.table("hydrodynamics")? {
+        Some(h) => {
+            let model = h.str_or("model", "rpy")?;
+            if Model::parse(&model).is_none() {
+                return Err(h.error("model", format!("unknown model; use one of {}", Model::NAMES.join(", "))));
+            }
+            let roughness = positive(&h, "roughness", h.f64_or("roughness", lub.roughness)?, "relative gap 2h/(a_i + a_j), e.g. 1e-3")?;
+            let cutoff = h.f64_or("lubrication_cutoff", lub.cutoff)?;
+            if !(cutoff > roughness && cutoff <= XI_MAX) {
+                return Err(h.error(
+                    "lubrication_cutoff",
+                    format!("must lie between hydrodynamics.roughness and {XI_MAX} (relative gap 2h/(a_i + a_j))"),
+                ));
+            }
+            h.finish()?;
+            HydroSpec { model, roughness, lubrication_cutoff: cutoff }
+        }
+        None => HydroSpec { model: "rpy".into(), roughness: lub.roughness, lubrication_cutoff: lub.cutoff },
+    };
+    Ok(hydrodynamics)
+}
+
+/// The material keys shared by `[[particles]]` and generators: radius (m) and density (kg/m^3).
+pub(super) fn read_material(p: &Tab) -> Result<(f64, f64), SceneError> {
+    let radius = positive(p, "radius", p.f64_req("radius", "sphere radius in m, e.g. 1.0e-6")?, "radius in m")?;
+    let density = positive(p, "density", p.f64_req("density", "kg/m^3, e.g. 1050.0")?, "kg/m^3")?;
+    Ok((radius, density))
+}
+
+fn read_particle(p: &Tab) -> Result<ParticleSpec, SceneError> {
+    let position = p.vec3_req("position", "centre in m")?;
+    let (radius, density) = read_material(p)?;
+    let orientation = read_quaternion(p)?;
+    let spec = ParticleSpec {
+        position,
+        radius,
+        density,
+        velocity: p.vec3_or("velocity", [0.0; 3])?,
+        angular_velocity: p.vec3_or("angular_velocity", [0.0; 3])?,
+        force: p.vec3_or("force", [0.0; 3])?,
+        torque: p.vec3_or("torque", [0.0; 3])?,
+        orientation,
+        material: p.opt_str("material")?,
+    };
+    p.finish()?;
+    Ok(spec)
+}
+
+fn read_formats(o: &Tab) -> Result<Vec<String>, SceneError> {
+    let Some(v) = o.raw("format") else { return Ok(vec!["xyz".into(), "csv".into()]) };
+    let list: Vec<String> = match v {
+        toml::Value::String(s) => vec![s.clone()],
+        toml::Value::Array(a) => a.iter().map(|x| x.as_str().map(str::to_string)).collect::<Option<Vec<_>>>().ok_or_else(|| o.error("format", "expected strings, e.g. [\"xyz\", \"csv\", \"h5md\"]"))?,
+        _ => return Err(o.error("format", "expected a list of formats, e.g. [\"xyz\", \"csv\", \"h5md\"]")),
+    };
+    for f in &list {
+        match f.as_str() {
+            "xyz" | "csv" => {}
+            "h5md" if cfg!(feature = "hdf5") => {}
+            "h5md" => {
+                return Err(o.error(
+                    "format",
+                    "\"h5md\" needs the hdf5 feature: build with `cargo build --release --features hdf5` (needs libhdf5-dev)",
+                ))
+            }
+            other => return Err(o.error("format", format!("unknown format \"{other}\"; use xyz, csv or h5md"))),
+        }
+    }
+    Ok(list)
+}
+
+fn read_materials(root: &Tab) -> Result<std::collections::BTreeMap<String, MaterialSpec>, SceneError> {
+    let mut out = std::collections::BTreeMap::new();
+    let Some(t) = root.table("materials")? else { return Ok(out) };
+    for (name, m) in t.any_tables()? {
+        let young = positive(&m, "young", m.f64_req("young", "Young's modulus in Pa, e.g. 4.0e7")?, "Young's modulus in Pa")?;
+        let poisson = m.f64_req("poisson", "Poisson ratio, e.g. 0.4")?;
+        if !(poisson > -1.0 && poisson <= 0.5) {
+            return Err(m.error("poisson", "must lie in (-1, 0.5]"));
+        }
+        let spec = MaterialSpec {
+            young,
+            poisson,
+            damping: non_negative(&m, "damping", m.f64_or("damping", 0.0)?, "dissipative constant A in s")?,
+            friction: non_negative(&m, "friction", m.f64_or("friction", 0.0)?, "Coulomb coefficient")?,
+            tangential_damping: non_negative(&m, "tangential_damping", m.f64_or("tangential_damping", 0.0)?, "N s/m")?,
+        };
+        m.finish()?;
+        out.insert(name, spec);
+    }
+    Ok(out)
+}
+
+fn read_walls(root: &Tab) -> Result<Vec<WallSpec>, SceneError> {
+    let mut out = Vec::new();
+    for w in root.tables("walls")? {
+        let point = w.vec3_req("point", "a point of the plane, m")?;
+        let n = w.vec3_req("normal", "normal pointing into the particles' region")?;
+        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        if !(len > 0.0) {
+            return Err(w.error("normal", "must be a non-zero vector"));
+        }
+        let material = w.opt_str("material")?.ok_or_else(|| w.error("material", "missing; name a [materials.NAME] table"))?;
+        w.finish()?;
+        out.push(WallSpec { point, normal: n.map(|c| c / len), material });
+    }
+    Ok(out)
+}
+
+fn read_quaternion(p: &Tab) -> Result<[f64; 4], SceneError> {
+    let key = "orientation";
+    let v = p.f64s_or(key, &[0.0, 0.0, 0.0, 1.0])?;
+    if v.len() != 4 {
+        return Err(p.error(key, format!("expected 4 numbers [x, y, z, w], found {}", v.len())));
+    }
+    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if !(norm > 0.0) {
+        return Err(p.error(key, "a zero quaternion is not an orientation; use [0, 0, 0, 1] for none"));
+    }
+    Ok([v[0] / norm, v[1] / norm, v[2] / norm, v[3] / norm])
+}
