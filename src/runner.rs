@@ -84,6 +84,18 @@ pub fn plan(scene: &Scene) -> Vec<String> {
     }
     if scene.fluid.temperature == 0.0 {
         p.push("temperature = 0: no Brownian force, no factor of R".into());
+    } else if model.near_field() {
+        let how = match scene.integrator.scheme.as_str() {
+            "drag-implicit" => "Fixman midpoint: one more hydrodynamic update and Cholesky per step",
+            "exponential" => "random finite differences, weighted per mode: two more updates per step",
+            "overdamped" => "random finite differences: two more updates per step",
+            _ => "none needed (explicit resolves tau)",
+        };
+        if scene.integrator.drift_correction || scene.integrator.scheme == "explicit" {
+            p.push(format!("drift kT div M (PHYSICS.md §5.5): {how}"));
+        } else {
+            p.push("drift correction OFF (integrator.drift_correction = false): the equilibrium is wrong once dt > tau".into());
+        }
     }
     let sys = scene.system();
     let tau = sys

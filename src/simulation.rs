@@ -141,7 +141,7 @@ impl Simulation {
                 }
             }
             h = h.min(remaining);
-            if !first && self.moved_beyond(&anchor) {
+            if !first && (self.integrator.fresh_hydrodynamics() || self.moved_beyond(&anchor)) {
                 self.hydro.update(&self.system).map_err(pd)?;
                 anchor.clone_from(&self.system.state.positions);
                 self.refreshes += 1;

@@ -69,3 +69,8 @@ fn schemes() {
 fn deterministic_limit() {
     case("deterministic_limit");
 }
+
+#[test]
+fn pair_equilibrium() {
+    case("pair_equilibrium");
+}

@@ -73,3 +73,26 @@ pub fn for_system(system: &System) -> Vec<Box<dyn Force>> {
     }
     f
 }
+
+/// A harmonic trap (an optical tweezer) holding every particle near `centre`: `F_i = -k (x_i - centre)`,
+/// potential `k |x_i - centre|^2 / 2`. Used by the equilibrium validation, where it confines a pair without
+/// walls, so that the Boltzmann distribution of the separation is known in closed form.
+pub struct HarmonicTrap {
+    pub centre: nalgebra::Vector3<f64>,
+    /// N/m.
+    pub stiffness: f64,
+}
+
+impl Force for HarmonicTrap {
+    fn name(&self) -> &'static str {
+        "harmonic trap"
+    }
+    fn add(&self, system: &System, q: &mut [f64]) {
+        for (i, x) in system.state.positions.iter().enumerate() {
+            let f = -(x - self.centre) * self.stiffness;
+            for k in 0..3 {
+                q[6 * i + k] += f[k];
+            }
+        }
+    }
+}

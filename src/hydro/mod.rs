@@ -151,9 +151,10 @@ impl Hydrodynamics {
         self.model
     }
 
-    /// A second, independent set of buffers for the same model (for evaluations at displaced configurations).
-    pub fn fresh(&self, system: &System) -> Hydrodynamics {
-        Hydrodynamics::new(self.model, system, self.brownian, self.lub)
+    /// A second, independent set of buffers for the same model (for evaluations at displaced
+    /// configurations); `factor_r` as in [`new`](Self::new)'s `brownian`.
+    pub fn fresh(&self, system: &System, factor_r: bool) -> Hydrodynamics {
+        Hydrodynamics::new(self.model, system, factor_r, self.lub)
     }
 
     /// Makes [`update`](Self::update) factor `R` even without noise (schemes that solve with `R`).

@@ -1,5 +1,6 @@
 //! Drag-implicit (semi-implicit) Euler, PHYSICS.md §5.2.
 
+use super::drift::{self, Midpoint};
 use super::{advance_configuration, background_velocity, Integrator, Noise, SchemeError};
 use crate::hydro::Hydrodynamics;
 use crate::system::System;
@@ -13,7 +14,13 @@ use crate::system::System;
 /// - the kinetic temperature is biased low, `T / (1 + dt / (2 tau))`;
 /// - first order in `dt` for deterministic trajectories.
 ///
-/// Cost per step: one Cholesky of `M_m + dt R` (dense models), one solve.
+/// - with a near-field model and `kT > 0`, `R` is re-evaluated at the predicted midpoint
+///   `x + u* dt / 2` and the step retaken with the same noise (Fixman's midpoint, [`drift`]), so that the
+///   drift `kT div M` is kept when `dt >> tau` and the equilibrium of a pair under lubrication is the
+///   Boltzmann one (validation case `pair_equilibrium`).
+///
+/// Cost per step: one Cholesky of `M_m + dt R` (dense models), one solve; the midpoint adds one
+/// hydrodynamic update without the noise factor, a second Cholesky and solve.
 #[derive(Default)]
 pub struct DragImplicit {
     mass: Vec<f64>,
@@ -22,6 +29,10 @@ pub struct DragImplicit {
     rhs: Vec<f64>,
     xi: Vec<f64>,
     work: Vec<f64>,
+    /// `M_m u + dt (Q_p + R u_inf) + sqrt(2 kT dt) L xi`, kept for the midpoint corrector.
+    force: Vec<f64>,
+    midpoint: Option<Midpoint>,
+    no_drift: bool,
 }
 
 impl Integrator for DragImplicit {
@@ -29,7 +40,11 @@ impl Integrator for DragImplicit {
         "drag-implicit"
     }
 
-    fn setup(&mut self, system: &System, _hydro: &mut Hydrodynamics) {
+    fn set_drift_correction(&mut self, on: bool) {
+        self.no_drift = !on;
+    }
+
+    fn setup(&mut self, system: &System, hydro: &mut Hydrodynamics) {
         let n = 6 * system.len();
         self.mass = system.mass_diagonal();
         self.u_inf = background_velocity(system);
@@ -37,6 +52,8 @@ impl Integrator for DragImplicit {
         self.rhs = vec![0.0; n];
         self.xi = vec![0.0; n];
         self.work = vec![0.0; n];
+        self.midpoint = (drift::needed(system, hydro) && !self.no_drift).then(|| Midpoint::new(system, hydro));
+        self.force = if self.midpoint.is_some() { vec![0.0; n] } else { Vec::new() };
     }
 
     fn integrate(
@@ -66,7 +83,15 @@ impl Integrator for DragImplicit {
                 self.rhs[k] += s * self.work[k];
             }
         }
-        hydro.solve_shifted(&self.mass, dt, &mut self.rhs)?;
+        if let Some(mid) = &mut self.midpoint {
+            self.force.copy_from_slice(&self.rhs);
+            hydro.solve_shifted(&self.mass, dt, &mut self.rhs)?;
+            let h = mid.at(system, &self.rhs, dt)?;
+            self.rhs.copy_from_slice(&self.force);
+            h.solve_shifted(&self.mass, dt, &mut self.rhs)?;
+        } else {
+            hydro.solve_shifted(&self.mass, dt, &mut self.rhs)?;
+        }
         system.state.velocity.copy_from_slice(&self.rhs);
         advance_configuration(system, dt);
         Ok(())

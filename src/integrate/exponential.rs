@@ -1,6 +1,7 @@
 //! Exact Ornstein-Uhlenbeck update at frozen `R` and forces, PHYSICS.md §5.3 (Chandrasekhar 1943;
 //! Ermak & Buckholz 1980).
 
+use super::drift::{self, RandomFiniteDifference};
 use super::{background_velocity, displace, Integrator, Noise, SchemeError};
 use crate::hydro::Hydrodynamics;
 use crate::system::System;
@@ -11,6 +12,9 @@ use crate::system::System;
 /// `Var y' = kT (1 - e^2)`, `Var Y = (2 kT / lambda^2) [lambda h - 2 (1 - e) + (1 - e^2)/2]`,
 /// `Cov = kT (1 - e)^2 / lambda`, `e = exp(-lambda h)`.
 ///
+/// With a near-field model and `kT > 0` the drift force `kT R div M` (random finite differences) is added
+/// per mode with the weight [`drift_weight`], so that the overdamped drift is kept when `dt >> tau`.
+///
 /// Properties: exact equipartition, velocity autocorrelation and diffusion at any `dt` for frozen `R` and
 /// forces; stable for every `dt`. Cost: a symmetric eigendecomposition per hydrodynamic update (about ten
 /// Cholesky factorisations), nothing for diagonal models.
@@ -19,6 +23,23 @@ pub struct Exponential {
     mass: Vec<f64>,
     u_inf: Vec<f64>,
     buf: [Vec<f64>; 4],
+    rfd: Option<RandomFiniteDifference>,
+    no_drift: bool,
+}
+
+/// Weight of the drift force `kT R div M` in a mode with `x = lambda dt` (module docs of [`drift`] for
+/// why a drift is missing): the exact dynamics, started from a Maxwellian velocity, moves a particle in a
+/// mobility gradient by `kT M' tau [x - 2 (1 - e^-x) + x e^-x]` over `dt` (first order in `M'`, 1D;
+/// derivation in the [`drift`] module docs), of which the frozen-`R` step gets nothing; a constant force
+/// `F` gives `(F / zeta) tau [x - (1 - e^-x)]`. Their ratio, this weight, is `x / 3` for `x -> 0` (the
+/// step already converges) and 1 for `x -> inf` (the overdamped drift).
+pub fn drift_weight(x: f64) -> f64 {
+    if x < 1e-3 {
+        x / 3.0 - x * x / 18.0
+    } else {
+        let e = (-x).exp();
+        (x - 2.0 * (-(-x).exp_m1()) + x * e) / (x + (-x).exp_m1())
+    }
 }
 
 /// `(1 - e^-x)/x`, accurate for small x.
@@ -31,8 +52,20 @@ impl Integrator for Exponential {
         "exponential"
     }
 
-    fn setup(&mut self, system: &System, _hydro: &mut Hydrodynamics) {
+    fn set_drift_correction(&mut self, on: bool) {
+        self.no_drift = !on;
+    }
+
+    /// With the drift correction: the weight assumes `R` frozen for one step only, not over a run of
+    /// contact sub-steps (during which the frozen step would lose the drift that it builds from velocity
+    /// memory at small `lambda dt`).
+    fn fresh_hydrodynamics(&self) -> bool {
+        self.rfd.is_some()
+    }
+
+    fn setup(&mut self, system: &System, hydro: &mut Hydrodynamics) {
         let n = 6 * system.len();
+        self.rfd = (drift::needed(system, hydro) && !self.no_drift).then(|| RandomFiniteDifference::new(system, hydro));
         self.mass = system.mass_diagonal();
         self.u_inf = background_velocity(system);
         self.buf = std::array::from_fn(|_| vec![0.0; n]);
@@ -59,6 +92,19 @@ impl Integrator for Exponential {
         let mut ym = vec![0.0; n];
         to_modes(y, &mut ym);
         to_modes(force, g);
+        if let Some(rfd) = &mut self.rfd {
+            // the drift force kT R div M, weighted per mode by how much of it the frozen step misses
+            rfd.drift(system, noise, xi)?;
+            hydro.resistance_mul(xi, force);
+            for k in 0..n {
+                force[k] /= self.mass[k].sqrt();
+            }
+            let mut gd = vec![0.0; n];
+            to_modes(force, &mut gd);
+            for k in 0..n {
+                g[k] += drift_weight(lambda[k] * h) * gd[k];
+            }
+        }
         let kt = system.fluid.kt();
         noise.fill_normal(xi);
         let mut xi2 = vec![0.0; n];

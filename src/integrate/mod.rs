@@ -1,6 +1,7 @@
 //! Time integration schemes for the DHD equation (PHYSICS.md §1, §5). One struct per scheme behind the
 //! [`Integrator`] trait; forces and hydrodynamics arrive already evaluated at the start of the step.
 
+pub mod drift;
 mod drag_implicit;
 mod explicit;
 mod exponential;
@@ -76,6 +77,15 @@ impl From<NotPositiveDefinite> for SchemeError {
 /// One time-integration scheme for `M_m du = [Q_p - R (u - u_inf)] dt + B dW` (§1).
 pub trait Integrator: Send {
     fn name(&self) -> &'static str;
+    /// Turns off (`false`) the correction that keeps `kT div M` when `dt >> tau` ([`drift`]); it is on by
+    /// default in the schemes that need one (`drag-implicit`, `exponential`, `overdamped`). Call before
+    /// [`setup`](Self::setup). Off only to show what the correction does.
+    fn set_drift_correction(&mut self, _on: bool) {}
+    /// Whether the scheme needs `R` at the current configuration on every sub-step, instead of held over
+    /// sub-steps until particles have moved `hydro_refresh` radii (§5.6).
+    fn fresh_hydrodynamics(&self) -> bool {
+        false
+    }
     /// Sizes buffers for `system` and tells `hydro` what it must provide; called once before the first step.
     fn setup(&mut self, system: &System, hydro: &mut Hydrodynamics);
     /// Advances positions, orientations and velocities by `dt` (the simulation keeps step and time),

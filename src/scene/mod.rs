@@ -67,6 +67,9 @@ pub struct IntegratorSpec {
     pub substeps_per_collision: f64,
     /// Fraction of its radius a particle may move during sub-steps before hydrodynamics is recomputed, default 0.1.
     pub hydro_refresh: f64,
+    /// Keep `kT div M` when `dt >> tau` (PHYSICS.md §5.5; `integrate::drift`), default true. `false` only
+    /// to see the error it prevents.
+    pub drift_correction: bool,
 }
 
 /// `[materials.NAME]`.
@@ -203,7 +206,8 @@ impl Scene {
         if let Some(c) = &contact {
             forces.push(Box::new(c.clone()));
         }
-        let scheme = crate::integrate::by_name(&self.integrator.scheme).expect("scheme checked at parse time");
+        let mut scheme = crate::integrate::by_name(&self.integrator.scheme).expect("scheme checked at parse time");
+        scheme.set_drift_correction(self.integrator.drift_correction);
         let mut sim =
             crate::simulation::Simulation::new(system, self.model(), self.lubrication(), forces, scheme, self.integrator.dt, self.integrator.seed);
         sim.contact = contact;

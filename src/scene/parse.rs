@@ -78,8 +78,9 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
         return Err(it.error("substeps_per_collision", "must be at least 50 (PHYSICS.md §5.6: sub-steps of at most t_c / 50)"));
     }
     let hydro_refresh = positive(&it, "hydro_refresh", it.f64_or("hydro_refresh", 0.1)?, "fraction of a radius")?;
+    let drift_correction = it.bool_or("drift_correction", true)?;
     it.finish()?;
-    let integrator = IntegratorSpec { scheme, dt, steps, seed, substeps_per_collision, hydro_refresh };
+    let integrator = IntegratorSpec { scheme, dt, steps, seed, substeps_per_collision, hydro_refresh, drift_correction };
 
     let output = match root.table("output")? {
         Some(o) => {

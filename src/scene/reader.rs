@@ -137,6 +137,14 @@ impl<'a> Tab<'a> {
         Ok(x as u64)
     }
 
+    pub fn bool_or(&self, key: &'static str, default: bool) -> Result<bool, SceneError> {
+        match self.get(key) {
+            None => Ok(default),
+            Some(Value::Boolean(b)) => Ok(*b),
+            Some(other) => Err(self.error(key, format!("expected true or false, found {}", type_name(other)))),
+        }
+    }
+
     pub fn str_or(&self, key: &'static str, default: &str) -> Result<String, SceneError> {
         match self.get(key) {
             None => Ok(default.to_string()),

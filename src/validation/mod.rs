@@ -5,6 +5,7 @@
 mod contact;
 mod coupled;
 mod drag;
+mod equilibrium;
 mod nearfield;
 mod ou;
 mod pair;
@@ -48,6 +49,11 @@ impl Check {
         let tol = k * se / reference.abs();
         Check::new(quantity, reference, result, tol, format!("{k} SE, SE = {se:.3e}, {samples}"))
     }
+    /// Passes when `result >= threshold` (negative cases: an error that must be visible).
+    pub fn at_least(quantity: impl Into<String>, threshold: f64, result: f64, basis: impl Into<String>) -> Self {
+        let error = ((threshold - result) / threshold).max(0.0);
+        Check { quantity: quantity.into(), reference: threshold, result, error, tolerance: 0.0, basis: basis.into() }
+    }
     pub fn pass(&self) -> bool {
         self.error <= self.tolerance
     }
@@ -74,7 +80,7 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 12] = [
+pub const CASES: [(&str, &str, CaseFn); 13] = [
     ("stokes_drag", "terminal velocity, angular velocity and settling of one sphere; discrete relaxation", drag::stokes_drag),
     ("rpy_pair", "velocities of two unequal spheres, one pushed or twisted, against the RPY tensors", pair::rpy_pair),
     ("rpy_positive_definite", "regularised RPY stays positive definite with overlaps", pair::positive_definite),
@@ -86,6 +92,7 @@ pub const CASES: [(&str, &str, CaseFn); 12] = [
     ("two_spheres", "exact two-sphere hydrodynamics: Stimson-Jeffery, Brenner, JO series, broadside", nearfield::two_spheres),
     ("batchelor_mobility", "Batchelor's pair mobility functions from the inverted pair resistance", nearfield::batchelor),
     ("contact", "Hertz impacts, viscoelastic restitution, friction, sub-stepping, Newton's third law", contact::impacts),
+    ("pair_equilibrium", "Brownian pair with lubrication and contact: Boltzmann gap distribution per scheme, drift correction", equilibrium::pair_equilibrium),
     ("three_spheres", "three settling spheres: symmetry, and rpy vs rpy+lubrication vs lubrication", nearfield::three_spheres),
 ];
 
@@ -95,6 +102,7 @@ pub fn scene(name: &str, sets: &[String]) -> Scene {
         "single_sphere" => include_str!("../../validation/single_sphere.toml"),
         "ensemble" => include_str!("../../validation/ensemble.toml"),
         "pair" => include_str!("../../validation/pair.toml"),
+        "pair_trap" => include_str!("../../validation/pair_trap.toml"),
         other => panic!("no validation scene {other}"),
     };
     Scene::parse(text, &format!("validation/{name}.toml"), sets).unwrap_or_else(|e| panic!("validation scene: {e}"))

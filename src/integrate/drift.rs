@@ -1,0 +1,116 @@
+//! Keeping the drift `kT div M` when a step is longer than `tau` (PHYSICS.md §1, §5.5).
+//!
+//! The inertial equation needs no drift term: it emerges from the correlation between a particle's
+//! velocity and the change of `R` along its path, built up over `tau`. A scheme that freezes `R` over a
+//! step loses the part of that correlation built inside the step, which is all of it when `dt >> tau`:
+//! such a step is then overdamped Euler-Maruyama without `kT div M`, whose stationary density is
+//! proportional to `det R` instead of uniform (two spheres pile up at contact under lubrication).
+//! Two remedies, one per scheme family:
+//! - [`Midpoint`] (Fixman's midpoint, for `drag-implicit`): the step is taken twice with the same noise
+//!   `L(x) xi`, the second time with `R` at `x + u* dt / 2` from the first. For `dt >> tau` the
+//!   displacement `dt M(x_mid) (F + sqrt(2 kT / dt) L xi)` then has mean `kT div M dt` (the correlation
+//!   between `x_mid - x` and `L xi` gives `kT d_k M_ik`); for `dt << tau` it reproduces the in-step force
+//!   `-kT (dt / 2) d_k R_ij (M_m^-1)_jk` of the exact dynamics, so it is consistent in both limits.
+//! - [`RandomFiniteDifference`] (Delong et al. 2014), for `overdamped` and `exponential`: an unbiased
+//!   estimate of `kT div M` from two evaluations of `M` at `x +- delta W / 2`.
+//!
+//!
+//! How much drift a frozen step misses (1D, to first order in `zeta'`, used by
+//! [`drift_weight`](super::exponential::drift_weight)): write `zeta(x(s)) = zeta_0 + zeta' dx(s)` inside
+//! a step started at `x` with a Maxwellian velocity. The perturbation `u_1` of the velocity obeys
+//! `m du_1 = -zeta_0 u_1 ds - zeta' dx u_0 ds + (noise of zero mean)`, and `<dx u_0> = D (1 - e^(-s/tau))`
+//! for the frozen process, so `<u_1(s)> = kT M' [(1 - e^(-s/tau)) - (s/tau) e^(-s/tau)]`, `M = 1/zeta`.
+//! Integrated over the step: `<dx_1(dt)> = kT M' tau [x - 2 (1 - e^-x) + x e^-x]`, `x = dt/tau`, which is
+//! `kT M' tau x^3 / 6` for small `x` (why a resolved step needs no correction) and `kT M' (dt - 2 tau)`
+//! for large `x` (the overdamped drift, delayed by `2 tau`).
+//!
+//! Both are only built when the mobility depends on the configuration through a near field and `kT > 0`
+//! (RPY in unbounded fluid is divergence-free, and without noise there is no drift).
+
+use super::{Noise, SchemeError};
+use crate::hydro::Hydrodynamics;
+use crate::system::System;
+
+/// Whether a scheme stepping over `tau` misses a drift in this system.
+pub fn needed(system: &System, hydro: &Hydrodynamics) -> bool {
+    hydro.model().near_field() && system.fluid.kt() > 0.0
+}
+
+/// Hydrodynamics at a displaced copy of the configuration.
+struct Displaced {
+    hydro: Box<Hydrodynamics>,
+    system: System,
+}
+
+impl Displaced {
+    fn new(system: &System, hydro: &Hydrodynamics, factor_r: bool) -> Self {
+        Displaced { hydro: Box::new(hydro.fresh(system, factor_r)), system: system.clone() }
+    }
+
+    /// Updates the hydrodynamics at positions `x + scale d` (translational parts of the 6N vector `d`;
+    /// `R` does not depend on orientations).
+    fn update_at(&mut self, system: &System, d: &[f64], scale: f64) -> Result<&mut Hydrodynamics, SchemeError> {
+        let (x, y) = (&system.state.positions, &mut self.system.state.positions);
+        for i in 0..x.len() {
+            for c in 0..3 {
+                y[i][c] = x[i][c] + scale * d[6 * i + c];
+            }
+        }
+        self.hydro.update(&self.system)?;
+        Ok(&mut self.hydro)
+    }
+}
+
+/// Fixman's midpoint for the drag-implicit step (module docs): holds `R` at the predicted midpoint.
+pub struct Midpoint {
+    at: Displaced,
+}
+
+impl Midpoint {
+    pub fn new(system: &System, hydro: &Hydrodynamics) -> Self {
+        Midpoint { at: Displaced::new(system, hydro, false) }
+    }
+
+    /// The hydrodynamics at `x + u* dt / 2`, `u*` the predicted velocity (6N).
+    pub fn at(&mut self, system: &System, predicted: &[f64], dt: f64) -> Result<&mut Hydrodynamics, SchemeError> {
+        self.at.update_at(system, predicted, 0.5 * dt)
+    }
+}
+
+/// `kT div M ~ (kT / delta) [M(x + delta W / 2) - M(x - delta W / 2)] W`, `W ~ N(0, I)`,
+/// `delta = 1e-4 a_min` (Delong, Balboa Usabiaga & Donev 2014): unbiased to `O(delta^2)`, its noise
+/// averages out over steps like the Brownian increment's.
+pub struct RandomFiniteDifference {
+    at: Displaced,
+    delta: f64,
+    w: Vec<f64>,
+    mw: Vec<f64>,
+}
+
+impl RandomFiniteDifference {
+    pub fn new(system: &System, hydro: &Hydrodynamics) -> Self {
+        let n = 6 * system.len();
+        let amin = system.particles.iter().map(|p| p.radius).fold(f64::INFINITY, f64::min);
+        RandomFiniteDifference { at: Displaced::new(system, hydro, true), delta: 1e-4 * amin, w: vec![0.0; n], mw: vec![0.0; n] }
+    }
+
+    /// `out = kT div M` at the configuration of `system` (one draw; uses `6N` numbers of `noise`).
+    pub fn drift(&mut self, system: &System, noise: &mut Noise, out: &mut [f64]) -> Result<(), SchemeError> {
+        noise.fill_normal(&mut self.w);
+        for i in 0..system.len() {
+            // M does not depend on orientations: rotational components of W would only add variance
+            self.w[6 * i + 3..6 * i + 6].fill(0.0);
+        }
+        out.fill(0.0);
+        let kt = system.fluid.kt();
+        for sign in [1.0, -1.0] {
+            let h = self.at.update_at(system, &self.w, 0.5 * sign * self.delta)?;
+            self.mw.copy_from_slice(&self.w);
+            h.solve_resistance(&mut self.mw);
+            for (o, m) in out.iter_mut().zip(&self.mw) {
+                *o += sign * kt / self.delta * m;
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,193 @@
+//! Equilibrium of a Brownian pair with lubrication and contact repulsion (PHYSICS.md §1, §5.5): whatever
+//! the mobility, positions are Boltzmann-distributed. Two spheres of radius `a` in a harmonic trap
+//! `k = 2 kT / a^2` each: the centre of mass and the separation `r` decouple, and
+//! `p(r) ~ r^2 exp(-k r^2 / (4 kT) - U_H(r) / kT)`, `U_H = (8/15) E* sqrt(a/2) (2a - r)^5/2` for overlaps.
+//! Lubrication makes `R` diverge as the gap closes; a scheme that loses `kT div M` piles the pair up at
+//! contact, where `det R` is large. The statistic: the fraction of time spent in gap bins near contact,
+//! over independent runs started from the Boltzmann distribution (standard error from the spread of the
+//! runs).
+
+use super::{mean_se, scene, Check, Effort, Report};
+use crate::forces::HarmonicTrap;
+use crate::simulation::{FailureKind, Simulation};
+use nalgebra::Vector3;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+use rayon::prelude::*;
+use std::path::Path;
+
+/// Gap bins `(r - 2a) / a`: below 0.01 (with overlaps), 0.01-0.05, 0.05-0.2, 0.2-0.6, above 0.6.
+pub const EDGES: [f64; 4] = [0.01, 0.05, 0.2, 0.6];
+const NB: usize = EDGES.len() + 1;
+const A: f64 = 1e-6;
+const MU: f64 = 1e-3;
+
+fn bin(gap: f64) -> usize {
+    EDGES.iter().position(|&e| gap < e).unwrap_or(EDGES.len())
+}
+
+/// Exact Boltzmann fractions of the gap bins (Simpson's rule on a fine grid in `r`, 1e-9 accurate).
+pub fn reference() -> [f64; NB] {
+    let sys = scene("pair_trap", &[]).system();
+    let kt = sys.fluid.kt();
+    let k = 2.0 * kt / (A * A);
+    let contact = scene("pair_trap", &[]).contact().expect("the base scene has materials");
+    let m = contact.materials[0].clone().expect("material");
+    let e_star = 1.0 / (2.0 * (1.0 - m.poisson * m.poisson) / m.young);
+    let u_hertz = |xi: f64| 8.0 / 15.0 * e_star * (0.5 * A).sqrt() * xi.powf(2.5);
+    let density = |r: f64| {
+        let xi = (2.0 * A - r).max(0.0);
+        r * r * (-k * r * r / (4.0 * kt) - u_hertz(xi) / kt).exp()
+    };
+    // overlaps beyond U_H = 50 kT carry no weight; the trap's tail beyond r = 12 a neither
+    let mut xi_max = 1e-12;
+    while u_hertz(xi_max) < 50.0 * kt {
+        xi_max *= 1.1;
+    }
+    let (lo, hi, n) = (2.0 * A - xi_max, 12.0 * A, 2_000_000usize);
+    let h = (hi - lo) / n as f64;
+    let mut frac = [0.0; NB];
+    for i in 0..=n {
+        let r = lo + h * i as f64;
+        let w = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+        frac[bin((r - 2.0 * A) / A)] += w * density(r);
+    }
+    let total: f64 = frac.iter().sum();
+    frac.map(|f| f / total)
+}
+
+/// A pair in the trap with the scheme and `dt/tau`, started from the Boltzmann distribution (positions)
+/// and Maxwell's (velocities), drawn with `seed`.
+fn pair(scheme: &str, ratio: f64, drift: bool, seed: u64) -> Simulation {
+    let base = scene("pair_trap", &[]);
+    let dt = base.integrator.dt;
+    // tau = 2 rho a^2 / (9 mu) = dt / ratio
+    let rho = 9.0 * MU * dt / (ratio * 2.0 * A * A);
+    let sets = [
+        format!("integrator.scheme=\"{scheme}\""),
+        format!("integrator.seed={seed}"),
+        format!("integrator.drift_correction={drift}"),
+        format!("particles.0.density={rho:e}"),
+        format!("particles.1.density={rho:e}"),
+    ];
+    let sc = scene("pair_trap", &sets);
+    let mut sim = sc.simulation();
+    let kt = sim.system.fluid.kt();
+    sim.forces.push(Box::new(HarmonicTrap { centre: Vector3::zeros(), stiffness: 2.0 * kt / (A * A) }));
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_0fb0_17a4);
+    let mut normal3 = |s: f64| Vector3::from_fn(|_, _| s * rng.sample::<f64, _>(StandardNormal));
+    // relative coordinate: variance 2kT/k = a^2 per axis; centre of mass: kT/(2k) = a^2/4
+    let rel = loop {
+        let r = normal3(A);
+        if r.norm() > 2.0 * A {
+            break r;
+        }
+    };
+    let cm = normal3(0.5 * A);
+    sim.system.state.positions = vec![cm + 0.5 * rel, cm - 0.5 * rel];
+    let (m, j) = (sim.system.particles[0].mass(), sim.system.particles[0].inertia());
+    for i in 0..2 {
+        let (v, w) = (normal3((kt / m).sqrt()), normal3((kt / j).sqrt()));
+        sim.system.state.velocity[6 * i..6 * i + 3].copy_from_slice(v.as_slice());
+        sim.system.state.velocity[6 * i + 3..6 * i + 6].copy_from_slice(w.as_slice());
+    }
+    sim
+}
+
+/// Fractions of steps spent in each gap bin over one run, or the failure that stopped it.
+fn run(scheme: &str, ratio: f64, drift: bool, seed: u64, steps: usize) -> Result<[f64; NB], FailureKind> {
+    let mut sim = pair(scheme, ratio, drift, seed);
+    let mut count = [0.0; NB];
+    for _ in 0..steps {
+        sim.step().map_err(|f| f.kind)?;
+        let s = &sim.system.state;
+        count[bin(((s.positions[0] - s.positions[1]).norm() - 2.0 * A) / A)] += 1.0;
+    }
+    Ok(count.map(|c| c / steps as f64))
+}
+
+/// Outcome of one ensemble: per bin mean fraction and standard error, or the first failure.
+pub struct Ensemble {
+    pub mean: [f64; NB],
+    pub se: [f64; NB],
+}
+
+/// `runs` independent runs of `steps` steps each, in parallel; seeds `seed0..seed0 + runs`.
+pub fn ensemble(scheme: &str, ratio: f64, drift: bool, runs: usize, steps: usize, seed0: u64) -> Result<Ensemble, FailureKind> {
+    let out: Result<Vec<[f64; NB]>, FailureKind> =
+        (0..runs as u64).into_par_iter().map(|s| run(scheme, ratio, drift, seed0 + s, steps)).collect();
+    let out = out?;
+    let (mut mean, mut se) = ([0.0; NB], [0.0; NB]);
+    for b in 0..NB {
+        let x: Vec<f64> = out.iter().map(|f| f[b]).collect();
+        (mean[b], se[b]) = mean_se(&x);
+    }
+    Ok(Ensemble { mean, se })
+}
+
+fn label(b: usize) -> String {
+    match b {
+        0 => format!("gap < {} a", EDGES[0]),
+        b if b == NB - 1 => format!("gap > {} a", EDGES[NB - 2]),
+        b => format!("{} a < gap < {} a", EDGES[b - 1], EDGES[b]),
+    }
+}
+
+pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
+    let mut rep = Report::new("pair_equilibrium");
+    let reference = reference();
+    let (runs, steps) = if effort == Effort::Quick { (16, 4000) } else { (32, 10000) };
+    let k = 3.5;
+    let samples = format!("{runs} independent runs x {steps} steps, dt = 1e-3 a^2/D");
+    rep.notes.push(format!(
+        "Boltzmann fractions of the gap bins: {}",
+        (0..NB).map(|b| format!("{}: {:.5}", label(b), reference[b])).collect::<Vec<_>>().join(", ")
+    ));
+    // schemes that should sample Boltzmann; ratios dt / tau (tau of a free sphere)
+    let cases: &[(&str, f64)] = if effort == Effort::Quick {
+        &[("drag-implicit", 10.0)]
+    } else {
+        &[("drag-implicit", 0.1), ("drag-implicit", 10.0), ("exponential", 0.1), ("exponential", 10.0), ("overdamped", 10.0)]
+    };
+    for (ci, &(scheme, ratio)) in cases.iter().enumerate() {
+        let name = if scheme == "overdamped" { scheme.to_string() } else { format!("{scheme} dt/tau = {ratio}") };
+        match ensemble(scheme, ratio, true, runs, steps, 1000 * (ci as u64 + 1)) {
+            Ok(e) => {
+                for b in 0..NB {
+                    rep.checks.push(Check::within_se(format!("{name}: fraction {}", label(b)), reference[b], e.mean[b], e.se[b], k, &samples));
+                }
+            }
+            Err(f) => rep.checks.push(Check::new(format!("{name}: ran ({f:?})"), 1.0, 0.0, 0.0, "must not fail")),
+        }
+    }
+    // documented negative cases: without the correction the pair piles up at contact
+    let negative: &[&str] = if effort == Effort::Quick { &["drag-implicit"] } else { &["drag-implicit", "exponential", "overdamped"] };
+    for (ci, &scheme) in negative.iter().enumerate() {
+        match ensemble(scheme, 10.0, false, runs, steps, 50_000 + 1000 * ci as u64) {
+            Ok(e) => {
+                let z = (e.mean[0] - reference[0]) / e.se[0];
+                rep.notes.push(format!(
+                    "negative case, {scheme} without drift correction: fraction {} = {:.5} +- {:.5} against {:.5} ({:.1} SE, x{:.2})",
+                    label(0),
+                    e.mean[0],
+                    e.se[0],
+                    reference[0],
+                    z,
+                    e.mean[0] / reference[0]
+                ));
+                rep.checks.push(Check::at_least(
+                    format!("{scheme} without drift correction: excess time at contact, in SE"),
+                    5.0,
+                    z,
+                    "negative case: the error must be visible",
+                ));
+            }
+            Err(f) => rep.checks.push(Check::new(format!("{scheme} without correction: ran ({f:?})"), 1.0, 0.0, 0.0, "must not fail")),
+        }
+    }
+    // explicit: lubrication stiffens the relative mode far beyond tau; the run must be refused
+    let refused = matches!(run("explicit", 0.1, true, 7, steps), Err(FailureKind::Unstable { .. }));
+    rep.checks.push(Check::new("explicit at dt/tau = 0.1 is refused (lubrication's stiff mode)", 1.0, if refused { 1.0 } else { 0.0 }, 0.0, "stability error expected"));
+    rep
+}
