@@ -79,6 +79,44 @@ pub fn lower_mul(l: MatRef<'_, f64>, x: &[f64], out: &mut [f64]) {
     }
 }
 
+/// `out = L^T x` for lower-triangular `L` (the upper triangle of the storage is ignored).
+pub fn lower_t_mul(l: MatRef<'_, f64>, x: &[f64], out: &mut [f64]) {
+    for (j, o) in out.iter_mut().enumerate() {
+        let col = l.col(j);
+        *o = (j..x.len()).map(|i| col[i] * x[i]).sum();
+    }
+}
+
+/// `x = L^-1 x` in place (forward substitution; memory bound, one thread).
+pub fn lower_solve(l: MatRef<'_, f64>, x: &mut [f64]) {
+    let n = x.len();
+    let x = MatMut::from_column_major_slice_mut(x, n, 1);
+    faer::linalg::triangular_solve::solve_lower_triangular_in_place(l, x, Par::Seq);
+}
+
+/// `x = L^-T x` in place (back substitution with the transpose of a lower factor).
+pub fn lower_t_solve(l: MatRef<'_, f64>, x: &mut [f64]) {
+    let n = x.len();
+    let x = MatMut::from_column_major_slice_mut(x, n, 1);
+    faer::linalg::triangular_solve::solve_upper_triangular_in_place(l.transpose(), x, Par::Seq);
+}
+
+/// Lower triangle of `W^T W` for lower-triangular `W` (a triangular product, `n^3 / 3` flops).
+pub fn lower_gram(out: MatMut<'_, f64>, w: MatRef<'_, f64>) {
+    use faer::linalg::matmul::triangular::{matmul, BlockStructure};
+    matmul(
+        out,
+        BlockStructure::TriangularLower,
+        faer::Accum::Replace,
+        w.transpose(),
+        BlockStructure::TriangularUpper,
+        w,
+        BlockStructure::TriangularLower,
+        1.0,
+        par_for(w.nrows()),
+    );
+}
+
 /// Copies the lower triangle (with diagonal) of `src` into `dst`.
 pub fn copy_lower(mut dst: MatMut<'_, f64>, src: MatRef<'_, f64>) {
     let n = src.nrows();

@@ -28,11 +28,18 @@ fn resistance_stays_positive_definite_down_to_the_roughness_gap() {
 
 #[test]
 fn far_apart_lubrication_changes_nothing() {
-    // beyond the cutoff the near-field model is the far-field one, to the bit
+    // beyond the cutoff the near-field model's R is the far-field one, to the bit (the rpy step itself
+    // never forms R: it works from the factor of M, so the trajectories differ in the noise realisation)
     let a = packing("rpy", 4.0, 1e-3);
     let b = packing("rpy+lubrication", 4.0, 1e-3);
     let (mut sa, mut sb) = (a.simulation(), b.simulation());
-    sa.step().expect("rpy");
-    sb.step().expect("rpy+lubrication");
-    assert_eq!(sa.system.state, sb.system.state);
+    sa.hydro.update(&sa.system).expect("rpy");
+    sb.hydro.update(&sb.system).expect("rpy+lubrication");
+    let ra = sa.hydro.dense_resistance().expect("dense").to_owned();
+    let rb = sb.hydro.dense_resistance().expect("dense").to_owned();
+    for j in 0..ra.ncols() {
+        for i in j..ra.nrows() {
+            assert_eq!(ra[(i, j)], rb[(i, j)], "R[{i}, {j}]");
+        }
+    }
 }

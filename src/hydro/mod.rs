@@ -98,15 +98,22 @@ enum Storage {
 }
 
 struct DenseBuffers {
-    /// `M_inf`, overwritten by its Cholesky factor.
+    /// `M_inf`, overwritten by its Cholesky factor `L_M`.
     mobility: Mat<f64>,
-    /// `R = M_inf^-1 + corrections`, lower triangle.
+    /// `R = M_inf^-1 + corrections`, lower triangle. For `rpy` alone (`factor_only`) it is formed only on
+    /// demand and otherwise serves as scratch.
     resistance: Mat<f64>,
-    /// Cholesky factor of `R` (only when Brownian).
+    /// Whether `resistance` holds `R` for the current configuration.
+    resistance_formed: bool,
+    /// `rpy` without near field: every operation goes through `L_M`, `R` is never needed for a step.
+    factor_only: bool,
+    /// Cholesky factor of `R` (only when Brownian and not `factor_only`).
     noise: Mat<f64>,
-    /// Cholesky factor of `M_m + dt R`, valid for `shifted_dt`.
+    /// Cholesky factor of `M_m + dt R` (or of `L_M^T M_m L_M + dt I` when `factor_only`), valid for `shifted_dt`.
     shifted: Mat<f64>,
     shifted_dt: Option<f64>,
+    /// A 6N vector of scratch.
+    vec: Vec<f64>,
     stack: MemBuffer,
 }
 
@@ -129,14 +136,20 @@ impl Hydrodynamics {
         let n = 6 * system.len();
         let storage = match model {
             Model::None | Model::FreeDraining => Storage::Diagonal { r: vec![0.0; n] },
-            _ => Storage::Dense(Box::new(DenseBuffers {
-                mobility: if model.far_field() { Mat::zeros(n, n) } else { Mat::zeros(0, 0) },
-                resistance: Mat::zeros(n, n),
-                noise: if brownian { Mat::zeros(n, n) } else { Mat::zeros(0, 0) },
-                shifted: Mat::zeros(n, n),
-                shifted_dt: None,
-                stack: dense::scratch(n),
-            })),
+            _ => {
+                let factor_only = model == Model::Rpy;
+                Storage::Dense(Box::new(DenseBuffers {
+                    mobility: if model.far_field() { Mat::zeros(n, n) } else { Mat::zeros(0, 0) },
+                    resistance: Mat::zeros(n, n),
+                    resistance_formed: false,
+                    factor_only,
+                    noise: if brownian && !factor_only { Mat::zeros(n, n) } else { Mat::zeros(0, 0) },
+                    shifted: Mat::zeros(n, n),
+                    shifted_dt: None,
+                    vec: vec![0.0; n],
+                    stack: dense::scratch(n),
+                }))
+            }
         };
         let mut h = Hydrodynamics { model, lub, brownian, corrections: Vec::new(), storage };
         match model {
@@ -169,15 +182,25 @@ impl Hydrodynamics {
         assert!(self.brownian, "R was not factored");
         match &mut self.storage {
             Storage::Diagonal { r } => rhs.iter_mut().zip(r.iter()).for_each(|(x, r)| *x /= r),
+            // M rhs = L_M (L_M^T rhs)
+            Storage::Dense(b) if b.factor_only => {
+                dense::lower_t_mul(b.mobility.as_ref(), rhs, &mut b.vec);
+                dense::lower_mul(b.mobility.as_ref(), &b.vec, rhs);
+            }
             Storage::Dense(b) => dense::cholesky_solve(b.noise.as_ref(), rhs, &mut b.stack),
         }
     }
 
     /// `y = L^-T xi` in place, `L L^T = R`: for `xi ~ N(0, I)`, `y` has covariance `R^-1 = M` (§4).
+    /// For `rpy` alone, `y = L_M xi` (same covariance).
     pub fn noise_displacement(&mut self, xi: &mut [f64]) {
         assert!(self.brownian, "R was not factored");
         match &mut self.storage {
             Storage::Diagonal { r } => xi.iter_mut().zip(r.iter()).for_each(|(x, r)| *x /= r.sqrt()),
+            Storage::Dense(b) if b.factor_only => {
+                b.vec.copy_from_slice(xi);
+                dense::lower_mul(b.mobility.as_ref(), &b.vec, xi);
+            }
             Storage::Dense(b) => {
                 let n = xi.len();
                 let rhs = faer::MatMut::from_column_major_slice_mut(xi, n, 1);
@@ -189,35 +212,44 @@ impl Hydrodynamics {
     /// Largest eigenvalue of `M_m^-1 R` (the fastest relaxation rate, 1/s): exact for diagonal models,
     /// by 30 power iterations on `M_m^-1/2 R M_m^-1/2` otherwise.
     pub fn max_rate(&self, m: &[f64]) -> f64 {
-        match &self.storage {
-            Storage::Diagonal { r } => r.iter().zip(m).map(|(r, m)| r / m).fold(0.0, f64::max),
-            Storage::Dense(b) => {
-                let n = m.len();
-                let s: Vec<f64> = m.iter().map(|v| 1.0 / v.sqrt()).collect();
-                let mut v: Vec<f64> = (0..n).map(|k| 1.0 + (k % 7) as f64 * 0.1).collect();
-                let (mut w, mut tmp) = (vec![0.0; n], vec![0.0; n]);
-                let mut lambda = 0.0;
-                for _ in 0..30 {
-                    let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-                    v.iter_mut().for_each(|x| *x /= norm);
-                    for k in 0..n {
-                        tmp[k] = s[k] * v[k];
-                    }
-                    dense::symmetric_lower_mul(b.resistance.as_ref(), &tmp, &mut w);
-                    for k in 0..n {
-                        w[k] *= s[k];
-                    }
-                    lambda = v.iter().zip(&w).map(|(a, b)| a * b).sum();
-                    std::mem::swap(&mut v, &mut w);
-                }
-                lambda
+        if let Storage::Diagonal { r } = &self.storage {
+            return r.iter().zip(m).map(|(r, m)| r / m).fold(0.0, f64::max);
+        }
+        let n = m.len();
+        let s: Vec<f64> = m.iter().map(|v| 1.0 / v.sqrt()).collect();
+        let mut v: Vec<f64> = (0..n).map(|k| 1.0 + (k % 7) as f64 * 0.1).collect();
+        let (mut w, mut tmp) = (vec![0.0; n], vec![0.0; n]);
+        let mut lambda = 0.0;
+        for _ in 0..30 {
+            let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            v.iter_mut().for_each(|x| *x /= norm);
+            for k in 0..n {
+                tmp[k] = s[k] * v[k];
+            }
+            self.resistance_mul(&tmp, &mut w);
+            for k in 0..n {
+                w[k] *= s[k];
+            }
+            lambda = v.iter().zip(&w).map(|(a, b)| a * b).sum();
+            std::mem::swap(&mut v, &mut w);
+        }
+        lambda
+    }
+
+    /// Forms `R` where it is held only through `L_M` (`rpy`): one SPD inverse.
+    fn ensure_resistance(&mut self) {
+        if let Storage::Dense(b) = &mut self.storage {
+            if !b.resistance_formed {
+                dense::spd_inverse(b.resistance.as_mut(), b.mobility.as_ref(), &mut b.stack);
+                b.resistance_formed = true;
             }
         }
     }
 
     /// Eigen-decomposition `M_m^-1/2 R M_m^-1/2 = V diag(lambda) V^T` (§5.3). Diagonal models return no `V`
     /// (the modes are the components).
-    pub fn modes(&self, m: &[f64]) -> Result<(Vec<f64>, Option<Mat<f64>>), String> {
+    pub fn modes(&mut self, m: &[f64]) -> Result<(Vec<f64>, Option<Mat<f64>>), String> {
+        self.ensure_resistance();
         match &self.storage {
             Storage::Diagonal { r } => Ok((r.iter().zip(m).map(|(r, m)| r / m).collect(), None)),
             Storage::Dense(b) => {
@@ -237,6 +269,16 @@ impl Hydrodynamics {
     /// Registers a near-field pair correction (§3); applies from the next [`update`](Self::update).
     pub fn add_correction(&mut self, c: Box<dyn PairCorrection>) {
         self.corrections.push(c);
+        if let Storage::Dense(b) = &mut self.storage {
+            if b.factor_only {
+                // R is now more than M_inf^-1: form it and factor it for the noise
+                b.factor_only = false;
+                if self.brownian {
+                    let n = b.resistance.nrows();
+                    b.noise = Mat::zeros(n, n);
+                }
+            }
+        }
     }
 
     /// Forms `R` (and `L` if Brownian) for the configuration of `system`.
@@ -257,6 +299,11 @@ impl Hydrodynamics {
                     mobility::assemble_rpy_lower(b.mobility.as_mut(), &system.state.positions, &radii, mu);
                     dense::cholesky(b.mobility.as_mut(), &mut b.stack)
                         .map_err(|pivot| NotPositiveDefinite { matrix: "M_inf", pivot })?;
+                    b.shifted_dt = None;
+                    if b.factor_only {
+                        b.resistance_formed = false;
+                        return Ok(());
+                    }
                     dense::spd_inverse(b.resistance.as_mut(), b.mobility.as_ref(), &mut b.stack);
                 } else {
                     b.resistance.fill(0.0);
@@ -268,6 +315,7 @@ impl Hydrodynamics {
                     }
                 }
                 add_corrections(&self.corrections, &mut b.resistance, system);
+                b.resistance_formed = true;
                 b.shifted_dt = None;
                 if self.brownian {
                     dense::copy_lower(b.noise.as_mut(), b.resistance.as_ref());
@@ -287,11 +335,18 @@ impl Hydrodynamics {
                     out[k] = r[k] * x[k];
                 }
             }
+            // R x = L_M^-T (L_M^-1 x)
+            Storage::Dense(b) if b.factor_only && !b.resistance_formed => {
+                out.copy_from_slice(x);
+                dense::lower_solve(b.mobility.as_ref(), out);
+                dense::lower_t_solve(b.mobility.as_ref(), out);
+            }
             Storage::Dense(b) => dense::symmetric_lower_mul(b.resistance.as_ref(), x, out),
         }
     }
 
-    /// `out = L xi` with `L L^T = R`: for `xi ~ N(0, I)` the result has covariance `R` (§4).
+    /// `out = L xi` with `L L^T = R`: for `xi ~ N(0, I)` the result has covariance `R` (§4). For `rpy`
+    /// alone, `out = L_M^-T xi` (covariance `L_M^-T L_M^-1 = R`, no factor of `R` needed).
     /// Only valid when built with `brownian = true`.
     pub fn noise_mul(&self, xi: &[f64], out: &mut [f64]) {
         assert!(self.brownian, "noise factor requested for a non-Brownian scene");
@@ -301,18 +356,47 @@ impl Hydrodynamics {
                     out[k] = r[k].sqrt() * xi[k];
                 }
             }
+            Storage::Dense(b) if b.factor_only => {
+                out.copy_from_slice(xi);
+                dense::lower_t_solve(b.mobility.as_ref(), out);
+            }
             Storage::Dense(b) => dense::lower_mul(b.noise.as_ref(), xi, out),
         }
     }
 
     /// Solves `(diag(m) + dt R) x = rhs` in place (§5.2). The factor is kept until the next
-    /// [`update`](Self::update) or a different `dt`.
+    /// [`update`](Self::update) or a different `dt`. For `rpy` alone no inverse is formed: with
+    /// `M = L_M L_M^T`, `diag(m) + dt R = L_M^-T (S) L_M^-1`, `S = L_M^T diag(m) L_M + dt I`, so
+    /// `x = L_M S^-1 L_M^T rhs`: a triangular product and a Cholesky of `S` (`2 n^3 / 3` flops) replace the
+    /// inverse and the Cholesky of `M_m + dt R` (`n^3`), and the noise needs no factor of `R` at all.
     pub fn solve_shifted(&mut self, m: &[f64], dt: f64, rhs: &mut [f64]) -> Result<(), NotPositiveDefinite> {
         match &mut self.storage {
             Storage::Diagonal { r } => {
                 for k in 0..rhs.len() {
                     rhs[k] /= m[k] + dt * r[k];
                 }
+            }
+            Storage::Dense(b) if b.factor_only => {
+                let n = m.len();
+                if b.shifted_dt != Some(dt) {
+                    // W = diag(m)^1/2 L_M in the scratch, S = W^T W + dt I
+                    for j in 0..n {
+                        for i in j..n {
+                            b.resistance[(i, j)] = m[i].sqrt() * b.mobility[(i, j)];
+                        }
+                    }
+                    b.resistance_formed = false;
+                    dense::lower_gram(b.shifted.as_mut(), b.resistance.as_ref());
+                    for j in 0..n {
+                        b.shifted[(j, j)] += dt;
+                    }
+                    dense::cholesky(b.shifted.as_mut(), &mut b.stack)
+                        .map_err(|pivot| NotPositiveDefinite { matrix: "L_M^T M_m L_M + dt I", pivot })?;
+                    b.shifted_dt = Some(dt);
+                }
+                dense::lower_t_mul(b.mobility.as_ref(), rhs, &mut b.vec);
+                dense::cholesky_solve(b.shifted.as_ref(), &mut b.vec, &mut b.stack);
+                dense::lower_mul(b.mobility.as_ref(), &b.vec, rhs);
             }
             Storage::Dense(b) => {
                 if b.shifted_dt != Some(dt) {
@@ -333,8 +417,9 @@ impl Hydrodynamics {
         Ok(())
     }
 
-    /// The dense resistance (lower triangle), if this model has one.
-    pub fn dense_resistance(&self) -> Option<faer::MatRef<'_, f64>> {
+    /// The dense resistance (lower triangle), if this model has one (formed on demand for `rpy`).
+    pub fn dense_resistance(&mut self) -> Option<faer::MatRef<'_, f64>> {
+        self.ensure_resistance();
         match &self.storage {
             Storage::Dense(b) => Some(b.resistance.as_ref()),
             Storage::Diagonal { .. } => None,
