@@ -54,29 +54,48 @@ pub fn gemm_peak(n: usize) -> f64 {
     2.0 * (n as f64).powi(3) / t / 1e9
 }
 
-/// One row of the benchmark table.
+/// Dense kernels at one size (seconds, best of the repetitions).
 #[derive(Clone, Debug)]
-pub struct Row {
+pub struct Kernels {
     pub n: usize,
+    /// Lower triangle of the RPY grand mobility (rayon over 6-column blocks).
     pub assembly: f64,
+    /// Near-field pair corrections of the same lattice (gap 1 radius: 26 neighbours within the cutoff).
+    pub lubrication: f64,
     pub cholesky: f64,
+    /// SPD inverse from the Cholesky factor.
     pub inverse: f64,
-    pub noise_factor: f64,
-    pub step: f64,
+    /// `W^T W` for triangular `W` (forms `S = L_M^T M_m L_M + dt I` in the `rpy` solve).
+    pub gram: f64,
+    /// 6N normal numbers and `L_M^-T xi`.
+    pub noise: f64,
+    /// nalgebra's Cholesky and Cholesky-based inverse, where they finish in reasonable time.
+    pub nalgebra: Option<(f64, f64)>,
 }
 
-/// Times the kernels of a Brownian `rpy` drag-implicit step for `n` particles.
-pub fn measure(n: usize) -> Row {
+/// Largest N at which the nalgebra kernels are timed (n = 1800: about 10 s).
+pub const NALGEBRA_MAX_N: usize = 300;
+/// Largest N at which the exponential scheme's step (an eigendecomposition) is timed.
+pub const EXPONENTIAL_MAX_N: usize = 1000;
+
+fn reps(n: usize) -> usize {
+    if n <= 100 { 10 } else if n <= 300 { 3 } else { 1 }
+}
+
+/// Times the dense kernels for `n` particles on the lattice of [`lattice_system`].
+pub fn kernels(n: usize) -> Kernels {
     let sys = lattice_system(n, 298.15);
     let dim = 6 * n;
-    let reps = if n <= 100 { 20 } else if n <= 500 { 3 } else { 2 };
+    let reps = reps(n);
     let radii = sys.radii();
     let mut m = Mat::<f64>::zeros(dim, dim);
-    let mut r = Mat::<f64>::zeros(dim, dim);
     let mut buf = dense::scratch(dim);
-    let assembly = best(reps, || {
-        mobility::assemble_rpy_lower(m.as_mut(), &sys.state.positions, &radii, 1e-3);
-    });
+    let assembly = best(reps, || mobility::assemble_rpy_lower(m.as_mut(), &sys.state.positions, &radii, 1e-3));
+    let lub = crate::hydro::lubrication::Lubrication::new(Default::default(), crate::hydro::lubrication::Baseline::RpyPair);
+    let corrections: Vec<Box<dyn crate::hydro::PairCorrection>> = vec![Box::new(lub)];
+    let mut r = Mat::<f64>::zeros(dim, dim);
+    crate::hydro::add_corrections(&corrections, &mut r, &sys, 1.0); // warm the table cache
+    let lubrication = best(reps, || crate::hydro::add_corrections(&corrections, &mut r, &sys, 1.0));
     let m0 = m.clone();
     let mut cholesky = f64::INFINITY;
     for _ in 0..reps {
@@ -86,50 +105,198 @@ pub fn measure(n: usize) -> Row {
         cholesky = cholesky.min(t.elapsed().as_secs_f64());
     }
     let inverse = best(reps, || dense::spd_inverse(r.as_mut(), m.as_ref(), &mut buf));
-    let r0 = r.clone();
-    let mut noise_factor = f64::INFINITY;
-    for _ in 0..reps {
-        r.copy_from(&r0);
-        let t = Instant::now();
-        dense::cholesky(r.as_mut(), &mut buf).expect("R is positive definite");
-        noise_factor = noise_factor.min(t.elapsed().as_secs_f64());
-    }
-    drop((m, r, m0, r0));
-    let forces = forces::for_system(&sys);
-    let mut sim = Simulation::new(sys, Model::Rpy, Default::default(), forces, Box::new(DragImplicit::default()), 1e-6, 1);
-    sim.step().expect("benchmark step");
-    let step = best(reps, || sim.step().expect("benchmark step"));
-    Row { n, assembly, cholesky, inverse, noise_factor, step }
+    let gram = best(reps, || dense::lower_gram(r.as_mut(), m.as_ref()));
+    let mut noise_src = crate::integrate::Noise::new(1);
+    let mut xi = vec![0.0; dim];
+    let noise = best(reps, || {
+        noise_src.fill_normal(&mut xi);
+        dense::lower_t_solve(m.as_ref(), &mut xi);
+    });
+    drop((r, m));
+    let nalgebra = (n <= NALGEBRA_MAX_N).then(|| {
+        let a = nalgebra::DMatrix::<f64>::from_fn(dim, dim, |i, j| if i >= j { m0[(i, j)] } else { m0[(j, i)] });
+        let reps = reps.min(3);
+        let chol = best(reps, || {
+            std::hint::black_box(nalgebra::linalg::Cholesky::new(a.clone()).expect("SPD"));
+        });
+        let c = nalgebra::linalg::Cholesky::new(a.clone()).expect("SPD");
+        let inv = best(reps, || {
+            std::hint::black_box(c.inverse());
+        });
+        (chol, inv)
+    });
+    Kernels { n, assembly, lubrication, cholesky, inverse, gram, noise, nalgebra }
 }
 
-/// Markdown table of `rows` with GFLOP/s and the fraction of `peak`.
-pub fn table(rows: &[Row], peak: f64) -> String {
+/// One whole Brownian step of a scheme and model, and the sum of the dense kernels it cannot avoid.
+#[derive(Clone, Debug)]
+pub struct StepCost {
+    pub n: usize,
+    pub label: &'static str,
+    pub seconds: f64,
+    pub kernels: f64,
+}
+
+/// The steps measured at each size: (label, scheme, model).
+pub const STEPS: [(&str, &str, Model); 5] = [
+    ("drag-implicit rpy", "drag-implicit", Model::Rpy),
+    ("drag-implicit rpy+lubrication", "drag-implicit", Model::RpyLubrication),
+    ("explicit rpy", "explicit", Model::Rpy),
+    ("overdamped rpy", "overdamped", Model::Rpy),
+    ("exponential rpy", "exponential", Model::Rpy),
+];
+
+/// Times one step of each entry of [`STEPS`] at `n` particles (the second step: the first sizes buffers).
+pub fn steps(k: &Kernels) -> Vec<StepCost> {
+    let n = k.n;
+    let mut out = Vec::new();
+    for (label, scheme, model) in STEPS {
+        if scheme == "exponential" && n > EXPONENTIAL_MAX_N {
+            continue;
+        }
+        let sys = lattice_system(n, 298.15);
+        let forces = forces::for_system(&sys);
+        let integ = crate::integrate::by_name(scheme).expect("scheme");
+        // explicit needs dt below its bound; the cost does not depend on dt
+        let dt = if scheme == "explicit" { 1e-8 } else { 1e-6 };
+        let mut sim = Simulation::new(sys, model, Default::default(), forces, integ, dt, 1);
+        sim.step().expect("benchmark step");
+        let seconds = best(reps(n).min(3), || sim.step().expect("benchmark step"));
+        let base = k.assembly + k.cholesky;
+        let kernels = match (scheme, model) {
+            // factor M, form S, factor S
+            ("drag-implicit", Model::Rpy) => base + k.gram + k.cholesky,
+            // factor M, invert, corrections, factor R, factor M_m + dt R; midpoint: corrections twice, one more factor
+            ("drag-implicit", _) => base + k.inverse + 3.0 * k.lubrication + 3.0 * k.cholesky,
+            ("exponential", _) => base + k.inverse,
+            _ => base,
+        };
+        out.push(StepCost { n, label, seconds, kernels });
+    }
+    out
+}
+
+/// Least-squares slope of `log t` against `log N` over the points with `N >= from`.
+pub fn exponent(points: &[(f64, f64)], from: f64) -> Option<f64> {
+    let p: Vec<(f64, f64)> = points.iter().filter(|(n, t)| *n >= from && *t > 0.0).map(|(n, t)| (n.ln(), t.ln())).collect();
+    if p.len() < 2 {
+        return None;
+    }
+    let k = p.len() as f64;
+    let (mx, my) = (p.iter().map(|q| q.0).sum::<f64>() / k, p.iter().map(|q| q.1).sum::<f64>() / k);
+    let sxy: f64 = p.iter().map(|q| (q.0 - mx) * (q.1 - my)).sum();
+    let sxx: f64 = p.iter().map(|q| (q.0 - mx).powi(2)).sum();
+    (sxx > 0.0).then(|| sxy / sxx)
+}
+
+/// The kernel series of a study, for the table and the chart: (name, flops as a function of n = 6N, times).
+pub fn series(rows: &[Kernels]) -> Vec<(&'static str, Option<fn(f64) -> f64>, Vec<(f64, f64)>)> {
+    let pick = |f: fn(&Kernels) -> Option<f64>| rows.iter().filter_map(|r| f(r).map(|t| (r.n as f64, t))).collect::<Vec<_>>();
+    vec![
+        ("RPY assembly", None, pick(|r| Some(r.assembly))),
+        ("lubrication corrections", None, pick(|r| Some(r.lubrication))),
+        ("Cholesky", Some(|n: f64| n.powi(3) / 3.0), pick(|r| Some(r.cholesky))),
+        ("SPD inverse from factor", Some(|n: f64| 2.0 * n.powi(3) / 3.0), pick(|r| Some(r.inverse))),
+        ("triangular W^T W", Some(|n: f64| n.powi(3) / 3.0), pick(|r| Some(r.gram))),
+        ("Brownian noise", None, pick(|r| Some(r.noise))),
+        ("nalgebra Cholesky", Some(|n: f64| n.powi(3) / 3.0), pick(|r| r.nalgebra.map(|x| x.0))),
+        ("nalgebra inverse from factor", Some(|n: f64| 2.0 * n.powi(3) / 3.0), pick(|r| r.nalgebra.map(|x| x.1))),
+    ]
+}
+
+/// Markdown tables of a study: kernel times with GFLOP/s against `peak`, fitted exponents, and steps.
+pub fn report(rows: &[Kernels], steps: &[StepCost], peak: f64) -> String {
     let mut s = format!(
-        "Dense kernels of one Brownian `rpy` drag-implicit step (faer, {} threads). GFLOP/s use the \
-         classical counts: Cholesky n^3/3, SPD inverse from the factor 2n^3/3 (n = 6N). \
-         Measured matmul peak (n = 4000, best of 3): {peak:.1} GFLOP/s{}. Times are the best of 20 (N <= 100), \
-         3 (N = 500) or 2 repetitions.\n\n",
+        "Dense kernels on {} threads (faer; nalgebra on one thread, N <= {NALGEBRA_MAX_N}). Particles on a cubic lattice          of spacing 3 radii. GFLOP/s from the classical counts (n = 6N): Cholesky n^3/3, SPD inverse from the factor          2n^3/3, triangular W^T W n^3/3. Measured matmul peak (n = 4000, best of 3): {peak:.1} GFLOP/s{}. Times: best of          10 (N <= 100), 3 (N <= 300) or 1.\n\n",
         rayon::current_num_threads(),
         match theoretical_peak() {
             Some((mhz, g)) => format!("; theoretical {g:.0} GFLOP/s at the reported {mhz:.0} MHz (16 flop/cycle/core)"),
             None => String::new(),
         }
     );
-    s.push_str("| N | n = 6N | assembly (s) | Cholesky M (s) | GFLOP/s (% peak) | inverse (s) | GFLOP/s (% peak) | Cholesky R (s) | whole step (s) | step / kernels |\n");
-    s.push_str("|---|---|---|---|---|---|---|---|---|---|\n");
+    let ser = series(rows);
+    s.push_str("| kernel | fitted exponent (N >= 100) |");
     for r in rows {
-        let n = 6.0 * r.n as f64;
-        let gc = n.powi(3) / 3.0 / r.cholesky / 1e9;
-        let gi = 2.0 * n.powi(3) / 3.0 / r.inverse / 1e9;
-        // the step factors M, inverts, factors R (noise) and factors M_m + dt R
-        let kernels = r.assembly + 2.0 * r.cholesky + r.inverse + r.noise_factor;
-        s.push_str(&format!(
-            "| {} | {} | {:.3e} | {:.3e} | {:.1} ({:.0} %) | {:.3e} | {:.1} ({:.0} %) | {:.3e} | {:.3e} | {:.2} |\n",
-            r.n, 6 * r.n, r.assembly, r.cholesky, gc, 100.0 * gc / peak, r.inverse, gi, 100.0 * gi / peak,
-            r.noise_factor, r.step, r.step / kernels
-        ));
+        s.push_str(&format!(" N = {} |", r.n));
+    }
+    s.push_str("\n|---|---|");
+    s.push_str(&"---|".repeat(rows.len()));
+    s.push('\n');
+    for (name, flops, pts) in &ser {
+        let e = exponent(pts, 100.0).map_or("-".to_string(), |e| format!("{e:.2}"));
+        s.push_str(&format!("| {name} (s) | {e} |"));
+        for r in rows {
+            match pts.iter().find(|p| p.0 == r.n as f64) {
+                Some(&(_, t)) => match flops {
+                    Some(f) => {
+                        let g = f(6.0 * r.n as f64) / t / 1e9;
+                        s.push_str(&format!(" {t:.3e} ({g:.1} GFLOP/s, {:.0} %) |", 100.0 * g / peak))
+                    }
+                    None => s.push_str(&format!(" {t:.3e} |")),
+                },
+                None => s.push_str(" - |"),
+            }
+        }
+        s.push('\n');
+    }
+    s.push_str("\nOne whole Brownian step (s), the sum of the dense kernels it cannot avoid, and their ratio \
+                (rpy: factor M, form and factor S; rpy+lubrication with the midpoint: factor M, invert, corrections \
+                x3, factor R, M_m + dt R and the midpoint matrix).\n\n| N | step | seconds | kernels | step / kernels |\n|---|---|---|---|---|\n");
+    for c in steps {
+        s.push_str(&format!("| {} | {} | {:.3e} | {:.3e} | {:.2} |\n", c.n, c.label, c.seconds, c.kernels, c.seconds / c.kernels));
+    }
+    let labels: Vec<&str> = STEPS.iter().map(|x| x.0).collect();
+    s.push_str("\nCost per step relative to `drag-implicit` (same model, rpy):\n\n| N |");
+    for l in labels.iter().filter(|l| l.ends_with(" rpy")) {
+        s.push_str(&format!(" {l} |"));
+    }
+    s.push_str("\n|---|");
+    s.push_str(&"---|".repeat(labels.iter().filter(|l| l.ends_with(" rpy")).count()));
+    s.push('\n');
+    let mut ns: Vec<usize> = steps.iter().map(|c| c.n).collect();
+    ns.dedup();
+    for n in ns {
+        let base = steps.iter().find(|c| c.n == n && c.label == "drag-implicit rpy").map_or(f64::NAN, |c| c.seconds);
+        s.push_str(&format!("| {n} |"));
+        for l in labels.iter().filter(|l| l.ends_with(" rpy")) {
+            match steps.iter().find(|c| c.n == n && c.label == *l) {
+                Some(c) => s.push_str(&format!(" {:.2} |", c.seconds / base)),
+                None => s.push_str(" - |"),
+            }
+        }
+        s.push('\n');
     }
     s
+}
+
+/// Log-log chart of kernel and step times against N, with fitted exponents in the legend.
+pub fn chart(rows: &[Kernels], steps: &[StepCost], path: &std::path::Path) -> Result<(), String> {
+    use crate::plot::{xy_chart, Axes, Series, Style};
+    let mut all: Vec<Series> = Vec::new();
+    for (name, _, pts) in series(rows) {
+        if pts.is_empty() {
+            continue;
+        }
+        let e = exponent(&pts, 100.0).map_or(String::new(), |e| format!(" (N^{e:.2})"));
+        let style = if name.starts_with("nalgebra") { Style::Dashed } else { Style::Line };
+        all.push(Series::new(format!("{name}{e}"), pts, style));
+    }
+    for (label, _, _) in STEPS {
+        let pts: Vec<(f64, f64)> = steps.iter().filter(|c| c.label == label).map(|c| (c.n as f64, c.seconds)).collect();
+        if pts.is_empty() {
+            continue;
+        }
+        let e = exponent(&pts, 100.0).map_or(String::new(), |e| format!(" (N^{e:.2})"));
+        all.push(Series::new(format!("step: {label}{e}"), pts, Style::Points));
+    }
+    let axes = Axes {
+        title: format!("dhd kernels and steps, {} threads", rayon::current_num_threads()),
+        x_label: "particles N (matrix dimension 6N)".into(),
+        y_label: "wall-clock time (s)".into(),
+        log_x: true,
+        log_y: true,
+    };
+    xy_chart(path, &axes, &all)
 }
 
 /// Theoretical f64 peak from /proc/cpuinfo: cores x clock x 16 flop/cycle (two FMA pipes of four
@@ -175,9 +342,9 @@ pub fn measure_lubrication(n: usize, phi: f64) -> LubricationRow {
     let pairs = crate::hydro::neighbors::pairs_within(x, &radii, reach, |_, _| reach).len();
     let corrections: Vec<Box<dyn crate::hydro::PairCorrection>> = vec![Box::new(lub)];
     let mut r = Mat::<f64>::zeros(6 * n, 6 * n);
-    crate::hydro::add_corrections(&corrections, &mut r, &sim.system); // warm the table cache
+    crate::hydro::add_corrections(&corrections, &mut r, &sim.system, 1.0); // warm the table cache
     let reps = if n <= 100 { 10 } else { 2 };
-    let corr = best(reps, || crate::hydro::add_corrections(&corrections, &mut r, &sim.system));
+    let corr = best(reps, || crate::hydro::add_corrections(&corrections, &mut r, &sim.system, 1.0));
     let step = best(reps.min(2), || sim.step().expect("step"));
     LubricationRow { n, pairs, corrections: corr, step }
 }
@@ -194,41 +361,64 @@ pub fn lubrication_table(rows: &[LubricationRow], phi: f64) -> String {
     s
 }
 
-/// Wall time of one Brownian `rpy` step of each scheme at `n` particles, relative to drag-implicit.
-pub fn scheme_costs(n: usize) -> Vec<(&'static str, f64)> {
+
+/// Reusing the hydrodynamics across steps (`hydrodynamics.reuse_distance`): cost and error.
+#[derive(Clone, Debug)]
+pub struct ReuseRow {
+    pub distance: f64,
+    pub seconds: f64,
+    pub updates: u64,
+    pub steps: u64,
+    /// Largest position difference from the run that updates every step, in radii.
+    pub error: f64,
+    /// Distance the cluster settled, in radii.
+    pub travel: f64,
+}
+
+/// A non-Brownian `rpy` lattice cluster of `n` spheres settling for `steps` drag-implicit steps of
+/// 0.002 a / U_Stokes, once per reuse distance (the first distance should be 0: the reference).
+pub fn reuse_study(n: usize, steps: u64, distances: &[f64]) -> Vec<ReuseRow> {
+    let mut reference: Option<Vec<Vector3<f64>>> = None;
     let mut out = Vec::new();
-    for scheme in crate::integrate::SCHEMES {
-        let sys = lattice_system(n, 298.15);
+    for &d in distances {
+        let sys = lattice_system(n, 0.0);
+        let a = sys.particles[0].radius;
+        let us = 2.0 * (1050.0 - 1000.0) * 9.81 * a * a / (9.0 * 1e-3);
+        let start = sys.state.positions.clone();
         let forces = forces::for_system(&sys);
-        let integ = crate::integrate::by_name(scheme).expect("scheme");
-        // explicit needs dt below its bound; the cost does not depend on dt
-        let dt = if scheme == "explicit" { 1e-8 } else { 1e-6 };
-        let mut sim = Simulation::new(sys, Model::Rpy, Default::default(), forces, integ, dt, 1);
-        let _ = sim.step();
-        let reps = if n <= 100 { 5 } else { 1 };
-        out.push((scheme, best(reps, || {
-            let _ = sim.step();
-        })));
+        let mut sim = Simulation::new(sys, Model::Rpy, Default::default(), forces, Box::new(DragImplicit::default()), 0.002 * a / us, 1);
+        sim.reuse = d;
+        let t = Instant::now();
+        for _ in 0..steps {
+            sim.step().expect("reuse study step");
+        }
+        let seconds = t.elapsed().as_secs_f64();
+        let x = sim.system.state.positions.clone();
+        let travel = (0..n).map(|i| (x[i] - start[i]).norm()).fold(0.0, f64::max) / a;
+        let error = match &reference {
+            None => {
+                reference = Some(x);
+                0.0
+            }
+            Some(r) => (0..n).map(|i| (x[i] - r[i]).norm()).fold(0.0, f64::max) / a,
+        };
+        out.push(ReuseRow { distance: d, seconds, updates: sim.updates, steps, error, travel });
     }
     out
 }
 
-pub fn scheme_table(rows: &[(usize, Vec<(&'static str, f64)>)]) -> String {
-    let mut s = String::from("Cost of one Brownian `rpy` step per scheme (s, and relative to drag-implicit).\n\n| N |");
-    let names: Vec<&str> = rows.first().map(|r| r.1.iter().map(|x| x.0).collect()).unwrap_or_default();
-    for n in &names {
-        s.push_str(&format!(" {n} |"));
-    }
-    s.push_str("\n|---|");
-    s.push_str(&"---|".repeat(names.len()));
-    s.push('\n');
-    for (n, costs) in rows {
-        let base = costs.iter().find(|c| c.0 == "drag-implicit").map_or(1.0, |c| c.1);
-        s.push_str(&format!("| {n} |"));
-        for (_, t) in costs {
-            s.push_str(&format!(" {t:.3e} ({:.2}) |", t / base));
-        }
-        s.push('\n');
+pub fn reuse_table(rows: &[ReuseRow], n: usize) -> String {
+    let mut s = format!(
+        "Reusing the hydrodynamics across steps (`hydrodynamics.reuse_distance`): {n} non-Brownian spheres settling \
+         (rpy, drag-implicit, dt = 0.002 a / U_Stokes). Error: largest position difference from the run that updates \
+         every step, in radii.\n\n| reuse_distance (radii) | updates / steps | wall time (s) | speed-up | error (radii) | cluster travel (radii) |\n|---|---|---|---|---|---|\n"
+    );
+    let base = rows.first().map_or(1.0, |r| r.seconds);
+    for r in rows {
+        s.push_str(&format!(
+            "| {} | {} / {} | {:.3} | {:.2} | {:.2e} | {:.2} |\n",
+            r.distance, r.updates, r.steps, r.seconds, base / r.seconds, r.error, r.travel
+        ));
     }
     s
 }

@@ -52,12 +52,13 @@ enum Command {
         #[arg(long, default_value = "chart-report")]
         out: PathBuf,
     },
-    /// Time the dense kernels of an rpy step and report GFLOP/s.
+    /// Time the dense kernels and whole steps against N; GFLOP/s against the measured peak, faer against
+    /// nalgebra, fitted exponents, reuse across steps. Writes bench.md and scaling.png.
     Bench {
-        /// Particle numbers to time.
-        #[arg(long, value_delimiter = ',', default_values_t = vec![10, 100, 500, 1000])]
+        /// Particle numbers to time (N = 2000 takes about 3 minutes and 8 GB).
+        #[arg(long, value_delimiter = ',', default_values_t = vec![10, 30, 100, 300, 1000])]
         sizes: Vec<usize>,
-        /// Folder for bench.md.
+        /// Folder for bench.md and scaling.png.
         #[arg(long, default_value = "bench-report")]
         out: PathBuf,
     },
@@ -156,18 +157,21 @@ fn cmd_chart(out: &Path) -> Result<(), String> {
 }
 
 fn cmd_bench(sizes: &[usize], out: &Path) -> Result<(), String> {
+    if sizes.iter().any(|&n| n == 0) {
+        return Err("bench --sizes: particle numbers must be positive".into());
+    }
     dhd::io::prepare_dir(out).map_err(|e| e.to_string())?;
     eprintln!("measuring matmul peak (n = 4000)...");
     let peak = bench::gemm_peak(4000);
-    let mut rows = Vec::new();
+    let (mut rows, mut steps) = (Vec::new(), Vec::new());
     for &n in sizes {
-        if n == 0 {
-            return Err("bench --sizes: particle numbers must be positive".into());
-        }
-        eprintln!("N = {n}...");
-        rows.push(bench::measure(n));
+        eprintln!("N = {n}: kernels...");
+        let k = bench::kernels(n);
+        eprintln!("N = {n}: steps...");
+        steps.extend(bench::steps(&k));
+        rows.push(k);
     }
-    let mut t = bench::table(&rows, peak);
+    let mut t = bench::report(&rows, &steps, peak);
     let phi = 0.3;
     let mut lub = Vec::new();
     for n in [100, 1000].into_iter().filter(|n| sizes.iter().any(|s| s >= n)) {
@@ -178,15 +182,13 @@ fn cmd_bench(sizes: &[usize], out: &Path) -> Result<(), String> {
         t.push('\n');
         t.push_str(&bench::lubrication_table(&lub, phi));
     }
-    let mut schemes = Vec::new();
-    for n in [100, 1000].into_iter().filter(|n| sizes.iter().any(|s| s >= n)) {
-        eprintln!("schemes, N = {n}...");
-        schemes.push((n, bench::scheme_costs(n)));
-    }
-    if !schemes.is_empty() {
-        t.push('\n');
-        t.push_str(&bench::scheme_table(&schemes));
-    }
+    let nr = 100.min(*sizes.iter().max().unwrap_or(&100));
+    eprintln!("reuse across steps, N = {nr}...");
+    t.push('\n');
+    t.push_str(&bench::reuse_table(&bench::reuse_study(nr, 200, &[0.0, 0.001, 0.01, 0.05]), nr));
     println!("{t}");
-    dhd::io::write_text(&out.join("bench.md"), &t).map_err(|e| e.to_string())
+    bench::chart(&rows, &steps, &out.join("scaling.png"))?;
+    dhd::io::write_text(&out.join("bench.md"), &t).map_err(|e| e.to_string())?;
+    eprintln!("wrote bench.md and scaling.png in {}", out.display());
+    Ok(())
 }

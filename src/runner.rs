@@ -76,17 +76,22 @@ pub fn plan(scene: &Scene) -> Vec<String> {
     match scene.hydrodynamics.model.as_str() {
         "free-draining" => p.push("free-draining: diagonal resistance, no dense linear algebra".into()),
         "lubrication" => p.push(format!("dense {0} x {0} resistance, no mobility inversion", 6 * n)),
-        _ => p.push(format!(
-            "rpy: dense {0} x {0} mobility, Cholesky + SPD inverse each step ({1:.1} MB of matrices)",
+        "rpy" => p.push(format!(
+            "rpy: dense {0} x {0} mobility, Cholesky of M each step, no inverse and no factor of R ({1:.1} MB of matrices)",
             6 * n,
-            4.0 * (6 * n * 6 * n * 8) as f64 / 1e6
+            matrix_bytes(scene) as f64 / 1e6
+        )),
+        _ => p.push(format!(
+            "rpy+lubrication: dense {0} x {0} mobility, Cholesky + SPD inverse + near field each step ({1:.1} MB of matrices)",
+            6 * n,
+            matrix_bytes(scene) as f64 / 1e6
         )),
     }
     if scene.fluid.temperature == 0.0 {
         p.push("temperature = 0: no Brownian force, no factor of R".into());
     } else if model.near_field() {
         let how = match scene.integrator.scheme.as_str() {
-            "drag-implicit" => "Fixman midpoint: one more hydrodynamic update and Cholesky per step",
+            "drag-implicit" => "Fixman midpoint on the near field: pair corrections twice and one more Cholesky per step",
             "exponential" => "random finite differences, weighted per mode: two more updates per step",
             "overdamped" => "random finite differences: two more updates per step",
             _ => "none needed (explicit resolves tau)",
@@ -108,11 +113,28 @@ pub fn plan(scene: &Scene) -> Vec<String> {
 }
 
 /// Bytes of the dense matrices a scene's hydrodynamics allocates (four 6N x 6N f64 matrices for `rpy`).
+/// `rpy`: M's factor, S and a scratch; `rpy+lubrication`: M, R, L_R, the shifted factor; `lubrication`: no
+/// M. Brownian near-field scenes add the midpoint factor (drag-implicit) or a second set of buffers for
+/// random finite differences (exponential, overdamped).
 pub fn matrix_bytes(scene: &Scene) -> u64 {
-    match scene.model() {
-        crate::hydro::Model::FreeDraining => 0,
-        _ => 4 * 8 * (6 * scene.particles.len() as u64).pow(2),
-    }
+    use crate::hydro::Model;
+    let model = scene.model();
+    let base = match model {
+        Model::None | Model::FreeDraining => return 0,
+        Model::Rpy => 3,
+        Model::RpyLubrication => 4,
+        Model::Lubrication => 3,
+    };
+    let drift = if model.near_field() && scene.fluid.temperature > 0.0 && scene.integrator.drift_correction {
+        match scene.integrator.scheme.as_str() {
+            "drag-implicit" => 1,
+            "explicit" => 0,
+            _ => base,
+        }
+    } else {
+        0
+    };
+    (base + drift) * 8 * (6 * scene.particles.len() as u64).pow(2)
 }
 
 /// Memory available to this process, bytes (Linux `MemAvailable`), if known.

@@ -63,12 +63,21 @@ pub struct Simulation {
     pub contact: Option<std::sync::Arc<crate::contact::Contact>>,
     /// Fraction of a radius a particle may move during sub-steps before the hydrodynamics is refreshed.
     pub refresh: f64,
+    /// Fraction of a radius a particle may move over whole steps before the hydrodynamics is
+    /// recomputed; 0 (the default) recomputes it every step.
+    pub reuse: f64,
     /// Sub-steps taken so far (equal to the steps when no force asked for sub-stepping).
     pub substeps: u64,
     /// Hydrodynamic refreshes within steps so far.
     pub refreshes: u64,
+    /// Hydrodynamic updates at the start of steps so far (fewer than the steps when `reuse > 0`).
+    pub updates: u64,
     qp: Vec<f64>,
     saved: State,
+    /// Positions at the last hydrodynamic update (within a step, and across steps for `reuse`).
+    anchor: Vec<nalgebra::Vector3<f64>>,
+    /// Whether `hydro` holds the matrices of an earlier configuration that may be reused.
+    hydro_valid: bool,
 }
 
 impl Simulation {
@@ -95,8 +104,12 @@ impl Simulation {
             dt,
             contact: None,
             refresh: 0.1,
+            reuse: 0.0,
+            anchor: saved.positions.clone(),
+            hydro_valid: false,
             substeps: 0,
             refreshes: 0,
+            updates: 0,
             qp,
             saved,
         }
@@ -120,6 +133,7 @@ impl Simulation {
         let result = self.advance();
         if result.is_err() {
             self.system.state.clone_from(&self.saved);
+            self.hydro_valid = false;
         }
         result
     }
@@ -128,8 +142,17 @@ impl Simulation {
         let (step, time) = (self.system.state.step, self.system.state.time);
         let fail = |kind| StepFailure { step, time, kind };
         let pd = |e| fail(FailureKind::NotPositiveDefinite(e));
-        self.hydro.update(&self.system).map_err(pd)?;
-        let mut anchor = self.system.state.positions.clone();
+        let keep = self.hydro_valid
+            && self.reuse > 0.0
+            && !self.integrator.fresh_hydrodynamics()
+            && !self.moved_beyond(&self.anchor, self.reuse);
+        if !keep {
+            self.hydro_valid = false;
+            self.hydro.update(&self.system).map_err(pd)?;
+            self.anchor.clone_from(&self.system.state.positions);
+            self.hydro_valid = true;
+            self.updates += 1;
+        }
         let mut done = 0.0;
         let mut h = self.dt;
         let mut first = true;
@@ -141,9 +164,11 @@ impl Simulation {
                 }
             }
             h = h.min(remaining);
-            if !first && (self.integrator.fresh_hydrodynamics() || self.moved_beyond(&anchor)) {
+            if !first && (self.integrator.fresh_hydrodynamics() || self.moved_beyond(&self.anchor, self.refresh)) {
+                self.hydro_valid = false;
                 self.hydro.update(&self.system).map_err(pd)?;
-                anchor.clone_from(&self.system.state.positions);
+                self.anchor.clone_from(&self.system.state.positions);
+                self.hydro_valid = true;
                 self.refreshes += 1;
             }
             first = false;
@@ -166,10 +191,15 @@ impl Simulation {
         Ok(())
     }
 
-    /// Whether a particle has moved more than `refresh` of its radius since `anchor`.
-    fn moved_beyond(&self, anchor: &[nalgebra::Vector3<f64>]) -> bool {
+    /// Whether a particle has moved more than `fraction` of its radius since `anchor`.
+    fn moved_beyond(&self, anchor: &[nalgebra::Vector3<f64>], fraction: f64) -> bool {
         let s = &self.system;
-        (0..s.len()).any(|i| (s.state.positions[i] - anchor[i]).norm() > self.refresh * s.particles[i].radius)
+        (0..s.len()).any(|i| (s.state.positions[i] - anchor[i]).norm() > fraction * s.particles[i].radius)
+    }
+
+    /// Forgets the held hydrodynamics (after the state was changed from outside, e.g. on resume).
+    pub fn invalidate_hydrodynamics(&mut self) {
+        self.hydro_valid = false;
     }
 }
 

@@ -58,7 +58,7 @@ impl Particle {
 }
 
 /// The dynamic state: positions, orientations, velocities, step and time.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct State {
     pub positions: Vec<Vector3<f64>>,
     pub orientations: Vec<UnitQuaternion<f64>>,
@@ -66,6 +66,26 @@ pub struct State {
     pub velocity: Vec<f64>,
     pub step: u64,
     pub time: f64,
+}
+
+impl Clone for State {
+    fn clone(&self) -> Self {
+        State {
+            positions: self.positions.clone(),
+            orientations: self.orientations.clone(),
+            velocity: self.velocity.clone(),
+            step: self.step,
+            time: self.time,
+        }
+    }
+    /// Field by field, reusing the buffers: the step loop saves the state every step.
+    fn clone_from(&mut self, s: &Self) {
+        self.positions.clone_from(&s.positions);
+        self.orientations.clone_from(&s.orientations);
+        self.velocity.clone_from(&s.velocity);
+        self.step = s.step;
+        self.time = s.time;
+    }
 }
 
 impl State {

@@ -112,8 +112,13 @@ struct DenseBuffers {
     /// Cholesky factor of `M_m + dt R` (or of `L_M^T M_m L_M + dt I` when `factor_only`), valid for `shifted_dt`.
     shifted: Mat<f64>,
     shifted_dt: Option<f64>,
+    /// Factor of `M_m + dt R` with the near field at a second configuration (Fixman's midpoint;
+    /// allocated on first use).
+    midpoint: Mat<f64>,
     /// A 6N vector of scratch.
     vec: Vec<f64>,
+    /// Radii of the particles (refilled at each update).
+    radii: Vec<f64>,
     stack: MemBuffer,
 }
 
@@ -146,7 +151,9 @@ impl Hydrodynamics {
                     noise: if brownian && !factor_only { Mat::zeros(n, n) } else { Mat::zeros(0, 0) },
                     shifted: Mat::zeros(n, n),
                     shifted_dt: None,
+                    midpoint: Mat::zeros(0, 0),
                     vec: vec![0.0; n],
+                    radii: Vec::with_capacity(n / 6),
                     stack: dense::scratch(n),
                 }))
             }
@@ -294,9 +301,11 @@ impl Hydrodynamics {
                 }
             }
             Storage::Dense(b) => {
-                let radii = system.radii();
+                b.radii.clear();
+                b.radii.extend(system.particles.iter().map(|p| p.radius));
+                let radii = &b.radii;
                 if self.model.far_field() {
-                    mobility::assemble_rpy_lower(b.mobility.as_mut(), &system.state.positions, &radii, mu);
+                    mobility::assemble_rpy_lower(b.mobility.as_mut(), &system.state.positions, radii, mu);
                     dense::cholesky(b.mobility.as_mut(), &mut b.stack)
                         .map_err(|pivot| NotPositiveDefinite { matrix: "M_inf", pivot })?;
                     b.shifted_dt = None;
@@ -314,7 +323,7 @@ impl Hydrodynamics {
                         }
                     }
                 }
-                add_corrections(&self.corrections, &mut b.resistance, system);
+                add_corrections(&self.corrections, &mut b.resistance, system, 1.0);
                 b.resistance_formed = true;
                 b.shifted_dt = None;
                 if self.brownian {
@@ -417,6 +426,41 @@ impl Hydrodynamics {
         Ok(())
     }
 
+    /// Solves `(diag(m) + dt R') x = rhs` in place, where `R'` is `R` with its near-field corrections
+    /// moved from the current configuration `now` to `other`: `R' = R - C(now) + C(other)`. The far field
+    /// is held: for `lubrication` (constant far field) this is `R(other)` exactly; for `rpy+lubrication` it
+    /// drops the change of `M_inf^-1`, whose share of `d R` is `O(h^2 / a^2)` near contact, where the drift
+    /// matters. Costs the pair corrections twice and one Cholesky, no mobility inversion. Models without a
+    /// near field: the plain [`solve_shifted`](Self::solve_shifted).
+    pub fn solve_shifted_near_field_at(
+        &mut self,
+        now: &System,
+        other: &System,
+        m: &[f64],
+        dt: f64,
+        rhs: &mut [f64],
+    ) -> Result<(), NotPositiveDefinite> {
+        let Storage::Dense(b) = &mut self.storage else { return self.solve_shifted(m, dt, rhs) };
+        if self.corrections.is_empty() {
+            return self.solve_shifted(m, dt, rhs);
+        }
+        let n = m.len();
+        if b.midpoint.nrows() != n {
+            b.midpoint = Mat::zeros(n, n);
+        }
+        for j in 0..n {
+            for i in j..n {
+                b.midpoint[(i, j)] = dt * b.resistance[(i, j)];
+            }
+            b.midpoint[(j, j)] += m[j];
+        }
+        add_corrections(&self.corrections, &mut b.midpoint, now, -dt);
+        add_corrections(&self.corrections, &mut b.midpoint, other, dt);
+        dense::cholesky(b.midpoint.as_mut(), &mut b.stack).map_err(|pivot| NotPositiveDefinite { matrix: "M_m + dt R(midpoint)", pivot })?;
+        dense::cholesky_solve(b.midpoint.as_ref(), rhs, &mut b.stack);
+        Ok(())
+    }
+
     /// The dense resistance (lower triangle), if this model has one (formed on demand for `rpy`).
     pub fn dense_resistance(&mut self) -> Option<faer::MatRef<'_, f64>> {
         self.ensure_resistance();
@@ -427,8 +471,9 @@ impl Hydrodynamics {
     }
 }
 
-/// Adds the registered pair corrections into the lower triangle of `r` (§3); pairs from a cell list.
-pub fn add_corrections(corrections: &[Box<dyn PairCorrection>], r: &mut Mat<f64>, system: &System) {
+/// Adds `scale` times the registered pair corrections into the lower triangle of `r` (§3); pairs from a
+/// cell list.
+pub fn add_corrections(corrections: &[Box<dyn PairCorrection>], r: &mut Mat<f64>, system: &System, scale: f64) {
     if corrections.is_empty() {
         return;
     }
@@ -445,7 +490,7 @@ pub fn add_corrections(corrections: &[Box<dyn PairCorrection>], r: &mut Mat<f64>
                 for (l, v) in row.iter().enumerate() {
                     let (gi, gj) = (idx(k), idx(l));
                     if gi >= gj {
-                        r[(gi, gj)] += v;
+                        r[(gi, gj)] += scale * v;
                     }
                 }
             }

@@ -57,8 +57,7 @@ impl Integrator for Exponential {
     }
 
     /// With the drift correction: the weight assumes `R` frozen for one step only, not over a run of
-    /// contact sub-steps (during which the frozen step would lose the drift that it builds from velocity
-    /// memory at small `lambda dt`).
+    /// contact sub-steps.
     fn fresh_hydrodynamics(&self) -> bool {
         self.rfd.is_some()
     }

@@ -30,6 +30,12 @@ impl Integrator for Overdamped {
         self.no_drift = !on;
     }
 
+    /// With the drift: a fresh `kT div M` next to a mobility held over contact sub-steps is unbalanced
+    /// (the stationary density then follows the held diffusion, not Boltzmann).
+    fn fresh_hydrodynamics(&self) -> bool {
+        self.rfd.is_some()
+    }
+
     fn setup(&mut self, system: &System, hydro: &mut Hydrodynamics) {
         let n = 6 * system.len();
         hydro.require_resistance_factor(system);

@@ -50,6 +50,10 @@ pub struct HydroSpec {
     pub roughness: f64,
     /// Largest relative gap at which pairs get near-field corrections, default 4.
     pub lubrication_cutoff: f64,
+    /// Keep the hydrodynamic matrices and their factors across steps until a particle has moved this
+    /// fraction of its radius, default 0 (recompute every step). The error is first order in the
+    /// distance (README, "Performance").
+    pub reuse_distance: f64,
 }
 
 /// `[integrator]`.
@@ -212,6 +216,7 @@ impl Scene {
             crate::simulation::Simulation::new(system, self.model(), self.lubrication(), forces, scheme, self.integrator.dt, self.integrator.seed);
         sim.contact = contact;
         sim.refresh = self.integrator.hydro_refresh;
+        sim.reuse = self.hydrodynamics.reuse_distance;
         sim
     }
 

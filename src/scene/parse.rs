@@ -136,10 +136,14 @@ fn read_hydro(root: &Tab) -> Result<HydroSpec, SceneError> {
                     format!("must lie between hydrodynamics.roughness and {XI_MAX} (relative gap 2h/(a_i + a_j))"),
                 ));
             }
+            let reuse_distance = h.f64_or("reuse_distance", 0.0)?;
+            if !(0.0..=1.0).contains(&reuse_distance) {
+                return Err(h.error("reuse_distance", "must lie in [0, 1] (fraction of a radius; 0 = update every step)"));
+            }
             h.finish()?;
-            HydroSpec { model, roughness, lubrication_cutoff: cutoff }
+            HydroSpec { model, roughness, lubrication_cutoff: cutoff, reuse_distance }
         }
-        None => HydroSpec { model: "rpy".into(), roughness: lub.roughness, lubrication_cutoff: lub.cutoff },
+        None => HydroSpec { model: "rpy".into(), roughness: lub.roughness, lubrication_cutoff: lub.cutoff, reuse_distance: 0.0 },
     };
     Ok(hydrodynamics)
 }
