@@ -166,8 +166,9 @@ pub fn steps(k: &Kernels) -> Vec<StepCost> {
         let kernels = match (scheme, model) {
             // factor M, form S, factor S
             ("drag-implicit", Model::Rpy) => base + k.gram + k.cholesky,
-            // factor M, invert, corrections, factor R, factor M_m + dt R; midpoint: corrections twice, one more factor
-            ("drag-implicit", _) => base + k.inverse + 3.0 * k.lubrication + 3.0 * k.cholesky,
+            // factor M, invert, corrections, factor R, factor M_m + dt R; the midpoint: assemble, factor M,
+            // invert, corrections, factor M_m + dt R again
+            ("drag-implicit", _) => 2.0 * (base + k.inverse + k.lubrication) + 3.0 * k.cholesky,
             ("exponential", _) => base + k.inverse,
             _ => base,
         };
@@ -240,8 +241,8 @@ pub fn report(rows: &[Kernels], steps: &[StepCost], peak: f64) -> String {
         s.push('\n');
     }
     s.push_str("\nOne whole Brownian step (s), the sum of the dense kernels it cannot avoid, and their ratio \
-                (rpy: factor M, form and factor S; rpy+lubrication with the midpoint: factor M, invert, corrections \
-                x3, factor R, M_m + dt R and the midpoint matrix).\n\n| N | step | seconds | kernels | step / kernels |\n|---|---|---|---|---|\n");
+                (rpy: assemble and factor M, form and factor S; rpy+lubrication with the midpoint: twice assemble, \
+                factor M, invert, add corrections and factor M_m + dt R, once factor R for the noise).\n\n| N | step | seconds | kernels | step / kernels |\n|---|---|---|---|---|\n");
     for c in steps {
         s.push_str(&format!("| {} | {} | {:.3e} | {:.3e} | {:.2} |\n", c.n, c.label, c.seconds, c.kernels, c.seconds / c.kernels));
     }
@@ -376,23 +377,28 @@ pub struct ReuseRow {
 }
 
 /// A non-Brownian `rpy` lattice cluster of `n` spheres settling for `steps` drag-implicit steps of
-/// 0.002 a / U_Stokes, once per reuse distance (the first distance should be 0: the reference).
+/// 2e-4 a / U_Stokes (the cluster settles about 0.004 a per step), once per reuse distance (the first
+/// distance should be 0: the reference), after one untimed warm-up run.
 pub fn reuse_study(n: usize, steps: u64, distances: &[f64]) -> Vec<ReuseRow> {
     let mut reference: Option<Vec<Vector3<f64>>> = None;
     let mut out = Vec::new();
-    for &d in distances {
+    let warm = std::iter::once(&distances[0]);
+    for (k, &d) in warm.chain(distances.iter()).enumerate() {
         let sys = lattice_system(n, 0.0);
         let a = sys.particles[0].radius;
         let us = 2.0 * (1050.0 - 1000.0) * 9.81 * a * a / (9.0 * 1e-3);
         let start = sys.state.positions.clone();
         let forces = forces::for_system(&sys);
-        let mut sim = Simulation::new(sys, Model::Rpy, Default::default(), forces, Box::new(DragImplicit::default()), 0.002 * a / us, 1);
+        let mut sim = Simulation::new(sys, Model::Rpy, Default::default(), forces, Box::new(DragImplicit::default()), 2e-4 * a / us, 1);
         sim.reuse = d;
         let t = Instant::now();
         for _ in 0..steps {
             sim.step().expect("reuse study step");
         }
         let seconds = t.elapsed().as_secs_f64();
+        if k == 0 {
+            continue; // warm-up
+        }
         let x = sim.system.state.positions.clone();
         let travel = (0..n).map(|i| (x[i] - start[i]).norm()).fold(0.0, f64::max) / a;
         let error = match &reference {
@@ -410,7 +416,7 @@ pub fn reuse_study(n: usize, steps: u64, distances: &[f64]) -> Vec<ReuseRow> {
 pub fn reuse_table(rows: &[ReuseRow], n: usize) -> String {
     let mut s = format!(
         "Reusing the hydrodynamics across steps (`hydrodynamics.reuse_distance`): {n} non-Brownian spheres settling \
-         (rpy, drag-implicit, dt = 0.002 a / U_Stokes). Error: largest position difference from the run that updates \
+         (rpy, drag-implicit, dt = 2e-4 a / U_Stokes). Error: largest position difference from the run that updates \
          every step, in radii.\n\n| reuse_distance (radii) | updates / steps | wall time (s) | speed-up | error (radii) | cluster travel (radii) |\n|---|---|---|---|---|---|\n"
     );
     let base = rows.first().map_or(1.0, |r| r.seconds);
@@ -421,4 +427,29 @@ pub fn reuse_table(rows: &[ReuseRow], n: usize) -> String {
         ));
     }
     s
+}
+
+/// The issue's targets on this machine: Cholesky and SPD inverse of a 6000 x 6000 SPD matrix (RPY of 1000
+/// spheres) against a matmul peak measured just before, best of `reps`. Returns (peak, Cholesky GFLOP/s,
+/// inverse GFLOP/s).
+pub fn targets(reps: usize) -> (f64, f64, f64) {
+    let peak = gemm_peak(6000);
+    let sys = lattice_system(1000, 0.0);
+    let n = 6000;
+    let mut m = Mat::<f64>::zeros(n, n);
+    mobility::assemble_rpy_lower(m.as_mut(), &sys.state.positions, &sys.radii(), 1e-3);
+    let m0 = m.clone();
+    let mut buf = dense::scratch(n);
+    let mut chol = f64::INFINITY;
+    for _ in 0..reps {
+        m.copy_from(&m0);
+        let t = Instant::now();
+        dense::cholesky(m.as_mut(), &mut buf).expect("SPD");
+        chol = chol.min(t.elapsed().as_secs_f64());
+    }
+    drop(m0);
+    let mut r = Mat::<f64>::zeros(n, n);
+    let inv = best(reps, || dense::spd_inverse(r.as_mut(), m.as_ref(), &mut buf));
+    let nf = n as f64;
+    (peak, nf.powi(3) / 3.0 / chol / 1e9, 2.0 * nf.powi(3) / 3.0 / inv / 1e9)
 }

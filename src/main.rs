@@ -148,9 +148,15 @@ fn cmd_validate(names: &[String], out: &Path, quick: bool) -> Result<(), String>
 fn cmd_chart(out: &Path) -> Result<(), String> {
     dhd::io::prepare_dir(out).map_err(|e| e.to_string())?;
     let points = dhd::chart::run(true);
-    let files = dhd::chart::write(&points, out)?;
+    let mut files = dhd::chart::write(&points, out)?;
     for p in &points {
         println!("{:14} dt/tau = {:7.0e}  {:38} error {:9.2e}  cost {:9.2e} s/s  {}", p.scheme, p.ratio, p.quantity, p.error, p.cost, p.status);
+    }
+    eprintln!("chart: hydrodynamic models ...");
+    let models = dhd::chart::models::run();
+    files.extend(dhd::chart::models::write(&models, out)?);
+    for p in &models {
+        println!("{:30} {:16} settling {:10.4e} m/s  error {:9.2e}  cost {:9.2e} s/step", p.cluster, p.model, p.velocity, p.error, p.cost);
     }
     eprintln!("wrote {} in {}", files.join(", "), out.display());
     Ok(())
@@ -171,7 +177,18 @@ fn cmd_bench(sizes: &[usize], out: &Path) -> Result<(), String> {
         steps.extend(bench::steps(&k));
         rows.push(k);
     }
-    let mut t = bench::report(&rows, &steps, peak);
+    let mut t = String::new();
+    if sizes.iter().any(|&n| n >= 1000) {
+        eprintln!("targets: n = 6000 Cholesky and inverse against matmul, best of 3...");
+        let (p, c, i) = bench::targets(3);
+        t.push_str(&format!(
+            "Targets (n = 6000, best of 3, matmul peak measured just before at n = 6000: {p:.1} GFLOP/s): Cholesky {c:.1} GFLOP/s = \
+             {:.0} % of peak (target 75 %), SPD inverse from the factor {i:.1} GFLOP/s = {:.0} % (target 70 %).\n\n",
+            100.0 * c / p,
+            100.0 * i / p
+        ));
+    }
+    t.push_str(&bench::report(&rows, &steps, peak));
     let phi = 0.3;
     let mut lub = Vec::new();
     for n in [100, 1000].into_iter().filter(|n| sizes.iter().any(|s| s >= n)) {
@@ -185,7 +202,7 @@ fn cmd_bench(sizes: &[usize], out: &Path) -> Result<(), String> {
     let nr = 100.min(*sizes.iter().max().unwrap_or(&100));
     eprintln!("reuse across steps, N = {nr}...");
     t.push('\n');
-    t.push_str(&bench::reuse_table(&bench::reuse_study(nr, 200, &[0.0, 0.001, 0.01, 0.05]), nr));
+    t.push_str(&bench::reuse_table(&bench::reuse_study(nr, 200, &[0.0, 0.003, 0.01, 0.03, 0.1]), nr));
     println!("{t}");
     bench::chart(&rows, &steps, &out.join("scaling.png"))?;
     dhd::io::write_text(&out.join("bench.md"), &t).map_err(|e| e.to_string())?;

@@ -74,6 +74,28 @@ fn fmt_tick(v: f64) -> String {
     }
 }
 
+/// The corner of the plot with the fewest data points, for the legend.
+fn legend_corner(series: &[Series], axes: &Axes, xr: (f64, f64), yr: (f64, f64)) -> SeriesLabelPosition {
+    let unit = |v: f64, (lo, hi): (f64, f64), log: bool| if log { (v.ln() - lo.ln()) / (hi.ln() - lo.ln()) } else { (v - lo) / (hi - lo) };
+    let mut counts = [0usize; 4]; // upper left, upper right, lower left, lower right
+    for p in series.iter().flat_map(|s| s.points.iter()) {
+        let (u, v) = (unit(p.0, xr, axes.log_x), unit(p.1, yr, axes.log_y));
+        if !(u.is_finite() && v.is_finite()) {
+            continue;
+        }
+        let right = u > 0.5;
+        let upper = v > 0.5;
+        counts[(!upper as usize) * 2 + right as usize] += 1;
+    }
+    let best = (0..4).min_by_key(|&k| (counts[k], if k == 1 { 0 } else { 1 })).unwrap_or(1);
+    match best {
+        0 => SeriesLabelPosition::UpperLeft,
+        1 => SeriesLabelPosition::UpperRight,
+        2 => SeriesLabelPosition::LowerLeft,
+        _ => SeriesLabelPosition::LowerRight,
+    }
+}
+
 /// Draws `series` into a PNG at `path`.
 pub fn xy_chart(path: &Path, axes: &Axes, series: &[Series]) -> Result<(), String> {
     register_font();
@@ -82,7 +104,23 @@ pub fn xy_chart(path: &Path, axes: &Axes, series: &[Series]) -> Result<(), Strin
     let (y0, y1) = range(all().map(|p| p.1), axes.log_y);
     let root = BitMapBackend::new(path, (900, 620)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
-    let colors = [BLUE, RED, GREEN, MAGENTA, CYAN, BLACK, RGBColor(255, 140, 0), RGBColor(128, 0, 128), RGBColor(0, 128, 128), RGBColor(128, 128, 0)];
+    let colors = [
+        BLUE,
+        RED,
+        GREEN,
+        MAGENTA,
+        CYAN,
+        BLACK,
+        RGBColor(255, 140, 0),
+        RGBColor(128, 0, 128),
+        RGBColor(0, 128, 128),
+        RGBColor(128, 128, 0),
+        RGBColor(139, 69, 19),
+        RGBColor(255, 105, 180),
+        RGBColor(112, 128, 144),
+        RGBColor(0, 0, 128),
+    ];
+    let corner = legend_corner(series, axes, (x0, x1), (y0, y1));
     macro_rules! draw {
         ($chart:expr) => {{
             let mut chart = $chart;
@@ -114,6 +152,7 @@ pub fn xy_chart(path: &Path, axes: &Axes, series: &[Series]) -> Result<(), Strin
             }
             chart
                 .configure_series_labels()
+                .position(corner)
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK)
                 .label_font(("sans-serif", 15))

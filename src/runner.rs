@@ -91,7 +91,7 @@ pub fn plan(scene: &Scene) -> Vec<String> {
         p.push("temperature = 0: no Brownian force, no factor of R".into());
     } else if model.near_field() {
         let how = match scene.integrator.scheme.as_str() {
-            "drag-implicit" => "Fixman midpoint on the near field: pair corrections twice and one more Cholesky per step",
+            "drag-implicit" => "Fixman midpoint: one more hydrodynamic update (no noise factor) and Cholesky per step",
             "exponential" => "random finite differences, weighted per mode: two more updates per step",
             "overdamped" => "random finite differences: two more updates per step",
             _ => "none needed (explicit resolves tau)",
@@ -114,8 +114,8 @@ pub fn plan(scene: &Scene) -> Vec<String> {
 
 /// Bytes of the dense matrices a scene's hydrodynamics allocates (four 6N x 6N f64 matrices for `rpy`).
 /// `rpy`: M's factor, S and a scratch; `rpy+lubrication`: M, R, L_R, the shifted factor; `lubrication`: no
-/// M. Brownian near-field scenes add the midpoint factor (drag-implicit) or a second set of buffers for
-/// random finite differences (exponential, overdamped).
+/// M. Brownian near-field scenes add a second set of buffers for the midpoint (drag-implicit, without
+/// L_R) or for random finite differences (exponential, overdamped).
 pub fn matrix_bytes(scene: &Scene) -> u64 {
     use crate::hydro::Model;
     let model = scene.model();
@@ -127,7 +127,7 @@ pub fn matrix_bytes(scene: &Scene) -> u64 {
     };
     let drift = if model.near_field() && scene.fluid.temperature > 0.0 && scene.integrator.drift_correction {
         match scene.integrator.scheme.as_str() {
-            "drag-implicit" => 1,
+            "drag-implicit" => base - 1,
             "explicit" => 0,
             _ => base,
         }

@@ -82,6 +82,29 @@ fn same_trajectory_on_one_and_two_threads() {
 }
 
 #[test]
+fn same_trajectory_on_one_and_two_threads_with_parallel_factorisations() {
+    // 216 particles (n = 1296): faer factors, inverts and forms L^T M_m L on both threads
+    let dir = tmp("t-par");
+    std::fs::create_dir_all(&dir).expect("dir");
+    let scene = dir.join("lattice.toml");
+    std::fs::write(
+        &scene,
+        "[fluid]\nviscosity = 1e-3\ntemperature = 298.15\n[gravity]\nacceleration = [0.0, 0.0, -9.81]\n[integrator]\ndt = 1e-6\nsteps = 2\n\
+         [output]\nevery = 1\n[[lattice]]\ncount = [6, 6, 6]\nspacing = 3e-6\nradius = 1e-6\ndensity = 1050.0\n",
+    )
+    .expect("scene");
+    for model in ["rpy", "rpy+lubrication"] {
+        let (a, b) = (dir.join(format!("{model}-1")), dir.join(format!("{model}-2")));
+        for (t, d) in [("1", &a), ("2", &b)] {
+            let set = format!("hydrodynamics.model=\"{model}\"");
+            let (ok, _, err) = run(&["--threads", t, "run", scene.to_str().expect("utf8"), "--out", d.to_str().expect("utf8"), "--set", &set]);
+            assert!(ok, "{err}");
+        }
+        assert_eq!(std::fs::read(a.join("trajectory.xyz")).expect("a"), std::fs::read(b.join("trajectory.xyz")).expect("b"), "{model}");
+    }
+}
+
+#[test]
 fn output_numbers_round_trip() {
     let out = tmp("roundtrip");
     let (ok, _, err) = run(&["run", "configs/settling_doublet.toml", "--out", out.to_str().expect("utf8"), "--set", "integrator.steps=20"]);

@@ -112,9 +112,6 @@ struct DenseBuffers {
     /// Cholesky factor of `M_m + dt R` (or of `L_M^T M_m L_M + dt I` when `factor_only`), valid for `shifted_dt`.
     shifted: Mat<f64>,
     shifted_dt: Option<f64>,
-    /// Factor of `M_m + dt R` with the near field at a second configuration (Fixman's midpoint;
-    /// allocated on first use).
-    midpoint: Mat<f64>,
     /// A 6N vector of scratch.
     vec: Vec<f64>,
     /// Radii of the particles (refilled at each update).
@@ -151,7 +148,6 @@ impl Hydrodynamics {
                     noise: if brownian && !factor_only { Mat::zeros(n, n) } else { Mat::zeros(0, 0) },
                     shifted: Mat::zeros(n, n),
                     shifted_dt: None,
-                    midpoint: Mat::zeros(0, 0),
                     vec: vec![0.0; n],
                     radii: Vec::with_capacity(n / 6),
                     stack: dense::scratch(n),
@@ -423,41 +419,6 @@ impl Hydrodynamics {
                 dense::cholesky_solve(b.shifted.as_ref(), rhs, &mut b.stack);
             }
         }
-        Ok(())
-    }
-
-    /// Solves `(diag(m) + dt R') x = rhs` in place, where `R'` is `R` with its near-field corrections
-    /// moved from the current configuration `now` to `other`: `R' = R - C(now) + C(other)`. The far field
-    /// is held: for `lubrication` (constant far field) this is `R(other)` exactly; for `rpy+lubrication` it
-    /// drops the change of `M_inf^-1`, whose share of `d R` is `O(h^2 / a^2)` near contact, where the drift
-    /// matters. Costs the pair corrections twice and one Cholesky, no mobility inversion. Models without a
-    /// near field: the plain [`solve_shifted`](Self::solve_shifted).
-    pub fn solve_shifted_near_field_at(
-        &mut self,
-        now: &System,
-        other: &System,
-        m: &[f64],
-        dt: f64,
-        rhs: &mut [f64],
-    ) -> Result<(), NotPositiveDefinite> {
-        let Storage::Dense(b) = &mut self.storage else { return self.solve_shifted(m, dt, rhs) };
-        if self.corrections.is_empty() {
-            return self.solve_shifted(m, dt, rhs);
-        }
-        let n = m.len();
-        if b.midpoint.nrows() != n {
-            b.midpoint = Mat::zeros(n, n);
-        }
-        for j in 0..n {
-            for i in j..n {
-                b.midpoint[(i, j)] = dt * b.resistance[(i, j)];
-            }
-            b.midpoint[(j, j)] += m[j];
-        }
-        add_corrections(&self.corrections, &mut b.midpoint, now, -dt);
-        add_corrections(&self.corrections, &mut b.midpoint, other, dt);
-        dense::cholesky(b.midpoint.as_mut(), &mut b.stack).map_err(|pivot| NotPositiveDefinite { matrix: "M_m + dt R(midpoint)", pivot })?;
-        dense::cholesky_solve(b.midpoint.as_ref(), rhs, &mut b.stack);
         Ok(())
     }
 

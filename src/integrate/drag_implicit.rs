@@ -19,8 +19,8 @@ use crate::system::System;
 ///   drift `kT div M` is kept when `dt >> tau` and the equilibrium of a pair under lubrication is the
 ///   Boltzmann one (validation case `pair_equilibrium`).
 ///
-/// Cost per step: one Cholesky of `M_m + dt R` (dense models), one solve; the midpoint adds the pair
-/// corrections twice, a second Cholesky and solve (no second mobility inversion).
+/// Cost per step: one Cholesky of `M_m + dt R` (dense models), one solve; the midpoint adds a second
+/// hydrodynamic update (without the noise factor), a second Cholesky and solve.
 #[derive(Default)]
 pub struct DragImplicit {
     mass: Vec<f64>,
@@ -44,11 +44,6 @@ impl Integrator for DragImplicit {
         self.no_drift = !on;
     }
 
-    /// With the midpoint: `R` held over contact sub-steps would pair friction at one configuration with
-    /// noise at another (and the midpoint moves the near field from the current configuration).
-    fn fresh_hydrodynamics(&self) -> bool {
-        self.midpoint.is_some()
-    }
 
     fn setup(&mut self, system: &System, hydro: &mut Hydrodynamics) {
         let n = 6 * system.len();
@@ -58,7 +53,7 @@ impl Integrator for DragImplicit {
         self.rhs = vec![0.0; n];
         self.xi = vec![0.0; n];
         self.work = vec![0.0; n];
-        self.midpoint = (drift::needed(system, hydro) && !self.no_drift).then(|| Midpoint::new(system));
+        self.midpoint = (drift::needed(system, hydro) && !self.no_drift).then(|| Midpoint::new(system, hydro));
         self.force = if self.midpoint.is_some() { vec![0.0; n] } else { Vec::new() };
     }
 
@@ -94,7 +89,7 @@ impl Integrator for DragImplicit {
             hydro.solve_shifted(&self.mass, dt, &mut self.rhs)?;
             self.work.copy_from_slice(&self.rhs);
             self.rhs.copy_from_slice(&self.force);
-            mid.solve(hydro, system, &self.work, &self.mass, dt, &mut self.rhs)?;
+            mid.solve(system, &self.work, &self.mass, dt, &mut self.rhs)?;
         } else {
             hydro.solve_shifted(&self.mass, dt, &mut self.rhs)?;
         }

@@ -7,7 +7,7 @@
 //! proportional to `det R` instead of uniform (two spheres pile up at contact under lubrication).
 //! Two remedies, one per scheme family:
 //! - [`Midpoint`] (Fixman's midpoint, for `drag-implicit`): the step is taken twice with the same noise
-//!   `L(x) xi`, the second time with (the near-field part of) `R` at `x + u* dt / 2` from the first. For `dt >> tau` the
+//!   `L(x) xi`, the second time with `R` at `x + u* dt / 2` from the first. For `dt >> tau` the
 //!   displacement `dt M(x_mid) (F + sqrt(2 kT / dt) L xi)` then has mean `kT div M dt` (the correlation
 //!   between `x_mid - x` and `L xi` gives `kT d_k M_ik`); for `dt << tau` it reproduces the in-step force
 //!   `-kT (dt / 2) d_k R_ij (M_m^-1)_jk` of the exact dynamics, so it is consistent in both limits.
@@ -43,8 +43,8 @@ struct Displaced {
 }
 
 impl Displaced {
-    fn new(system: &System, hydro: &Hydrodynamics) -> Self {
-        Displaced { hydro: Box::new(hydro.fresh(system, true)), system: system.clone() }
+    fn new(system: &System, hydro: &Hydrodynamics, factor_r: bool) -> Self {
+        Displaced { hydro: Box::new(hydro.fresh(system, factor_r)), system: system.clone() }
     }
 
     /// Updates the hydrodynamics at positions `x + scale d` (translational parts of the 6N vector `d`;
@@ -61,27 +61,22 @@ impl Displaced {
     }
 }
 
-/// Fixman's midpoint for the drag-implicit step (module docs): the step is retaken with the near-field
-/// part of `R` at the predicted midpoint ([`Hydrodynamics::solve_shifted_near_field_at`]: exact for
-/// `lubrication`; for `rpy+lubrication` the far field is held, which leaves out its `O(h^2/a^2)` share).
+/// Fixman's midpoint for the drag-implicit step (module docs): the step is retaken with `R` at the
+/// predicted midpoint, from a second set of hydrodynamic buffers (no noise factor). Holding the far field
+/// and moving only the near field would be cheaper, but it biases the equilibrium at gaps of 0.05-0.2 a,
+/// where the far field's gradient is not negligible (measured with `pair_equilibrium`).
 pub struct Midpoint {
-    mid: System,
+    at: Displaced,
 }
 
 impl Midpoint {
-    pub fn new(system: &System) -> Self {
-        Midpoint { mid: system.clone() }
+    pub fn new(system: &System, hydro: &Hydrodynamics) -> Self {
+        Midpoint { at: Displaced::new(system, hydro, false) }
     }
 
     /// Solves `(M_m + dt R(x + u* dt / 2)) x = rhs` in place, `u*` the predicted velocity (6N).
-    pub fn solve(&mut self, hydro: &mut Hydrodynamics, system: &System, predicted: &[f64], m: &[f64], dt: f64, rhs: &mut [f64]) -> Result<(), SchemeError> {
-        let (x, y) = (&system.state.positions, &mut self.mid.state.positions);
-        for i in 0..x.len() {
-            for c in 0..3 {
-                y[i][c] = x[i][c] + 0.5 * dt * predicted[6 * i + c];
-            }
-        }
-        hydro.solve_shifted_near_field_at(system, &self.mid, m, dt, rhs)?;
+    pub fn solve(&mut self, system: &System, predicted: &[f64], m: &[f64], dt: f64, rhs: &mut [f64]) -> Result<(), SchemeError> {
+        self.at.update_at(system, predicted, 0.5 * dt)?.solve_shifted(m, dt, rhs)?;
         Ok(())
     }
 }
@@ -100,7 +95,7 @@ impl RandomFiniteDifference {
     pub fn new(system: &System, hydro: &Hydrodynamics) -> Self {
         let n = 6 * system.len();
         let amin = system.particles.iter().map(|p| p.radius).fold(f64::INFINITY, f64::min);
-        RandomFiniteDifference { at: Displaced::new(system, hydro), delta: 1e-4 * amin, w: vec![0.0; n], mw: vec![0.0; n] }
+        RandomFiniteDifference { at: Displaced::new(system, hydro, true), delta: 1e-4 * amin, w: vec![0.0; n], mw: vec![0.0; n] }
     }
 
     /// `out = kT div M` at the configuration of `system` (one draw; uses `6N` numbers of `noise`).

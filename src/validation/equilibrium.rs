@@ -17,8 +17,8 @@ use rand_distr::StandardNormal;
 use rayon::prelude::*;
 use std::path::Path;
 
-/// Gap bins `(r - 2a) / a`: below 0.01 (with overlaps), 0.01-0.05, 0.05-0.2, 0.2-0.6, above 0.6.
-pub const EDGES: [f64; 4] = [0.01, 0.05, 0.2, 0.6];
+/// Gap bins `(r - 2a) / a`: overlap (below 0), 0-0.01, 0.01-0.05, 0.05-0.2, 0.2-0.6, above 0.6.
+pub const EDGES: [f64; 5] = [0.0, 0.01, 0.05, 0.2, 0.6];
 const NB: usize = EDGES.len() + 1;
 const A: f64 = 1e-6;
 const MU: f64 = 1e-3;
@@ -27,7 +27,8 @@ fn bin(gap: f64) -> usize {
     EDGES.iter().position(|&e| gap < e).unwrap_or(EDGES.len())
 }
 
-/// Exact Boltzmann fractions of the gap bins (Simpson's rule on a fine grid in `r`, 1e-9 accurate).
+/// Exact Boltzmann fractions (Simpson's rule on a fine grid in `r`, 1e-9 accurate), in the form of
+/// [`outside_contact`].
 pub fn reference() -> [f64; NB] {
     let sys = scene("pair_trap", &[]).system();
     let kt = sys.fluid.kt();
@@ -53,8 +54,7 @@ pub fn reference() -> [f64; NB] {
         let w = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
         frac[bin((r - 2.0 * A) / A)] += w * density(r);
     }
-    let total: f64 = frac.iter().sum();
-    frac.map(|f| f / total)
+    outside_contact(frac)
 }
 
 /// A pair in the trap with the scheme and `dt/tau`, started from the Boltzmann distribution (positions)
@@ -95,7 +95,8 @@ fn pair(scheme: &str, ratio: f64, drift: bool, seed: u64) -> Simulation {
     sim
 }
 
-/// Fractions of steps spent in each gap bin over one run, or the failure that stopped it.
+/// Fractions of steps: `[0]` overlapping, `[b >= 1]` in gap bin `b` among the steps without overlap
+/// (the distribution outside contact, PHYSICS.md §5.5), or the failure that stopped the run.
 fn run(scheme: &str, ratio: f64, drift: bool, seed: u64, steps: usize) -> Result<[f64; NB], FailureKind> {
     let mut sim = pair(scheme, ratio, drift, seed);
     let mut count = [0.0; NB];
@@ -104,7 +105,16 @@ fn run(scheme: &str, ratio: f64, drift: bool, seed: u64, steps: usize) -> Result
         let s = &sim.system.state;
         count[bin(((s.positions[0] - s.positions[1]).norm() - 2.0 * A) / A)] += 1.0;
     }
-    Ok(count.map(|c| c / steps as f64))
+    Ok(outside_contact(count))
+}
+
+/// Overlap fraction and the fractions of the other bins among the non-overlapping samples.
+fn outside_contact(count: [f64; NB]) -> [f64; NB] {
+    let total: f64 = count.iter().sum();
+    let outside = total - count[0];
+    let mut f = count.map(|c| c / outside.max(f64::MIN_POSITIVE));
+    f[0] = count[0] / total;
+    f
 }
 
 /// Outcome of one ensemble: per bin mean fraction and standard error, or the first failure.
@@ -128,7 +138,8 @@ pub fn ensemble(scheme: &str, ratio: f64, drift: bool, runs: usize, steps: usize
 
 fn label(b: usize) -> String {
     match b {
-        0 => format!("gap < {} a", EDGES[0]),
+        0 => "overlap (gap < 0)".to_string(),
+        1 => format!("contact 0 < gap < {} a", EDGES[1]),
         b if b == NB - 1 => format!("gap > {} a", EDGES[NB - 2]),
         b => format!("{} a < gap < {} a", EDGES[b - 1], EDGES[b]),
     }
@@ -141,12 +152,19 @@ pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
     let k = 3.5;
     let samples = format!("{runs} independent runs x {steps} steps, dt = 1e-3 a^2/D");
     rep.notes.push(format!(
-        "Boltzmann fractions of the gap bins: {}",
-        (0..NB).map(|b| format!("{}: {:.5}", label(b), reference[b])).collect::<Vec<_>>().join(", ")
+        "Boltzmann fractions of the gap bins outside contact: {}; overlapping (soft Hertz, U = kT at 0.005 a): {:.5} of the time",
+        (1..NB).map(|b| format!("{}: {:.5}", label(b), reference[b])).collect::<Vec<_>>().join(", "),
+        reference[0]
     ));
+    rep.notes.push(
+        "The checks are on the distribution outside contact. The time spent overlapping is reported, not checked: it \
+         measures how the stiff Hertz force is integrated when Brownian steps land in overlap (contact sub-stepping), \
+         not the hydrodynamic drift."
+            .into(),
+    );
     // schemes that should sample Boltzmann; ratios dt / tau (tau of a free sphere)
     let cases: &[(&str, f64)] = if effort == Effort::Quick {
-        &[("drag-implicit", 10.0)]
+        &[("drag-implicit", 10.0), ("overdamped", 10.0)]
     } else {
         &[("drag-implicit", 0.1), ("drag-implicit", 10.0), ("exponential", 0.1), ("exponential", 10.0), ("overdamped", 10.0)]
     };
@@ -154,9 +172,16 @@ pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
         let name = if scheme == "overdamped" { scheme.to_string() } else { format!("{scheme} dt/tau = {ratio}") };
         match ensemble(scheme, ratio, true, runs, steps, 1000 * (ci as u64 + 1)) {
             Ok(e) => {
-                for b in 0..NB {
+                for b in 1..NB {
                     rep.checks.push(Check::within_se(format!("{name}: fraction {}", label(b)), reference[b], e.mean[b], e.se[b], k, &samples));
                 }
+                rep.notes.push(format!(
+                    "{name}: overlapping {:.5} +- {:.5} of the time against {:.5} ({:+.1} SE)",
+                    e.mean[0],
+                    e.se[0],
+                    reference[0],
+                    (e.mean[0] - reference[0]) / e.se[0]
+                ));
             }
             Err(f) => rep.checks.push(Check::new(format!("{name}: ran ({f:?})"), 1.0, 0.0, 0.0, "must not fail")),
         }
@@ -166,15 +191,16 @@ pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
     for (ci, &scheme) in negative.iter().enumerate() {
         match ensemble(scheme, 10.0, false, runs, steps, 50_000 + 1000 * ci as u64) {
             Ok(e) => {
-                let z = (e.mean[0] - reference[0]) / e.se[0];
+                // the contact bin: the pile-up of a missing drift
+                let z = (e.mean[1] - reference[1]) / e.se[1];
                 rep.notes.push(format!(
                     "negative case, {scheme} without drift correction: fraction {} = {:.5} +- {:.5} against {:.5} ({:.1} SE, x{:.2})",
-                    label(0),
-                    e.mean[0],
-                    e.se[0],
-                    reference[0],
+                    label(1),
+                    e.mean[1],
+                    e.se[1],
+                    reference[1],
                     z,
-                    e.mean[0] / reference[0]
+                    e.mean[1] / reference[1]
                 ));
                 rep.checks.push(Check::at_least(
                     format!("{scheme} without drift correction: excess time at contact, in SE"),

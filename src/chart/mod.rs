@@ -8,6 +8,8 @@
 //! scheme refused the step or the state blew up, "biased" if its error exceeds both 3 standard errors and
 //! 1 %, else "accurate".
 
+pub mod models;
+
 use crate::plot::{xy_chart, Axes, Series, Style};
 use crate::scene::Scene;
 use crate::system::K_B;
