@@ -112,6 +112,9 @@ fn bad_scenes_give_one_line_errors() {
         ("--set without =", BASE, vec!["fluid.viscosity"], vec!["--set", "KEY=VALUE"]),
         ("--set bad value", BASE, vec!["integrator.dt=-1"], vec!["--set", "integrator.dt", "positive"]),
         ("--set through a value", BASE, vec!["fluid.viscosity.x=1"], vec!["--set", "is a value"]),
+        ("drift correction not a bool", BASE, vec!["integrator.drift_correction=1"], vec!["integrator.drift_correction", "true or false"]),
+        ("reuse distance out of range", BASE, vec!["hydrodynamics.reuse_distance=2"], vec!["hydrodynamics.reuse_distance", "[0, 1]"]),
+        ("reuse distance NaN", BASE, vec!["hydrodynamics.reuse_distance=nan"], vec!["hydrodynamics.reuse_distance", "finite"]),
     ];
     for (what, text, sets, want) in cases {
         let e = err(text, &sets);

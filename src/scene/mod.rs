@@ -370,6 +370,17 @@ impl Scene {
             })
             .fold(f64::INFINITY, f64::min);
         let dt = self.integrator.dt;
+        if self.model().near_field() && self.fluid.temperature > 0.0 {
+            if self.hydrodynamics.reuse_distance > 0.0 {
+                w.push(format!(
+                    "hydrodynamics.reuse_distance = {} holds R across steps in a Brownian near-field scene: the drift kT div M is lost and the equilibrium is biased; set 0",
+                    self.hydrodynamics.reuse_distance
+                ));
+            }
+            if !self.integrator.drift_correction && self.integrator.scheme != "explicit" {
+                w.push("integrator.drift_correction = false: with lubrication and dt > tau the pair distribution is wrong (8x too much time at contact in pair_equilibrium)".into());
+            }
+        }
         if self.model() != Model::None && mu > 0.0 {
             match self.integrator.scheme.as_str() {
                 "explicit" if dt > 2.0 * tau_min => w.push(format!(
