@@ -54,6 +54,19 @@ pub fn gemm_peak(n: usize) -> f64 {
     2.0 * (n as f64).powi(3) / t / 1e9
 }
 
+/// Best of `reps` in-place Cholesky factorisations of `m0` (copied into `m` before each, untimed); `m`
+/// holds the factor afterwards. `m0` is an RPY matrix, positive definite by construction (§2.1).
+fn time_cholesky(m: &mut Mat<f64>, m0: &Mat<f64>, buf: &mut faer::dyn_stack::MemBuffer, reps: usize) -> f64 {
+    let mut t_best = f64::INFINITY;
+    for _ in 0..reps {
+        m.copy_from(m0);
+        let t = Instant::now();
+        dense::cholesky(m.as_mut(), buf).expect("the RPY matrix is positive definite");
+        t_best = t_best.min(t.elapsed().as_secs_f64());
+    }
+    t_best
+}
+
 /// Dense kernels at one size (seconds, best of the repetitions).
 #[derive(Clone, Debug)]
 pub struct Kernels {
@@ -97,13 +110,7 @@ pub fn kernels(n: usize) -> Kernels {
     crate::hydro::add_corrections(&corrections, &mut r, &sys, 1.0); // warm the table cache
     let lubrication = best(reps, || crate::hydro::add_corrections(&corrections, &mut r, &sys, 1.0));
     let m0 = m.clone();
-    let mut cholesky = f64::INFINITY;
-    for _ in 0..reps {
-        m.copy_from(&m0);
-        let t = Instant::now();
-        dense::cholesky(m.as_mut(), &mut buf).expect("RPY on a lattice is positive definite");
-        cholesky = cholesky.min(t.elapsed().as_secs_f64());
-    }
+    let cholesky = time_cholesky(&mut m, &m0, &mut buf, reps);
     let inverse = best(reps, || dense::spd_inverse(r.as_mut(), m.as_ref(), &mut buf));
     let gram = best(reps, || dense::lower_gram(r.as_mut(), m.as_ref()));
     let mut noise_src = crate::integrate::Noise::new(1);
@@ -440,13 +447,7 @@ pub fn targets(reps: usize) -> (f64, f64, f64) {
     mobility::assemble_rpy_lower(m.as_mut(), &sys.state.positions, &sys.radii(), 1e-3);
     let m0 = m.clone();
     let mut buf = dense::scratch(n);
-    let mut chol = f64::INFINITY;
-    for _ in 0..reps {
-        m.copy_from(&m0);
-        let t = Instant::now();
-        dense::cholesky(m.as_mut(), &mut buf).expect("SPD");
-        chol = chol.min(t.elapsed().as_secs_f64());
-    }
+    let chol = time_cholesky(&mut m, &m0, &mut buf, reps);
     drop(m0);
     let mut r = Mat::<f64>::zeros(n, n);
     let inv = best(reps, || dense::spd_inverse(r.as_mut(), m.as_ref(), &mut buf));

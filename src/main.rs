@@ -166,6 +166,18 @@ fn cmd_bench(sizes: &[usize], out: &Path) -> Result<(), String> {
     if sizes.iter().any(|&n| n == 0) {
         return Err("bench --sizes: particle numbers must be positive".into());
     }
+    // the step of Brownian rpy+lubrication with its midpoint holds seven 6N x 6N matrices
+    let largest = *sizes.iter().max().unwrap_or(&0) as u64;
+    let need = 7 * 8 * (6 * largest).pow(2);
+    if let Some(avail) = runner::available_memory() {
+        if need > avail {
+            return Err(format!(
+                "bench --sizes: N = {largest} needs about {:.1} GB of matrices, {:.1} GB are available; choose smaller sizes",
+                need as f64 / 1e9,
+                avail as f64 / 1e9
+            ));
+        }
+    }
     dhd::io::prepare_dir(out).map_err(|e| e.to_string())?;
     eprintln!("measuring matmul peak (n = 4000)...");
     let peak = bench::gemm_peak(4000);

@@ -61,11 +61,11 @@ impl Default for ScalarCache {
 impl ScalarCache {
     pub fn table(&self, lambda: f64) -> Arc<PairTable> {
         let key = lambda.to_bits();
-        if let Some(t) = self.tables.read().expect("lock").get(&key) {
+        if let Some(t) = self.tables.read().unwrap_or_else(|e| e.into_inner()).get(&key) {
             return t.clone();
         }
         let t = Arc::new(PairTable::new(lambda));
-        self.tables.write().expect("lock").insert(key, t.clone());
+        self.tables.write().unwrap_or_else(|e| e.into_inner()).insert(key, t.clone());
         t
     }
     pub fn scalars(&self, lambda: f64, xi: f64) -> Scalars {

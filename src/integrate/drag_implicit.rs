@@ -53,7 +53,7 @@ impl Integrator for DragImplicit {
         self.rhs = vec![0.0; n];
         self.xi = vec![0.0; n];
         self.work = vec![0.0; n];
-        self.midpoint = (drift::needed(system, hydro) && !self.no_drift).then(|| Midpoint::new(system, hydro));
+        self.midpoint = drift::build(!self.no_drift, system, hydro, || Midpoint::new(system, hydro));
         self.force = if self.midpoint.is_some() { vec![0.0; n] } else { Vec::new() };
     }
 

@@ -36,6 +36,11 @@ pub fn needed(system: &System, hydro: &Hydrodynamics) -> bool {
     hydro.model().near_field() && system.fluid.kt() > 0.0
 }
 
+/// The correction `make` builds, if the system needs one and the scene has not turned it off.
+pub fn build<T>(on: bool, system: &System, hydro: &Hydrodynamics, make: impl FnOnce() -> T) -> Option<T> {
+    (on && needed(system, hydro)).then(make)
+}
+
 /// Hydrodynamics at a displaced copy of the configuration.
 struct Displaced {
     hydro: Box<Hydrodynamics>,

@@ -22,7 +22,7 @@ use crate::system::System;
 pub struct Exponential {
     mass: Vec<f64>,
     u_inf: Vec<f64>,
-    buf: [Vec<f64>; 4],
+    buf: [Vec<f64>; 5],
     rfd: Option<RandomFiniteDifference>,
     no_drift: bool,
 }
@@ -64,7 +64,7 @@ impl Integrator for Exponential {
 
     fn setup(&mut self, system: &System, hydro: &mut Hydrodynamics) {
         let n = 6 * system.len();
-        self.rfd = (drift::needed(system, hydro) && !self.no_drift).then(|| RandomFiniteDifference::new(system, hydro));
+        self.rfd = drift::build(!self.no_drift, system, hydro, || RandomFiniteDifference::new(system, hydro));
         self.mass = system.mass_diagonal();
         self.u_inf = background_velocity(system);
         self.buf = std::array::from_fn(|_| vec![0.0; n]);
@@ -73,7 +73,7 @@ impl Integrator for Exponential {
     fn integrate(&mut self, system: &mut System, hydro: &mut Hydrodynamics, qp: &[f64], h: f64, noise: &mut Noise) -> Result<(), SchemeError> {
         let n = self.mass.len();
         let (lambda, v) = hydro.modes(&self.mass).map_err(SchemeError::Other)?;
-        let [force, y, g, xi] = &mut self.buf;
+        let [force, y, g, xi, gd] = &mut self.buf;
         hydro.resistance_mul(&self.u_inf, force);
         for k in 0..n {
             force[k] = (force[k] + qp[k]) / self.mass[k].sqrt();
@@ -98,8 +98,7 @@ impl Integrator for Exponential {
             for k in 0..n {
                 force[k] /= self.mass[k].sqrt();
             }
-            let mut gd = vec![0.0; n];
-            to_modes(force, &mut gd);
+            to_modes(force, gd);
             for k in 0..n {
                 g[k] += drift_weight(lambda[k] * h) * gd[k];
             }

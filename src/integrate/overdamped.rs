@@ -41,7 +41,7 @@ impl Integrator for Overdamped {
         hydro.require_resistance_factor(system);
         self.u_inf = background_velocity(system);
         self.buf = std::array::from_fn(|_| vec![0.0; n]);
-        self.rfd = (drift::needed(system, hydro) && !self.no_drift).then(|| RandomFiniteDifference::new(system, hydro));
+        self.rfd = drift::build(!self.no_drift, system, hydro, || RandomFiniteDifference::new(system, hydro));
     }
 
     fn integrate(&mut self, system: &mut System, hydro: &mut Hydrodynamics, qp: &[f64], h: f64, noise: &mut Noise) -> Result<(), SchemeError> {
