@@ -51,6 +51,9 @@ enum Command {
     Chart {
         #[arg(long, default_value = "chart-report")]
         out: PathBuf,
+        /// Fewer samples of the Brownian pair (seconds instead of minutes; wider error bars).
+        #[arg(long)]
+        quick: bool,
     },
     /// Time the dense kernels and whole steps against N; GFLOP/s against the measured peak, faer against
     /// nalgebra, fitted exponents, reuse across steps. Writes bench.md and scaling.png.
@@ -81,7 +84,7 @@ fn main() -> ExitCode {
         Command::Check { scene, sets } => cmd_check(&scene, &sets),
         Command::Validate { cases, out, quick } => cmd_validate(&cases, &out, quick),
         Command::Bench { sizes, out } => cmd_bench(&sizes, &out),
-        Command::Chart { out } => cmd_chart(&out),
+        Command::Chart { out, quick } => cmd_chart(&out, quick),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -145,9 +148,9 @@ fn cmd_validate(names: &[String], out: &Path, quick: bool) -> Result<(), String>
     }
 }
 
-fn cmd_chart(out: &Path) -> Result<(), String> {
+fn cmd_chart(out: &Path, quick: bool) -> Result<(), String> {
     dhd::io::prepare_dir(out).map_err(|e| e.to_string())?;
-    let points = dhd::chart::run(true);
+    let points = dhd::chart::run(true, quick);
     let mut files = dhd::chart::write(&points, out)?;
     for p in &points {
         println!("{:14} dt/tau = {:7.0e}  {:38} error {:9.2e}  cost {:9.2e} s/s  {}", p.scheme, p.ratio, p.quantity, p.error, p.cost, p.status);

@@ -22,17 +22,30 @@ pub enum Style {
     Dashed,
 }
 
-/// One labelled series of (x, y) points.
+/// One labelled series of (x, y) points, optionally with a text next to each point and vertical error
+/// bars (half-widths in y; empty: none).
 #[derive(Clone, Debug)]
 pub struct Series {
     pub name: String,
     pub points: Vec<(f64, f64)>,
     pub style: Style,
+    pub point_labels: Vec<String>,
+    pub y_errors: Vec<f64>,
 }
 
 impl Series {
     pub fn new(name: impl Into<String>, points: Vec<(f64, f64)>, style: Style) -> Self {
-        Series { name: name.into(), points, style }
+        Series { name: name.into(), points, style, point_labels: Vec::new(), y_errors: Vec::new() }
+    }
+    /// A text drawn next to each point (same order as `points`).
+    pub fn with_point_labels(mut self, labels: Vec<String>) -> Self {
+        self.point_labels = labels;
+        self
+    }
+    /// Vertical error bars `y +- e` (same order as `points`).
+    pub fn with_y_errors(mut self, e: Vec<f64>) -> Self {
+        self.y_errors = e;
+        self
     }
 }
 
@@ -135,12 +148,23 @@ pub fn xy_chart(path: &Path, axes: &Axes, series: &[Series]) -> Result<(), Strin
                 .map_err(|e| e.to_string())?;
             for (k, s) in series.iter().enumerate() {
                 let c = colors[k % colors.len()];
-                let pts: Vec<(f64, f64)> = s
-                    .points
-                    .iter()
-                    .cloned()
-                    .filter(|p| p.0.is_finite() && p.1.is_finite() && (!axes.log_x || p.0 > 0.0) && (!axes.log_y || p.1 > 0.0))
-                    .collect();
+                let shown = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite() && (!axes.log_x || p.0 > 0.0) && (!axes.log_y || p.1 > 0.0);
+                let pts: Vec<(f64, f64)> = s.points.iter().cloned().filter(shown).collect();
+                for (p, e) in s.points.iter().zip(&s.y_errors) {
+                    if shown(p) && e.is_finite() && *e > 0.0 {
+                        let lo = if axes.log_y { (p.1 - e).max(y0) } else { p.1 - e };
+                        chart.draw_series(std::iter::once(PathElement::new(vec![(p.0, lo), (p.0, (p.1 + e).min(y1))], c.stroke_width(1)))).map_err(|e| e.to_string())?;
+                    }
+                }
+                for (p, l) in s.points.iter().zip(&s.point_labels) {
+                    if shown(p) {
+                        chart
+                            .draw_series(std::iter::once(
+                                EmptyElement::at(*p) + Circle::new((0, 0), 3, c.filled()) + Text::new(l.clone(), (5, -14), ("sans-serif", 12).into_font().color(&c)),
+                            ))
+                            .map_err(|e| e.to_string())?;
+                    }
+                }
                 let anno = match s.style {
                     Style::Line => chart.draw_series(LineSeries::new(pts, c.stroke_width(2))),
                     Style::Dashed => chart.draw_series(DashedLineSeries::new(pts, 8, 5, c.stroke_width(2))),

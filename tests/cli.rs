@@ -200,9 +200,9 @@ fn a_dry_collision_writes_the_contact_network_and_sub_steps() {
 #[test]
 fn chart_maps_stability_and_cost() {
     let out = tmp("chart");
-    let (ok, stdout, err) = run(&["chart", "--out", out.to_str().expect("utf8")]);
+    let (ok, stdout, err) = run(&["chart", "--quick", "--out", out.to_str().expect("utf8")]);
     assert!(ok, "{err}");
-    for f in ["chart.csv", "stability_map.png", "error_vs_cost_kinetic_temperature.png"] {
+    for f in ["chart.csv", "stability_map.png", "error_vs_cost_kinetic_temperature.png", "error_vs_cost_pair_near_contact_gap_0_05_a.png"] {
         assert!(out.join(f).exists(), "{f} missing");
     }
     let csv = std::fs::read_to_string(out.join("chart.csv")).expect("csv");
@@ -219,6 +219,12 @@ fn chart_maps_stability_and_cost() {
     for r in ["1e-2", "1e0", "1e2"] {
         assert_eq!(status("exponential", r, "kinetic temperature"), "accurate", "exponential at dt/tau = {r}");
     }
+    // the pair near contact (4 runs x 2 a^2/D: SE about 20 %): without the drift the pair piles up at
+    // contact (2-3 times the Boltzmann time), with it the time is right within 3 SE
+    let pair = "pair near contact (gap < 0.05 a)";
+    assert_eq!(status("drag-implicit without drift correction", "1e1", pair), "biased");
+    assert_eq!(status("drag-implicit", "1e1", pair), "accurate");
+    assert_eq!(status("explicit", "1e0", pair), "unstable");
 }
 
 #[test]

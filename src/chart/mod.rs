@@ -3,12 +3,14 @@
 //!
 //! Reference problems: (1) 64 free Brownian spheres (free-draining): kinetic temperature, velocity
 //! autocorrelation at t = tau and long-time diffusion against the exact OU values; (2) a settling unequal
-//! doublet (RPY, kT = 0): position after 1000 tau against a Richardson reference from dt = tau/128, tau/256. Each run covers a fixed
-//! simulated time; the cost is wall-clock seconds per simulated second. A point is "unstable" if the
+//! doublet (RPY, kT = 0): position after 1000 tau against a Richardson reference from dt = tau/128, tau/256;
+//! (3) a Brownian pair with lubrication and contact in a trap ([`pair`]): time near contact against
+//! Boltzmann. Each run covers a fixed simulated time; the cost is wall-clock seconds per simulated second. A point is "unstable" if the
 //! scheme refused the step or the state blew up, "biased" if its error exceeds both 3 standard errors and
 //! 1 %, else "accurate".
 
 pub mod models;
+pub mod pair;
 
 use crate::plot::{xy_chart, Axes, Series, Style};
 use crate::scene::Scene;
@@ -38,7 +40,7 @@ const DOUBLET_TAUS: f64 = 1000.0;
 const RHO: f64 = 1050.0;
 const MU: f64 = 1e-3;
 
-fn classify(error: f64, se: f64) -> &'static str {
+pub(crate) fn classify(error: f64, se: f64) -> &'static str {
     if !error.is_finite() {
         "unstable"
     } else if error > 3.0 * se && error > 0.01 {
@@ -150,8 +152,9 @@ fn doublet(scheme: &'static str, per_tau: f64) -> Option<(nalgebra::Vector3<f64>
     x.iter().all(|v| v.is_finite()).then(|| (x, t0.elapsed().as_secs_f64() / (steps as f64 * dt)))
 }
 
-/// Runs every scheme on every reference problem; `progress` prints a line per scheme.
-pub fn run(progress: bool) -> Vec<Point> {
+/// Runs every scheme on every reference problem; `progress` prints a line per scheme; `quick` takes
+/// fewer samples of the pair (wider error bars) and skips its smallest `dt / tau`.
+pub fn run(progress: bool, quick: bool) -> Vec<Point> {
     let mut out = Vec::new();
     let (a, rho) = (1e-5, 2500.0);
     let tau_d = 2.0 * rho * a * a / (9.0 * MU);
@@ -172,8 +175,24 @@ pub fn run(progress: bool) -> Vec<Point> {
             };
             out.push(Point { scheme, ratio, quantity: "settling doublet position", error, se: 0.0, cost, status: classify(error, 0.0) });
         }
+        pair::points(scheme, quick, &mut out);
     }
+    if progress {
+        eprintln!("chart: {} ...", pair::UNCORRECTED);
+    }
+    pair::points(pair::UNCORRECTED, quick, &mut out);
     out
+}
+
+/// `1e-3`, `0.1`, `1`, `10`, `1e3`.
+fn fmt_ratio(r: f64) -> String {
+    if (0.1..=100.0).contains(&r) { format!("{r}") } else { format!("{r:.0e}") }
+}
+
+/// A file-name form of a quantity: letters and digits, runs of anything else as one `_`.
+fn slug(q: &str) -> String {
+    let s: String = q.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+    s.split('_').filter(|w| !w.is_empty()).collect::<Vec<_>>().join("_")
 }
 
 /// Writes `chart.csv`, `stability_map.png` and one `error_vs_cost_*.png` per quantity into `dir`.
@@ -207,11 +226,17 @@ pub fn write(points: &[Point], dir: &Path) -> Result<Vec<String>, String> {
     quantities.sort();
     quantities.dedup();
     for q in quantities {
-        let series: Vec<Series> = SCHEMES
+        let mut names: Vec<&str> = points.iter().filter(|p| p.quantity == q).map(|p| p.scheme).collect();
+        names.dedup();
+        let series: Vec<Series> = names
             .iter()
             .map(|s| {
-                let pts = points.iter().filter(|p| p.scheme == *s && p.quantity == q && p.error.is_finite()).map(|p| (p.cost, p.error.max(1e-12))).collect();
-                Series::new(format!("{s} (points: dt/tau = 1e-3 .. 1e3, right to left)"), pts, Style::Line)
+                let ps: Vec<&Point> = points.iter().filter(|p| p.scheme == *s && p.quantity == q && p.error.is_finite()).collect();
+                let pts = ps.iter().map(|p| (p.cost, p.error.max(1e-12))).collect();
+                let labels = ps.iter().map(|p| fmt_ratio(p.ratio)).collect();
+                // statistical quantities: bars of 3 standard errors, the level below which an error is noise
+                let bars = ps.iter().map(|p| 3.0 * p.se).collect();
+                Series::new(format!("{s} (labels: dt/tau)"), pts, Style::Line).with_point_labels(labels).with_y_errors(bars)
             })
             .filter(|s| !s.points.is_empty())
             .collect();
@@ -222,7 +247,7 @@ pub fn write(points: &[Point], dir: &Path) -> Result<Vec<String>, String> {
             log_x: true,
             log_y: true,
         };
-        let file = format!("error_vs_cost_{}.png", q.replace(' ', "_").replace('=', ""));
+        let file = format!("error_vs_cost_{}.png", slug(q));
         xy_chart(&dir.join(&file), &axes, &series)?;
         files.push(file);
     }

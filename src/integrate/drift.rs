@@ -12,17 +12,24 @@
 //!   between `x_mid - x` and `L xi` gives `kT d_k M_ik`); for `dt << tau` it reproduces the in-step force
 //!   `-kT (dt / 2) d_k R_ij (M_m^-1)_jk` of the exact dynamics, so it is consistent in both limits.
 //! - [`RandomFiniteDifference`] (Delong et al. 2014), for `overdamped` and `exponential`: an unbiased
-//!   estimate of `kT div M` from two evaluations of `M` at `x +- delta W / 2`.
+//!   estimate of `kT div M` (or of a contraction of `d M` with a weight, below) from two evaluations of
+//!   `M` at `x +- delta W / 2`.
 //!
-//!
-//! How much drift a frozen step misses (1D, to first order in `zeta'`, used by
-//! [`drift_weight`](super::exponential::drift_weight)): write `zeta(x(s)) = zeta_0 + zeta' dx(s)` inside
-//! a step started at `x` with a Maxwellian velocity. The perturbation `u_1` of the velocity obeys
-//! `m du_1 = -zeta_0 u_1 ds - zeta' dx u_0 ds + (noise of zero mean)`, and `<dx u_0> = D (1 - e^(-s/tau))`
-//! for the frozen process, so `<u_1(s)> = kT M' [(1 - e^(-s/tau)) - (s/tau) e^(-s/tau)]`, `M = 1/zeta`.
-//! Integrated over the step: `<dx_1(dt)> = kT M' tau [x - 2 (1 - e^-x) + x e^-x]`, `x = dt/tau`, which is
-//! `kT M' tau x^3 / 6` for small `x` (why a resolved step needs no correction) and `kT M' (dt - 2 tau)`
-//! for large `x` (the overdamped drift, delayed by `2 tau`).
+//! How much drift a frozen step misses (used by `exponential`, to first order in the gradient of `R`):
+//! inside a step started at `x` the exact friction is `R(x + dx(s))`, the frozen one `R(x)`; the difference
+//! exerts the force `-d_k R_ij dx_k(s) u_j(s)`, of mean `-kT d_k R_ij C_kj(s)` with
+//! `kT C(s) = <dx(s) u(s)^T> = int_0^s e^(-A (s - s')) kT M_m^-1 ds'`, `A = M_m^-1 R`, for the frozen
+//! process started from Maxwell's distribution (the stationary one). In the modes of
+//! `M_m^-1/2 R M_m^-1/2 = V diag(lambda) V^T`: `C(s) = M_m^-1/2 V diag((1 - e^(-lambda s)) / lambda) V^T M_m^-1/2`.
+//! Averaged over the step, `(1/dt) int C ds = M_m^-1/2 V diag(w / lambda) V^T M_m^-1/2` with
+//! `w = 1 - (1 - e^-x)/x`, `x = lambda dt`; with `d R = -R (d M) R` the mean missing force is
+//! `kT R_il d_k M_lm P_mk`, `P = M_m^1/2 V diag(w) V^T M_m^-1/2`: `kT R div M` (the overdamped drift's
+//! force) when every `x >> 1`, `O(dt)` when every `x << 1`. Its impulse sets the displacement it causes in
+//! the long run, which is what the stationary density depends on to this order. The weight belongs to the
+//! modes of the correlation `C` (the direction of the derivative), not to the modes of the force: the
+//! `(G - H) / r` part of `div M` for a pair comes from tangential motion (slow modes), though it points
+//! along the line of centres (the stiff squeeze mode). Weighting by the force's modes made
+//! `exponential` at `dt / tau = 0.1` spend 1.6 times too long at contact (`pair_equilibrium`).
 //!
 //! Both are only built when the mobility depends on the configuration through a near field and `kT > 0`
 //! (RPY in unbounded fluid is divergence-free, and without noise there is no drift).
@@ -88,11 +95,13 @@ impl Midpoint {
 
 /// `kT div M ~ (kT / delta) [M(x + delta W / 2) - M(x - delta W / 2)] W`, `W ~ N(0, I)`,
 /// `delta = 1e-4 a_min` (Delong, Balboa Usabiaga & Donev 2014): unbiased to `O(delta^2)`, its noise
-/// averages out over steps like the Brownian increment's.
+/// averages out over steps like the Brownian increment's. [`drift_paired`](Self::drift_paired) gives the
+/// contraction `kT d_k M_lm P_mk` with any matrix `P` instead of the identity.
 pub struct RandomFiniteDifference {
     at: Displaced,
     delta: f64,
     w: Vec<f64>,
+    pw: Vec<f64>,
     mw: Vec<f64>,
 }
 
@@ -100,21 +109,28 @@ impl RandomFiniteDifference {
     pub fn new(system: &System, hydro: &Hydrodynamics) -> Self {
         let n = 6 * system.len();
         let amin = system.particles.iter().map(|p| p.radius).fold(f64::INFINITY, f64::min);
-        RandomFiniteDifference { at: Displaced::new(system, hydro, true), delta: 1e-4 * amin, w: vec![0.0; n], mw: vec![0.0; n] }
+        RandomFiniteDifference { at: Displaced::new(system, hydro, true), delta: 1e-4 * amin, w: vec![0.0; n], pw: vec![0.0; n], mw: vec![0.0; n] }
     }
 
     /// `out = kT div M` at the configuration of `system` (one draw; uses `6N` numbers of `noise`).
     pub fn drift(&mut self, system: &System, noise: &mut Noise, out: &mut [f64]) -> Result<(), SchemeError> {
+        self.drift_paired(system, noise, |w, pw| pw.copy_from_slice(w), out)
+    }
+
+    /// `out = kT d_k M_lm P_mk`, an unbiased estimate from one draw: `M(x +- delta W / 2)` is applied to
+    /// `P W`, which `pair(W, P W)` writes, since `E[(P W)_m W_k] = P_mk`.
+    pub fn drift_paired(&mut self, system: &System, noise: &mut Noise, pair: impl FnOnce(&[f64], &mut [f64]), out: &mut [f64]) -> Result<(), SchemeError> {
         noise.fill_normal(&mut self.w);
         for i in 0..system.len() {
             // M does not depend on orientations: rotational components of W would only add variance
             self.w[6 * i + 3..6 * i + 6].fill(0.0);
         }
+        pair(&self.w, &mut self.pw);
         out.fill(0.0);
         let kt = system.fluid.kt();
         for sign in [1.0, -1.0] {
             let h = self.at.update_at(system, &self.w, 0.5 * sign * self.delta)?;
-            self.mw.copy_from_slice(&self.w);
+            self.mw.copy_from_slice(&self.pw);
             h.solve_resistance(&mut self.mw);
             for (o, m) in out.iter_mut().zip(&self.mw) {
                 *o += sign * kt / self.delta * m;

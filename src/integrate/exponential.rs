@@ -12,8 +12,12 @@ use crate::system::System;
 /// `Var y' = kT (1 - e^2)`, `Var Y = (2 kT / lambda^2) [lambda h - 2 (1 - e) + (1 - e^2)/2]`,
 /// `Cov = kT (1 - e)^2 / lambda`, `e = exp(-lambda h)`.
 ///
-/// With a near-field model and `kT > 0` the drift force `kT R div M` (random finite differences) is added
-/// per mode with the weight [`drift_weight`], so that the overdamped drift is kept when `dt >> tau`.
+/// With a near-field model and `kT > 0` the frozen step misses the mean force `-kT d_k R_ij C_kj(s)` that
+/// the change of `R` along the path exerts inside the step, `C(s) = <dx(s) u(s)^T> / kT` the in-step
+/// correlation of displacement and velocity (derived in the [`drift`] module docs). Its impulse over the step
+/// is added as a constant force, estimated by random finite differences paired through the modes
+/// ([`impulse_weight`]): for `dt >> tau` it is `kT R div M`, the overdamped drift; for `dt << tau` it
+/// vanishes like `dt`.
 ///
 /// Properties: exact equipartition, velocity autocorrelation and diffusion at any `dt` for frozen `R` and
 /// forces; stable for every `dt`. Cost: a symmetric eigendecomposition per hydrodynamic update (about ten
@@ -27,19 +31,11 @@ pub struct Exponential {
     no_drift: bool,
 }
 
-/// Weight of the drift force `kT R div M` in a mode with `x = lambda dt` (module docs of [`drift`] for
-/// why a drift is missing): the exact dynamics, started from a Maxwellian velocity, moves a particle in a
-/// mobility gradient by `kT M' tau [x - 2 (1 - e^-x) + x e^-x]` over `dt` (first order in `M'`, 1D;
-/// derivation in the [`drift`] module docs), of which the frozen-`R` step gets nothing; a constant force
-/// `F` gives `(F / zeta) tau [x - (1 - e^-x)]`. Their ratio, this weight, is `x / 3` for `x -> 0` (the
-/// step already converges) and 1 for `x -> inf` (the overdamped drift).
-pub fn drift_weight(x: f64) -> f64 {
-    if x < 1e-3 {
-        x / 3.0 - x * x / 18.0
-    } else {
-        let e = (-x).exp();
-        (x - 2.0 * (-(-x).exp_m1()) + x * e) / (x + (-x).exp_m1())
-    }
+/// Share of the overdamped drift that a frozen step of `x = lambda dt` misses in a mode of the in-step
+/// correlation: `(1/dt) int_0^dt lambda C(s) ds = 1 - (1 - e^-x) / x`, with `lambda C(s) = 1 - e^(-lambda s)`
+/// ([`drift`] module docs); `x / 2` for `x -> 0`, 1 for `x -> inf`.
+pub fn impulse_weight(x: f64) -> f64 {
+    1.0 - phi1(x)
 }
 
 /// `(1 - e^-x)/x`, accurate for small x.
@@ -79,7 +75,7 @@ impl Integrator for Exponential {
             force[k] = (force[k] + qp[k]) / self.mass[k].sqrt();
             y[k] = system.state.velocity[k] * self.mass[k].sqrt();
         }
-        // to modal coordinates
+        // to modal coordinates and back: y = V^T x, x = V y
         let to_modes = |x: &[f64], out: &mut [f64]| match &v {
             None => out.copy_from_slice(x),
             Some(v) => {
@@ -88,19 +84,42 @@ impl Integrator for Exponential {
                 }
             }
         };
+        let from_modes = |x: &[f64], out: &mut [f64]| match &v {
+            None => out.copy_from_slice(x),
+            Some(v) => {
+                for i in 0..n {
+                    out[i] = (0..n).map(|k| v[(i, k)] * x[k]).sum();
+                }
+            }
+        };
         let mut ym = vec![0.0; n];
         to_modes(y, &mut ym);
         to_modes(force, g);
         if let Some(rfd) = &mut self.rfd {
-            // the drift force kT R div M, weighted per mode by how much of it the frozen step misses
-            rfd.drift(system, noise, xi)?;
+            // the impulse the frozen step misses: kT R_il d_k M_lm P_mk with
+            // P = M_m^1/2 V diag(impulse_weight) V^T M_m^-1/2 = R C-bar (module docs)
+            let mass = &self.mass;
+            let pair = |w: &[f64], pw: &mut [f64]| {
+                for k in 0..n {
+                    force[k] = w[k] / mass[k].sqrt();
+                }
+                to_modes(force, gd);
+                for k in 0..n {
+                    gd[k] *= impulse_weight(lambda[k] * h);
+                }
+                from_modes(gd, pw);
+                for k in 0..n {
+                    pw[k] *= mass[k].sqrt();
+                }
+            };
+            rfd.drift_paired(system, noise, pair, xi)?;
             hydro.resistance_mul(xi, force);
             for k in 0..n {
                 force[k] /= self.mass[k].sqrt();
             }
             to_modes(force, gd);
             for k in 0..n {
-                g[k] += drift_weight(lambda[k] * h) * gd[k];
+                g[k] += gd[k];
             }
         }
         let kt = system.fluid.kt();
@@ -135,15 +154,7 @@ impl Integrator for Exponential {
             ym[k] = y1 + ny;
             disp[k] = int_y + nint;
         }
-        // back: u = M^-1/2 V y
-        let from_modes = |x: &[f64], out: &mut [f64]| match &v {
-            None => out.copy_from_slice(x),
-            Some(v) => {
-                for i in 0..n {
-                    out[i] = (0..n).map(|k| v[(i, k)] * x[k]).sum();
-                }
-            }
-        };
+        // back: u = M_m^-1/2 V y
         from_modes(&ym, y);
         from_modes(&disp, xi);
         for k in 0..n {

@@ -57,13 +57,35 @@ pub fn reference() -> [f64; NB] {
     outside_contact(frac)
 }
 
-/// A pair in the trap with the scheme and `dt/tau`, started from the Boltzmann distribution (positions)
-/// and Maxwell's (velocities), drawn with `seed`.
-fn pair(scheme: &str, ratio: f64, drift: bool, seed: u64) -> Simulation {
+/// Which pair ensemble: the scheme, `dt / tau` (sets the particles' density; `dt = 1e-3 a^2/D`), the drift
+/// correction, and further scene overrides (`key=value`).
+#[derive(Clone, Debug)]
+pub struct Setup {
+    pub scheme: String,
+    pub ratio: f64,
+    pub drift: bool,
+    pub extra: Vec<String>,
+}
+
+impl Setup {
+    /// `dt = 1e-3 a^2/D` (the validation's), corrected.
+    pub fn new(scheme: &str, ratio: f64) -> Self {
+        Setup { scheme: scheme.to_string(), ratio, drift: true, extra: Vec::new() }
+    }
+    pub fn drift(mut self, on: bool) -> Self {
+        self.drift = on;
+        self
+    }
+}
+
+/// A pair in the trap for `setup`, started from the Boltzmann distribution (positions) and Maxwell's
+/// (velocities), drawn with `seed`.
+fn pair(setup: &Setup, seed: u64) -> Simulation {
     let base = scene("pair_trap", &[]);
     let dt = base.integrator.dt;
     // tau = 2 rho a^2 / (9 mu) = dt / ratio
-    let rho = 9.0 * MU * dt / (ratio * 2.0 * A * A);
+    let rho = 9.0 * MU * dt / (setup.ratio * 2.0 * A * A);
+    let Setup { scheme, drift, .. } = setup;
     let sets = [
         format!("integrator.scheme=\"{scheme}\""),
         format!("integrator.seed={seed}"),
@@ -71,6 +93,7 @@ fn pair(scheme: &str, ratio: f64, drift: bool, seed: u64) -> Simulation {
         format!("particles.0.density={rho:e}"),
         format!("particles.1.density={rho:e}"),
     ];
+    let sets: Vec<String> = sets.into_iter().chain(setup.extra.iter().cloned()).collect();
     let sc = scene("pair_trap", &sets);
     let mut sim = sc.simulation();
     let kt = sim.system.fluid.kt();
@@ -96,16 +119,18 @@ fn pair(scheme: &str, ratio: f64, drift: bool, seed: u64) -> Simulation {
 }
 
 /// Fractions of steps: `[0]` overlapping, `[b >= 1]` in gap bin `b` among the steps without overlap
-/// (the distribution outside contact, PHYSICS.md §5.5), or the failure that stopped the run.
-fn run(scheme: &str, ratio: f64, drift: bool, seed: u64, steps: usize) -> Result<[f64; NB], FailureKind> {
-    let mut sim = pair(scheme, ratio, drift, seed);
+/// (the distribution outside contact, PHYSICS.md §5.5), and the wall-clock seconds the run took; or the
+/// failure that stopped the run.
+fn run(setup: &Setup, seed: u64, steps: usize) -> Result<([f64; NB], f64), FailureKind> {
+    let mut sim = pair(setup, seed);
     let mut count = [0.0; NB];
+    let t0 = std::time::Instant::now();
     for _ in 0..steps {
         sim.step().map_err(|f| f.kind)?;
         let s = &sim.system.state;
         count[bin(((s.positions[0] - s.positions[1]).norm() - 2.0 * A) / A)] += 1.0;
     }
-    Ok(outside_contact(count))
+    Ok((outside_contact(count), t0.elapsed().as_secs_f64()))
 }
 
 /// Overlap fraction and the fractions of the other bins among the non-overlapping samples.
@@ -117,23 +142,26 @@ fn outside_contact(count: [f64; NB]) -> [f64; NB] {
     f
 }
 
-/// Outcome of one ensemble: per bin mean fraction and standard error, or the first failure.
+/// Outcome of one ensemble: per bin mean fraction and standard error, the runs' fractions, and the mean
+/// wall-clock seconds per run.
 pub struct Ensemble {
     pub mean: [f64; NB],
     pub se: [f64; NB],
+    pub runs: Vec<[f64; NB]>,
+    pub seconds: f64,
 }
 
 /// `runs` independent runs of `steps` steps each, in parallel; seeds `seed0..seed0 + runs`.
-pub fn ensemble(scheme: &str, ratio: f64, drift: bool, runs: usize, steps: usize, seed0: u64) -> Result<Ensemble, FailureKind> {
-    let out: Result<Vec<[f64; NB]>, FailureKind> =
-        (0..runs as u64).into_par_iter().map(|s| run(scheme, ratio, drift, seed0 + s, steps)).collect();
+pub fn ensemble(setup: &Setup, runs: usize, steps: usize, seed0: u64) -> Result<Ensemble, FailureKind> {
+    let out: Result<Vec<([f64; NB], f64)>, FailureKind> = (0..runs as u64).into_par_iter().map(|s| run(setup, seed0 + s, steps)).collect();
     let out = out?;
     let (mut mean, mut se) = ([0.0; NB], [0.0; NB]);
     for b in 0..NB {
-        let x: Vec<f64> = out.iter().map(|f| f[b]).collect();
+        let x: Vec<f64> = out.iter().map(|f| f.0[b]).collect();
         (mean[b], se[b]) = mean_se(&x);
     }
-    Ok(Ensemble { mean, se })
+    let seconds = out.iter().map(|f| f.1).sum::<f64>() / runs as f64;
+    Ok(Ensemble { mean, se, runs: out.into_iter().map(|f| f.0).collect(), seconds })
 }
 
 fn label(b: usize) -> String {
@@ -164,13 +192,13 @@ pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
     );
     // schemes that should sample Boltzmann; ratios dt / tau (tau of a free sphere)
     let cases: &[(&str, f64)] = if effort == Effort::Quick {
-        &[("drag-implicit", 10.0), ("overdamped", 10.0)]
+        &[("drag-implicit", 10.0), ("exponential", 0.1), ("overdamped", 10.0)]
     } else {
         &[("drag-implicit", 0.1), ("drag-implicit", 10.0), ("exponential", 0.1), ("exponential", 10.0), ("overdamped", 10.0)]
     };
     for (ci, &(scheme, ratio)) in cases.iter().enumerate() {
         let name = if scheme == "overdamped" { scheme.to_string() } else { format!("{scheme} dt/tau = {ratio}") };
-        match ensemble(scheme, ratio, true, runs, steps, 1000 * (ci as u64 + 1)) {
+        match ensemble(&Setup::new(scheme, ratio), runs, steps, 1000 * (ci as u64 + 1)) {
             Ok(e) => {
                 for b in 1..NB {
                     rep.checks.push(Check::within_se(format!("{name}: fraction {}", label(b)), reference[b], e.mean[b], e.se[b], k, &samples));
@@ -189,7 +217,7 @@ pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
     // documented negative cases: without the correction the pair piles up at contact
     let negative: &[&str] = if effort == Effort::Quick { &["drag-implicit"] } else { &["drag-implicit", "exponential", "overdamped"] };
     for (ci, &scheme) in negative.iter().enumerate() {
-        match ensemble(scheme, 10.0, false, runs, steps, 50_000 + 1000 * ci as u64) {
+        match ensemble(&Setup::new(scheme, 10.0).drift(false), runs, steps, 50_000 + 1000 * ci as u64) {
             Ok(e) => {
                 // the contact bin: the pile-up of a missing drift
                 let z = (e.mean[1] - reference[1]) / e.se[1];
@@ -213,7 +241,7 @@ pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
         }
     }
     // explicit: lubrication stiffens the relative mode far beyond tau; the run must be refused
-    let refused = matches!(run("explicit", 0.1, true, 7, steps), Err(FailureKind::Unstable { .. }));
+    let refused = matches!(run(&Setup::new("explicit", 0.1), 7, steps), Err(FailureKind::Unstable { .. }));
     rep.checks.push(Check::new("explicit at dt/tau = 0.1 is refused (lubrication's stiff mode)", 1.0, if refused { 1.0 } else { 0.0 }, 0.0, "stability error expected"));
     rep
 }

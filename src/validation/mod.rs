@@ -5,7 +5,7 @@
 mod contact;
 mod coupled;
 mod drag;
-mod equilibrium;
+pub mod equilibrium;
 mod nearfield;
 mod ou;
 mod pair;
