@@ -17,8 +17,10 @@ use crate::validation::equilibrium::{ensemble, reference, Setup, EDGES};
 use crate::validation::mean_se;
 
 pub const QUANTITY: &str = "pair near contact (gap < 0.05 a)";
-/// `dt / tau` of the pair points (beyond 100, contacts of light particles take thousands of sub-steps).
-pub const RATIOS: [f64; 5] = [0.01, 0.1, 1.0, 10.0, 100.0];
+/// `dt / tau` of the pair points. At 100 the light particles' contacts take thousands of sub-steps, and
+/// `exponential` and `overdamped`, which recompute `R` at every sub-step when corrected, take 20 ms per
+/// step (half an hour per point).
+pub const RATIOS: [f64; 4] = [0.01, 0.1, 1.0, 10.0];
 /// The same scheme without its drift correction, a series of its own.
 pub const UNCORRECTED: &str = "drag-implicit without drift correction";
 
