@@ -185,9 +185,9 @@ pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
         reference[0]
     ));
     rep.notes.push(
-        "The checks are on the distribution outside contact. The time spent overlapping is reported, not checked: it \
-         measures how the stiff Hertz force is integrated when Brownian steps land in overlap (contact sub-stepping), \
-         not the hydrodynamic drift."
+        "The checks are on the distribution outside contact. The time spent overlapping is reported: at dt = 1e-3 \
+         a^2/D it is a step-size error of the large-step schemes (a step moves about 0.009 a near contact, the scale of \
+         the lubrication layer above the roughness gap), checked below to shrink with dt, not a bias of the drift."
             .into(),
     );
     // schemes that should sample Boltzmann; ratios dt / tau (tau of a free sphere)
@@ -240,8 +240,48 @@ pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
             Err(f) => rep.checks.push(Check::new(format!("{scheme} without correction: ran ({f:?})"), 1.0, 0.0, 0.0, "must not fail")),
         }
     }
+    if effort == Effort::Full {
+        overlap_convergence(&mut rep, reference[0], runs, steps);
+    }
     // explicit: lubrication stiffens the relative mode far beyond tau; the run must be refused
     let refused = matches!(run(&Setup::new("explicit", 0.1), 7, steps), Err(FailureKind::Unstable { .. }));
     rep.checks.push(Check::new("explicit at dt/tau = 0.1 is refused (lubrication's stiff mode)", 1.0, if refused { 1.0 } else { 0.0 }, 0.0, "stability error expected"));
     rep
+}
+
+/// The time spent overlapping is a step-size error, not a bias of the drift: `overdamped` at `dt`, `dt/4`
+/// and `dt/16` over the same simulated time. A step of `1e-3 a^2/D` moves about 0.009 a near contact, the
+/// scale on which the lubrication mobility changes above the roughness gap; the excess must shrink with `dt`.
+fn overlap_convergence(rep: &mut Report, boltzmann: f64, runs: usize, steps: usize) {
+    let dt = scene("pair_trap", &[]).integrator.dt;
+    let mut excess = Vec::new();
+    for (k, div) in [1usize, 4, 16].into_iter().enumerate() {
+        let setup = Setup { extra: vec![format!("integrator.dt={:e}", dt / div as f64)], ..Setup::new("overdamped", 0.1) };
+        match ensemble(&setup, runs, steps * div, 70_000 + 1000 * k as u64) {
+            Ok(e) => {
+                rep.notes.push(format!(
+                    "overdamped at dt = 1e-3 a^2/D / {div}: overlapping {:.5} +- {:.5} of the time against {boltzmann:.5} (x{:.2}); contact bin {:.5} +- {:.5}",
+                    e.mean[0],
+                    e.se[0],
+                    e.mean[0] / boltzmann,
+                    e.mean[1],
+                    e.se[1]
+                ));
+                excess.push(e.mean[0] - boltzmann);
+            }
+            Err(f) => {
+                rep.checks.push(Check::new(format!("overdamped at dt / {div}: ran ({f:?})"), 1.0, 0.0, 0.0, "must not fail"));
+                return;
+            }
+        }
+    }
+    // measured: excess 0.011, 0.0067, 0.0016 (SE about 0.001 each)
+    let ratio = excess[2] / excess[0];
+    rep.checks.push(Check::new(
+        "overdamped: excess time overlapping at dt/16 over that at dt (step-size error: must shrink)",
+        0.0,
+        ratio.max(0.0),
+        0.5,
+        "at most half: the excess is 0.011 at dt with SE 0.001",
+    ));
 }
