@@ -26,7 +26,7 @@ use crate::system::System;
 pub struct Exponential {
     mass: Vec<f64>,
     u_inf: Vec<f64>,
-    buf: [Vec<f64>; 5],
+    buf: [Vec<f64>; 8],
     rfd: Option<RandomFiniteDifference>,
     no_drift: bool,
 }
@@ -69,7 +69,7 @@ impl Integrator for Exponential {
     fn integrate(&mut self, system: &mut System, hydro: &mut Hydrodynamics, qp: &[f64], h: f64, noise: &mut Noise) -> Result<(), SchemeError> {
         let n = self.mass.len();
         let (lambda, v) = hydro.modes(&self.mass).map_err(SchemeError::Other)?;
-        let [force, y, g, xi, gd] = &mut self.buf;
+        let [force, y, g, xi, gd, ym, xi2, disp] = &mut self.buf;
         hydro.resistance_mul(&self.u_inf, force);
         for k in 0..n {
             force[k] = (force[k] + qp[k]) / self.mass[k].sqrt();
@@ -92,8 +92,7 @@ impl Integrator for Exponential {
                 }
             }
         };
-        let mut ym = vec![0.0; n];
-        to_modes(y, &mut ym);
+        to_modes(y, ym);
         to_modes(force, g);
         if let Some(rfd) = &mut self.rfd {
             // the impulse the frozen step misses: kT R_il d_k M_lm P_mk with
@@ -124,9 +123,7 @@ impl Integrator for Exponential {
         }
         let kt = system.fluid.kt();
         noise.fill_normal(xi);
-        let mut xi2 = vec![0.0; n];
-        noise.fill_normal(&mut xi2);
-        let mut disp = vec![0.0; n];
+        noise.fill_normal(xi2);
         for k in 0..n {
             let l = lambda[k];
             let x = l * h;
@@ -155,8 +152,8 @@ impl Integrator for Exponential {
             disp[k] = int_y + nint;
         }
         // back: u = M_m^-1/2 V y
-        from_modes(&ym, y);
-        from_modes(&disp, xi);
+        from_modes(ym, y);
+        from_modes(disp, xi);
         for k in 0..n {
             let s = 1.0 / self.mass[k].sqrt();
             system.state.velocity[k] = y[k] * s;
