@@ -1,15 +1,26 @@
-//! Diagnostic: pair_equilibrium ensembles with extra scene overrides.
-//! cargo run --release --example pair_diag -- SCHEME RATIO DRIFT RUNS STEPS [key=value ...]
+//! Diagnostic: one `pair_equilibrium` ensemble with extra scene overrides, bin by bin against Boltzmann.
+//! cargo run --release --example pair_diag -- SCHEME DT_OVER_TAU DRIFT RUNS STEPS [key=value ...]
 use dhd::validation::equilibrium::{ensemble, reference, Setup};
+
 fn main() {
     let a: Vec<String> = std::env::args().collect();
-    let (scheme, ratio, drift, runs, steps) = (&a[1], a[2].parse().unwrap(), a[3].parse().unwrap(), a[4].parse().unwrap(), a[5].parse().unwrap());
-    let extra: Vec<String> = a[6..].to_vec();
+    let usage = "usage: pair_diag SCHEME DT_OVER_TAU DRIFT(true|false) RUNS STEPS [key=value ...]";
+    let parsed = (|| Some((a.get(1)?.clone(), a.get(2)?.parse().ok()?, a.get(3)?.parse().ok()?, a.get(4)?.parse().ok()?, a.get(5)?.parse().ok()?)))();
+    let Some((scheme, ratio, drift, runs, steps)) = parsed else {
+        eprintln!("{usage}");
+        std::process::exit(2);
+    };
+    let setup = Setup { extra: a[6..].to_vec(), ..Setup::new(&scheme, ratio).drift(drift) };
     let r = reference();
     let t = std::time::Instant::now();
-    let setup = Setup { extra: extra.clone(), ..Setup::new(scheme, ratio).drift(drift) };
-    let e = ensemble(&setup, runs, steps, 777).unwrap_or_else(|f| panic!("{f:?}"));
-    println!("{scheme} {ratio} drift={drift} {extra:?} ({runs}x{steps}, {:.0} s)", t.elapsed().as_secs_f64());
+    let e = match ensemble(&setup, runs, steps, 777) {
+        Ok(e) => e,
+        Err(f) => {
+            eprintln!("pair_diag: a run stopped: {f:?}");
+            std::process::exit(1);
+        }
+    };
+    println!("{scheme} {ratio} drift={drift} {:?} ({runs}x{steps}, {:.0} s)", setup.extra, t.elapsed().as_secs_f64());
     for b in 0..r.len() {
         println!("  bin {b}: {:.5} +- {:.5}  ref {:.5}  ({:+.1} SE, x{:.2})", e.mean[b], e.se[b], r[b], (e.mean[b] - r[b]) / e.se[b], e.mean[b] / r[b]);
     }

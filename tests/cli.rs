@@ -13,6 +13,15 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
+/// A fresh test folder `name` holding the scene `file` with `text`: (folder, scene path).
+fn scene_file(name: &str, file: &str, text: &str) -> (PathBuf, PathBuf) {
+    let dir = tmp(name);
+    std::fs::create_dir_all(&dir).expect("dir");
+    let scene = dir.join(file);
+    std::fs::write(&scene, text).expect("write scene");
+    (dir, scene)
+}
+
 fn run(args: &[&str]) -> (bool, String, String) {
     let o = dhd().args(args).output().expect("binary runs");
     (o.status.success(), String::from_utf8_lossy(&o.stdout).into(), String::from_utf8_lossy(&o.stderr).into())
@@ -84,15 +93,12 @@ fn same_trajectory_on_one_and_two_threads() {
 #[test]
 fn same_trajectory_on_one_and_two_threads_with_parallel_factorisations() {
     // 216 particles (n = 1296): faer factors, inverts and forms L^T M_m L on both threads
-    let dir = tmp("t-par");
-    std::fs::create_dir_all(&dir).expect("dir");
-    let scene = dir.join("lattice.toml");
-    std::fs::write(
-        &scene,
+    let (dir, scene) = scene_file(
+        "t-par",
+        "lattice.toml",
         "[fluid]\nviscosity = 1e-3\ntemperature = 298.15\n[gravity]\nacceleration = [0.0, 0.0, -9.81]\n[integrator]\ndt = 1e-6\nsteps = 2\n\
          [output]\nevery = 1\n[[lattice]]\ncount = [6, 6, 6]\nspacing = 3e-6\nradius = 1e-6\ndensity = 1050.0\n",
-    )
-    .expect("scene");
+    );
     for model in ["rpy", "rpy+lubrication"] {
         let (a, b) = (dir.join(format!("{model}-1")), dir.join(format!("{model}-2")));
         for (t, d) in [("1", &a), ("2", &b)] {
@@ -123,11 +129,8 @@ fn output_numbers_round_trip() {
 fn check_reports_plan_and_bad_scenes_exit_non_zero() {
     let (ok, out, _) = run(&["check", "configs/settling_doublet.toml"]);
     assert!(ok && out.contains("ok") && out.contains("no Brownian force"), "{out}");
-    let dir = tmp("bad");
-    std::fs::create_dir_all(&dir).expect("dir");
-    let bad = dir.join("bad.toml");
-    std::fs::write(&bad, std::fs::read_to_string("configs/settling_doublet.toml").expect("scene").replacen("radius = 1.0e-5", "radius = -1.0e-5", 1))
-        .expect("write");
+    let text = std::fs::read_to_string("configs/settling_doublet.toml").expect("scene").replacen("radius = 1.0e-5", "radius = -1.0e-5", 1);
+    let (dir, bad) = scene_file("bad", "bad.toml", &text);
     let (ok, _, err) = run(&["check", bad.to_str().expect("utf8")]);
     assert!(!ok);
     assert_eq!(err.lines().count(), 1, "one line: {err}");
@@ -167,18 +170,15 @@ fn a_diverging_run_stops_with_step_and_particle_and_keeps_its_frames() {
 
 #[test]
 fn a_dry_collision_writes_the_contact_network_and_sub_steps() {
-    let dir = tmp("dry");
-    std::fs::create_dir_all(&dir).expect("dir");
-    let scene = dir.join("drop.toml");
-    std::fs::write(
-        &scene,
+    let (dir, scene) = scene_file(
+        "dry",
+        "drop.toml",
         "[hydrodynamics]\nmodel = \"none\"\n[gravity]\nacceleration = [0.0, 0.0, -9.81]\n[integrator]\ndt = 1e-3\nsteps = 40\n\
          [output]\nevery = 2\n[materials.glass]\nyoung = 4.0e7\npoisson = 0.4\ndamping = 2.5e-5\nfriction = 0.3\ntangential_damping = 1e-3\n\
          [[walls]]\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\nmaterial = \"glass\"\n\
          [[particles]]\nposition = [0.0, 0.0, 1.05e-3]\nradius = 1e-3\ndensity = 2750.0\nvelocity = [0.0, 0.0, -0.05]\nmaterial = \"glass\"\n\
          [[particles]]\nposition = [0.0, 0.0, 3.2e-3]\nradius = 1e-3\ndensity = 2750.0\nmaterial = \"glass\"\n",
-    )
-    .expect("write");
+    );
     let out = dir.join("out");
     let (ok, _, err) = run(&["run", scene.to_str().expect("utf8"), "--out", out.to_str().expect("utf8")]);
     assert!(ok, "{err}");
@@ -242,9 +242,7 @@ fn a_full_disk_is_reported_as_such() {
 
 #[test]
 fn an_empty_scene_file_is_an_error() {
-    let dir = tmp("empty");
-    std::fs::create_dir_all(&dir).expect("dir");
-    std::fs::write(dir.join("empty.toml"), "").expect("write");
-    let (ok, _, err) = run(&["check", dir.join("empty.toml").to_str().expect("utf8")]);
+    let (_, empty) = scene_file("empty", "empty.toml", "");
+    let (ok, _, err) = run(&["check", empty.to_str().expect("utf8")]);
     assert!(!ok && err.lines().count() == 1 && err.contains("empty.toml") && err.contains("missing table [fluid]"), "{err}");
 }

@@ -175,12 +175,12 @@ pub fn run(progress: bool, quick: bool) -> Vec<Point> {
             };
             out.push(Point { scheme, ratio, quantity: "settling doublet position", error, se: 0.0, cost, status: classify(error, 0.0) });
         }
-        pair::points(scheme, quick, &mut out);
+        pair::points(scheme, scheme, true, quick, &mut out);
     }
     if progress {
         eprintln!("chart: {} ...", pair::UNCORRECTED);
     }
-    pair::points(pair::UNCORRECTED, quick, &mut out);
+    pair::points(pair::UNCORRECTED, "drag-implicit", false, quick, &mut out);
     out
 }
 
@@ -222,12 +222,16 @@ pub fn write(points: &[Point], dir: &Path) -> Result<Vec<String>, String> {
     xy_chart(&dir.join("stability_map.png"), &axes, &series)?;
     files.push("stability_map.png".into());
     let mut quantities: Vec<&str> = points.iter().map(|p| p.quantity).collect();
-    quantities.dedup();
     quantities.sort();
     quantities.dedup();
     for q in quantities {
-        let mut names: Vec<&str> = points.iter().filter(|p| p.quantity == q).map(|p| p.scheme).collect();
-        names.dedup();
+        // series in the order the schemes were run
+        let mut names: Vec<&str> = Vec::new();
+        for p in points.iter().filter(|p| p.quantity == q) {
+            if !names.contains(&p.scheme) {
+                names.push(p.scheme);
+            }
+        }
         let series: Vec<Series> = names
             .iter()
             .map(|s| {

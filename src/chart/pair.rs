@@ -21,7 +21,7 @@ pub const QUANTITY: &str = "pair near contact (gap < 0.05 a)";
 /// `exponential` and `overdamped`, which recompute `R` at every sub-step when corrected, take 20 ms per
 /// step (half an hour per point).
 pub const RATIOS: [f64; 4] = [0.01, 0.1, 1.0, 10.0];
-/// The same scheme without its drift correction, a series of its own.
+/// Label of `drag-implicit` without its drift correction, a series of its own.
 pub const UNCORRECTED: &str = "drag-implicit without drift correction";
 
 /// Runs per point and simulated time per run, in `a^2 / D`.
@@ -29,12 +29,12 @@ fn effort(quick: bool) -> (usize, f64) {
     if quick { (16, 4.0) } else { (16, 10.0) }
 }
 
-/// Whether `--quick` runs this point: `drag-implicit` with and without the correction at `dt / tau = 10`,
+/// Whether `--quick` runs this point: `drag-implicit` (with and without the correction) at `dt / tau = 10`,
 /// and `explicit` (refused) at 1 and 10; the others take minutes.
 fn in_quick(scheme: &str, ratio: f64) -> bool {
     match scheme {
         "explicit" => (1.0..=10.0).contains(&ratio),
-        "drag-implicit" | UNCORRECTED => ratio == 10.0,
+        "drag-implicit" => ratio == 10.0,
         _ => false,
     }
 }
@@ -44,15 +44,15 @@ fn near(f: &[f64]) -> f64 {
     (1..EDGES.len()).filter(|&b| EDGES[b] <= 0.05).map(|b| f[b]).sum()
 }
 
-/// Appends one point per ratio for `scheme` (`UNCORRECTED`: drag-implicit without the correction).
-pub fn points(scheme: &'static str, quick: bool, out: &mut Vec<Point>) {
+/// Appends one point per ratio for `scheme`, with or without its drift correction, labelled `label`.
+pub fn points(label: &'static str, scheme: &str, drift: bool, quick: bool, out: &mut Vec<Point>) {
     let exact = near(&reference());
     let (runs, span) = effort(quick);
     for (k, &ratio) in RATIOS.iter().enumerate() {
         if quick && !in_quick(scheme, ratio) {
             continue;
         }
-        let setup = if scheme == UNCORRECTED { Setup::new("drag-implicit", ratio).drift(false) } else { Setup::new(scheme, ratio) };
+        let setup = Setup::new(scheme, ratio).drift(drift);
         let steps = (span / DT).round() as usize;
         let seed = 9000 + 100 * k as u64;
         let (error, se, cost) = match ensemble(&setup, runs, steps, seed) {
@@ -63,7 +63,7 @@ pub fn points(scheme: &'static str, quick: bool, out: &mut Vec<Point>) {
             }
             Err(_) => (f64::INFINITY, 0.0, f64::NAN),
         };
-        out.push(Point { scheme, ratio, quantity: QUANTITY, error, se, cost, status: classify(error, se) });
+        out.push(Point { scheme: label, ratio, quantity: QUANTITY, error, se, cost, status: classify(error, se) });
     }
 }
 
