@@ -29,11 +29,18 @@ fn kernels(c: &mut Criterion) {
             })
         });
         let mut r = Mat::<f64>::zeros(dim, dim);
-        g.bench_with_input(BenchmarkId::new("spd_inverse", n), &n, |b, _| b.iter(|| dense::spd_inverse(r.as_mut(), m.as_ref(), &mut buf)));
-        g.bench_with_input(BenchmarkId::new("triangular_gram", n), &n, |b, _| b.iter(|| dense::lower_gram(r.as_mut(), m.as_ref())));
-        let lub = dhd::hydro::lubrication::Lubrication::new(Default::default(), dhd::hydro::lubrication::Baseline::RpyPair);
+        g.bench_with_input(BenchmarkId::new("spd_inverse", n), &n, |b, _| {
+            b.iter(|| dense::spd_inverse(r.as_mut(), m.as_ref(), &mut buf))
+        });
+        g.bench_with_input(BenchmarkId::new("triangular_gram", n), &n, |b, _| {
+            b.iter(|| dense::lower_gram(r.as_mut(), m.as_ref()))
+        });
+        let lub =
+            dhd::hydro::lubrication::Lubrication::new(Default::default(), dhd::hydro::lubrication::Baseline::RpyPair);
         let corr: Vec<Box<dyn dhd::hydro::PairCorrection>> = vec![Box::new(lub)];
-        g.bench_with_input(BenchmarkId::new("lubrication", n), &n, |b, _| b.iter(|| dhd::hydro::add_corrections(&corr, &mut r, &sys, 1.0)));
+        g.bench_with_input(BenchmarkId::new("lubrication", n), &n, |b, _| {
+            b.iter(|| dhd::hydro::add_corrections(&corr, &mut r, &sys, 1.0))
+        });
     }
     g.finish();
 }
@@ -46,8 +53,18 @@ fn steps(c: &mut Criterion) {
             let sys = lattice_system(n, 298.15);
             let forces = dhd::forces::for_system(&sys);
             let dt = if scheme == "explicit" { 1e-8 } else { 1e-6 };
-            let mut sim = Simulation::new(sys, model, Default::default(), forces, dhd::integrate::by_name(scheme).expect("scheme"), dt, 1);
-            g.bench_with_input(BenchmarkId::new(label.replace(' ', "_"), n), &n, |b, _| b.iter(|| sim.step().expect("step")));
+            let mut sim = Simulation::new(
+                sys,
+                model,
+                Default::default(),
+                forces,
+                dhd::integrate::by_name(scheme).expect("scheme"),
+                dt,
+                1,
+            );
+            g.bench_with_input(BenchmarkId::new(label.replace(' ', "_"), n), &n, |b, _| {
+                b.iter(|| sim.step().expect("step"))
+            });
         }
     }
     g.finish();

@@ -5,7 +5,15 @@ use dhd::validation::equilibrium::{ensemble, reference, Setup};
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     let usage = "usage: pair_diag SCHEME DT_OVER_TAU DRIFT(true|false) RUNS STEPS [key=value ...]";
-    let parsed = (|| Some((a.get(1)?.clone(), a.get(2)?.parse().ok()?, a.get(3)?.parse().ok()?, a.get(4)?.parse().ok()?, a.get(5)?.parse().ok()?)))();
+    let parsed = (|| {
+        Some((
+            a.get(1)?.clone(),
+            a.get(2)?.parse().ok()?,
+            a.get(3)?.parse().ok()?,
+            a.get(4)?.parse().ok()?,
+            a.get(5)?.parse().ok()?,
+        ))
+    })();
     let Some((scheme, ratio, drift, runs, steps)) = parsed else {
         eprintln!("{usage}");
         std::process::exit(2);
@@ -22,6 +30,13 @@ fn main() {
     };
     println!("{scheme} {ratio} drift={drift} {:?} ({runs}x{steps}, {:.0} s)", setup.extra, t.elapsed().as_secs_f64());
     for b in 0..r.len() {
-        println!("  bin {b}: {:.5} +- {:.5}  ref {:.5}  ({:+.1} SE, x{:.2})", e.mean[b], e.se[b], r[b], (e.mean[b] - r[b]) / e.se[b], e.mean[b] / r[b]);
+        println!(
+            "  bin {b}: {:.5} +- {:.5}  ref {:.5}  ({:+.1} SE, x{:.2})",
+            e.mean[b],
+            e.se[b],
+            r[b],
+            (e.mean[b] - r[b]) / e.se[b],
+            e.mean[b] / r[b]
+        );
     }
 }

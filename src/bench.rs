@@ -92,7 +92,13 @@ pub const NALGEBRA_MAX_N: usize = 300;
 pub const EXPONENTIAL_MAX_N: usize = 1000;
 
 fn reps(n: usize) -> usize {
-    if n <= 100 { 10 } else if n <= 300 { 3 } else { 1 }
+    if n <= 100 {
+        10
+    } else if n <= 300 {
+        3
+    } else {
+        1
+    }
 }
 
 /// Times the dense kernels for `n` particles on the lattice of [`lattice_system`].
@@ -104,7 +110,8 @@ pub fn kernels(n: usize) -> Kernels {
     let mut m = Mat::<f64>::zeros(dim, dim);
     let mut buf = dense::scratch(dim);
     let assembly = best(reps, || mobility::assemble_rpy_lower(m.as_mut(), &sys.state.positions, &radii, 1e-3));
-    let lub = crate::hydro::lubrication::Lubrication::new(Default::default(), crate::hydro::lubrication::Baseline::RpyPair);
+    let lub =
+        crate::hydro::lubrication::Lubrication::new(Default::default(), crate::hydro::lubrication::Baseline::RpyPair);
     let corrections: Vec<Box<dyn crate::hydro::PairCorrection>> = vec![Box::new(lub)];
     let mut r = Mat::<f64>::zeros(dim, dim);
     crate::hydro::add_corrections(&corrections, &mut r, &sys, 1.0); // warm the table cache
@@ -186,7 +193,8 @@ pub fn steps(k: &Kernels) -> Vec<StepCost> {
 
 /// Least-squares slope of `log t` against `log N` over the points with `N >= from`.
 pub fn exponent(points: &[(f64, f64)], from: f64) -> Option<f64> {
-    let p: Vec<(f64, f64)> = points.iter().filter(|(n, t)| *n >= from && *t > 0.0).map(|(n, t)| (n.ln(), t.ln())).collect();
+    let p: Vec<(f64, f64)> =
+        points.iter().filter(|(n, t)| *n >= from && *t > 0.0).map(|(n, t)| (n.ln(), t.ln())).collect();
     if p.len() < 2 {
         return None;
     }
@@ -199,7 +207,8 @@ pub fn exponent(points: &[(f64, f64)], from: f64) -> Option<f64> {
 
 /// The kernel series of a study, for the table and the chart: (name, flops as a function of n = 6N, times).
 pub fn series(rows: &[Kernels]) -> Vec<(&'static str, Option<fn(f64) -> f64>, Vec<(f64, f64)>)> {
-    let pick = |f: fn(&Kernels) -> Option<f64>| rows.iter().filter_map(|r| f(r).map(|t| (r.n as f64, t))).collect::<Vec<_>>();
+    let pick =
+        |f: fn(&Kernels) -> Option<f64>| rows.iter().filter_map(|r| f(r).map(|t| (r.n as f64, t))).collect::<Vec<_>>();
     vec![
         ("RPY assembly", None, pick(|r| Some(r.assembly))),
         ("lubrication corrections", None, pick(|r| Some(r.lubrication))),
@@ -251,7 +260,14 @@ pub fn report(rows: &[Kernels], steps: &[StepCost], peak: f64) -> String {
                 (rpy: assemble and factor M, form and factor S; rpy+lubrication with the midpoint: twice assemble, \
                 factor M, invert, add corrections and factor M_m + dt R, once factor R for the noise).\n\n| N | step | seconds | kernels | step / kernels |\n|---|---|---|---|---|\n");
     for c in steps {
-        s.push_str(&format!("| {} | {} | {:.3e} | {:.3e} | {:.2} |\n", c.n, c.label, c.seconds, c.kernels, c.seconds / c.kernels));
+        s.push_str(&format!(
+            "| {} | {} | {:.3e} | {:.3e} | {:.2} |\n",
+            c.n,
+            c.label,
+            c.seconds,
+            c.kernels,
+            c.seconds / c.kernels
+        ));
     }
     let labels: Vec<&str> = STEPS.iter().map(|x| x.0).collect();
     s.push_str("\nCost per step relative to `drag-implicit` (same model, rpy):\n\n| N |");
@@ -343,7 +359,8 @@ pub fn measure_lubrication(n: usize, phi: f64) -> LubricationRow {
     let scene = suspension(n, phi, "rpy+lubrication");
     let mut sim = scene.simulation();
     sim.step().expect("lubrication benchmark step");
-    let lub = crate::hydro::lubrication::Lubrication::new(scene.lubrication(), crate::hydro::lubrication::Baseline::RpyPair);
+    let lub =
+        crate::hydro::lubrication::Lubrication::new(scene.lubrication(), crate::hydro::lubrication::Baseline::RpyPair);
     let x = &sim.system.state.positions;
     let radii = sim.system.radii();
     let reach = crate::hydro::PairCorrection::cutoff(&lub, radii[0], radii[0]);
@@ -364,11 +381,17 @@ pub fn lubrication_table(rows: &[LubricationRow], phi: f64) -> String {
          | N | corrected pairs | corrections (s) | whole step (s) | share of step |\n|---|---|---|---|---|\n"
     );
     for r in rows {
-        s.push_str(&format!("| {} | {} | {:.3e} | {:.3e} | {:.1} % |\n", r.n, r.pairs, r.corrections, r.step, 100.0 * r.corrections / r.step));
+        s.push_str(&format!(
+            "| {} | {} | {:.3e} | {:.3e} | {:.1} % |\n",
+            r.n,
+            r.pairs,
+            r.corrections,
+            r.step,
+            100.0 * r.corrections / r.step
+        ));
     }
     s
 }
-
 
 /// Reusing the hydrodynamics across steps (`hydrodynamics.reuse_distance`): cost and error.
 #[derive(Clone, Debug)]
@@ -396,7 +419,15 @@ pub fn reuse_study(n: usize, steps: u64, distances: &[f64]) -> Vec<ReuseRow> {
         let us = 2.0 * (1050.0 - 1000.0) * 9.81 * a * a / (9.0 * 1e-3);
         let start = sys.state.positions.clone();
         let forces = forces::for_system(&sys);
-        let mut sim = Simulation::new(sys, Model::Rpy, Default::default(), forces, Box::new(DragImplicit::default()), 2e-4 * a / us, 1);
+        let mut sim = Simulation::new(
+            sys,
+            Model::Rpy,
+            Default::default(),
+            forces,
+            Box::new(DragImplicit::default()),
+            2e-4 * a / us,
+            1,
+        );
         sim.reuse = d;
         let t = Instant::now();
         for _ in 0..steps {
@@ -430,7 +461,13 @@ pub fn reuse_table(rows: &[ReuseRow], n: usize) -> String {
     for r in rows {
         s.push_str(&format!(
             "| {} | {} / {} | {:.3} | {:.2} | {:.2e} | {:.2} |\n",
-            r.distance, r.updates, r.steps, r.seconds, base / r.seconds, r.error, r.travel
+            r.distance,
+            r.updates,
+            r.steps,
+            r.seconds,
+            base / r.seconds,
+            r.error,
+            r.travel
         ));
     }
     s

@@ -153,13 +153,19 @@ fn cmd_chart(out: &Path, quick: bool) -> Result<(), String> {
     let points = dhd::chart::run(true, quick);
     let mut files = dhd::chart::write(&points, out)?;
     for p in &points {
-        println!("{:14} dt/tau = {:7.0e}  {:38} error {:9.2e}  cost {:9.2e} s/s  {}", p.scheme, p.ratio, p.quantity, p.error, p.cost, p.status);
+        println!(
+            "{:14} dt/tau = {:7.0e}  {:38} error {:9.2e}  cost {:9.2e} s/s  {}",
+            p.scheme, p.ratio, p.quantity, p.error, p.cost, p.status
+        );
     }
     eprintln!("chart: hydrodynamic models ...");
     let models = dhd::chart::models::run();
     files.extend(dhd::chart::models::write(&models, out)?);
     for p in &models {
-        println!("{:30} {:16} settling {:10.4e} m/s  error {:9.2e}  cost {:9.2e} s/step", p.cluster, p.model, p.velocity, p.error, p.cost);
+        println!(
+            "{:30} {:16} settling {:10.4e} m/s  error {:9.2e}  cost {:9.2e} s/step",
+            p.cluster, p.model, p.velocity, p.error, p.cost
+        );
     }
     eprintln!("wrote {} in {}", files.join(", "), out.display());
     Ok(())

@@ -89,7 +89,13 @@ fn fmt_tick(v: f64) -> String {
 
 /// The corner of the plot with the fewest data points, for the legend.
 fn legend_corner(series: &[Series], axes: &Axes, xr: (f64, f64), yr: (f64, f64)) -> SeriesLabelPosition {
-    let unit = |v: f64, (lo, hi): (f64, f64), log: bool| if log { (v.ln() - lo.ln()) / (hi.ln() - lo.ln()) } else { (v - lo) / (hi - lo) };
+    let unit = |v: f64, (lo, hi): (f64, f64), log: bool| {
+        if log {
+            (v.ln() - lo.ln()) / (hi.ln() - lo.ln())
+        } else {
+            (v - lo) / (hi - lo)
+        }
+    };
     let mut counts = [0usize; 4]; // upper left, upper right, lower left, lower right
     for p in series.iter().flat_map(|s| s.points.iter()) {
         let (u, v) = (unit(p.0, xr, axes.log_x), unit(p.1, yr, axes.log_y));
@@ -148,19 +154,28 @@ pub fn xy_chart(path: &Path, axes: &Axes, series: &[Series]) -> Result<(), Strin
                 .map_err(|e| e.to_string())?;
             for (k, s) in series.iter().enumerate() {
                 let c = colors[k % colors.len()];
-                let shown = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite() && (!axes.log_x || p.0 > 0.0) && (!axes.log_y || p.1 > 0.0);
+                let shown = |p: &(f64, f64)| {
+                    p.0.is_finite() && p.1.is_finite() && (!axes.log_x || p.0 > 0.0) && (!axes.log_y || p.1 > 0.0)
+                };
                 let pts: Vec<(f64, f64)> = s.points.iter().cloned().filter(shown).collect();
                 for (p, e) in s.points.iter().zip(&s.y_errors) {
                     if shown(p) && e.is_finite() && *e > 0.0 {
                         let lo = if axes.log_y { (p.1 - e).max(y0) } else { p.1 - e };
-                        chart.draw_series(std::iter::once(PathElement::new(vec![(p.0, lo), (p.0, (p.1 + e).min(y1))], c.stroke_width(1)))).map_err(|e| e.to_string())?;
+                        chart
+                            .draw_series(std::iter::once(PathElement::new(
+                                vec![(p.0, lo), (p.0, (p.1 + e).min(y1))],
+                                c.stroke_width(1),
+                            )))
+                            .map_err(|e| e.to_string())?;
                     }
                 }
                 for (p, l) in s.points.iter().zip(&s.point_labels) {
                     if shown(p) {
                         chart
                             .draw_series(std::iter::once(
-                                EmptyElement::at(*p) + Circle::new((0, 0), 3, c.filled()) + Text::new(l.clone(), (5, -14), ("sans-serif", 12).into_font().color(&c)),
+                                EmptyElement::at(*p)
+                                    + Circle::new((0, 0), 3, c.filled())
+                                    + Text::new(l.clone(), (5, -14), ("sans-serif", 12).into_font().color(&c)),
                             ))
                             .map_err(|e| e.to_string())?;
                     }
@@ -190,14 +205,21 @@ pub fn xy_chart(path: &Path, axes: &Axes, series: &[Series]) -> Result<(), Strin
         (false, false) => draw!(b.build_cartesian_2d(x0..x1, y0..y1).map_err(|e| e.to_string())?),
         (true, false) => draw!(b.build_cartesian_2d((x0..x1).log_scale(), y0..y1).map_err(|e| e.to_string())?),
         (false, true) => draw!(b.build_cartesian_2d(x0..x1, (y0..y1).log_scale()).map_err(|e| e.to_string())?),
-        (true, true) => draw!(b.build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale()).map_err(|e| e.to_string())?),
+        (true, true) => {
+            draw!(b.build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale()).map_err(|e| e.to_string())?)
+        }
     }
     root.present().map_err(|e| e.to_string())
 }
 
 /// A force network: discs `(x, z, radius)` in data units and segments `((x1, z1), (x2, z2), force)`, drawn
 /// with widths proportional to the force.
-pub fn force_network(path: &Path, title: &str, discs: &[(f64, f64, f64)], segments: &[((f64, f64), (f64, f64), f64)]) -> Result<(), String> {
+pub fn force_network(
+    path: &Path,
+    title: &str,
+    discs: &[(f64, f64, f64)],
+    segments: &[((f64, f64), (f64, f64), f64)],
+) -> Result<(), String> {
     register_font();
     let x0 = discs.iter().map(|d| d.0 - d.2).fold(f64::INFINITY, f64::min);
     let x1 = discs.iter().map(|d| d.0 + d.2).fold(f64::NEG_INFINITY, f64::max);
@@ -213,10 +235,21 @@ pub fn force_network(path: &Path, title: &str, discs: &[(f64, f64, f64)], segmen
         .y_label_area_size(70)
         .build_cartesian_2d(x0..x1, z0..z1)
         .map_err(|e| e.to_string())?;
-    chart.configure_mesh().x_desc("x (m)").y_desc("z (m)").x_label_formatter(&|v| fmt_tick(*v)).y_label_formatter(&|v| fmt_tick(*v)).draw().map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc("x (m)")
+        .y_desc("z (m)")
+        .x_label_formatter(&|v| fmt_tick(*v))
+        .y_label_formatter(&|v| fmt_tick(*v))
+        .draw()
+        .map_err(|e| e.to_string())?;
     let px = (w as f64 - 100.0) / (x1 - x0);
     chart
-        .draw_series(discs.iter().map(|d| Circle::new((d.0, d.1), (d.2 * px).max(1.0) as i32, RGBColor(170, 170, 170).stroke_width(1))))
+        .draw_series(
+            discs
+                .iter()
+                .map(|d| Circle::new((d.0, d.1), (d.2 * px).max(1.0) as i32, RGBColor(170, 170, 170).stroke_width(1))),
+        )
         .map_err(|e| e.to_string())?;
     let fmax = segments.iter().map(|s| s.2).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
     chart

@@ -13,9 +13,14 @@ use std::time::Instant;
 pub enum RunError {
     Output(io::OutputError),
     /// The run stopped on a numerical failure; every frame before it is on disk.
-    Step { failure: StepFailure, frames: u64 },
+    Step {
+        failure: StepFailure,
+        frames: u64,
+    },
     /// SIGINT or SIGTERM: the step finished, outputs flushed, a checkpoint written.
-    Interrupted { step: u64 },
+    Interrupted {
+        step: u64,
+    },
     /// `--resume` could not continue.
     Resume(String),
     /// The H5MD file could not be written.
@@ -99,7 +104,10 @@ pub fn plan(scene: &Scene) -> Vec<String> {
         if scene.integrator.drift_correction || scene.integrator.scheme == "explicit" {
             p.push(format!("drift kT div M (PHYSICS.md §5.5): {how}"));
         } else {
-            p.push("drift correction OFF (integrator.drift_correction = false): the equilibrium is wrong once dt > tau".into());
+            p.push(
+                "drift correction OFF (integrator.drift_correction = false): the equilibrium is wrong once dt > tau"
+                    .into(),
+            );
         }
     }
     let sys = scene.system();
@@ -180,7 +188,8 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
             )));
         }
         sim.system.state = ck.state();
-        sim.noise.seek(ck.noise_position.parse().map_err(|_| RunError::Resume("bad noise position in checkpoint".into()))?);
+        sim.noise
+            .seek(ck.noise_position.parse().map_err(|_| RunError::Resume("bad noise position in checkpoint".into()))?);
         sim.substeps = ck.substeps;
         sim.refreshes = ck.refreshes;
         Some(ck)
@@ -188,7 +197,8 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
         io::write_text(&out.join("scene.resolved.toml"), &resolved)?;
         None
     };
-    let len_of = |name: &str| ck.as_ref().and_then(|c| c.file_lengths.iter().find(|f| f.0 == name).map(|f| f.1)).unwrap_or(0);
+    let len_of =
+        |name: &str| ck.as_ref().and_then(|c| c.file_lengths.iter().find(|f| f.0 == name).map(|f| f.1)).unwrap_or(0);
     let (mut xyz, mut obs) = match &ck {
         Some(_) => (
             XyzWriter::resume(&out.join(files[0]), len_of(files[0]))?,
@@ -201,7 +211,9 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
     #[cfg(feature = "hdf5")]
     let mut h5 = match (wants("h5md"), &ck) {
         (false, _) => None,
-        (true, Some(c)) => Some(io::h5md::H5mdWriter::resume(&out.join("trajectory.h5"), c.frames as usize).map_err(RunError::Hdf5)?),
+        (true, Some(c)) => {
+            Some(io::h5md::H5mdWriter::resume(&out.join("trajectory.h5"), c.frames as usize).map_err(RunError::Hdf5)?)
+        }
         (true, None) => {
             let p = [
                 ("dt", spec.dt.to_string()),
@@ -213,7 +225,16 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
                 ("temperature", scene.fluid.temperature.to_string()),
                 ("fluid_density", scene.fluid.density.to_string()),
             ];
-            Some(io::h5md::H5mdWriter::create(&out.join("trajectory.h5"), &sim.system, &resolved, &p, sim.contact.is_some()).map_err(RunError::Hdf5)?)
+            Some(
+                io::h5md::H5mdWriter::create(
+                    &out.join("trajectory.h5"),
+                    &sim.system,
+                    &resolved,
+                    &p,
+                    sim.contact.is_some(),
+                )
+                .map_err(RunError::Hdf5)?,
+            )
         }
     };
     let (use_xyz, use_csv) = (wants("xyz"), wants("csv"));
@@ -251,7 +272,8 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
         }
         #[cfg(feature = "hdf5")]
         if let Some(h) = h5.as_mut() {
-            h.write_frame(&sim.system, &qp, &per_particle, &crate::io::observables::observe(&sim.system), &records).map_err(RunError::Hdf5)?;
+            h.write_frame(&sim.system, &qp, &per_particle, &crate::io::observables::observe(&sim.system), &records)
+                .map_err(RunError::Hdf5)?;
         }
         if let Some(w) = contacts_out.as_mut() {
             if use_csv {
@@ -328,8 +350,13 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
                 ((a.x, a.z), (b.x, b.z), r.normal)
             })
             .collect();
-        let discs: Vec<_> = (0..system.len()).map(|i| (system.state.positions[i].x, system.state.positions[i].z, system.particles[i].radius)).collect();
-        let title = format!("Contact force network at t = {:.4e} s (strongest normal force {fmax:.3e} N), x-z projection", system.state.time);
+        let discs: Vec<_> = (0..system.len())
+            .map(|i| (system.state.positions[i].x, system.state.positions[i].z, system.particles[i].radius))
+            .collect();
+        let title = format!(
+            "Contact force network at t = {:.4e} s (strongest normal force {fmax:.3e} N), x-z projection",
+            system.state.time
+        );
         if let Err(e) = crate::plot::force_network(&out.join("force_network.png"), &title, &discs, &segments) {
             eprintln!("warning: force network plot failed: {e}");
         }

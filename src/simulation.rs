@@ -12,10 +12,19 @@ use crate::system::{State, System};
 pub enum FailureKind {
     NotPositiveDefinite(NotPositiveDefinite),
     /// The scheme is outside its stable range.
-    Unstable { scheme: &'static str, quantity: &'static str, value: f64, limit: f64, advice: &'static str },
+    Unstable {
+        scheme: &'static str,
+        quantity: &'static str,
+        value: f64,
+        limit: f64,
+        advice: &'static str,
+    },
     Other(String),
     /// A NaN or infinity appeared in the state.
-    NonFinite { particle: usize, quantity: &'static str },
+    NonFinite {
+        particle: usize,
+        quantity: &'static str,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -158,7 +167,9 @@ impl Simulation {
         let mut first = true;
         while done < self.dt * (1.0 - 1e-12) {
             let remaining = self.dt - done;
-            if let Some(limit) = self.forces.iter().filter_map(|f| f.step_limit(&self.system, remaining)).reduce(f64::min) {
+            if let Some(limit) =
+                self.forces.iter().filter_map(|f| f.step_limit(&self.system, remaining)).reduce(f64::min)
+            {
                 if limit < h.min(remaining) {
                     h = remaining / (remaining / limit).ceil();
                 }
@@ -173,13 +184,17 @@ impl Simulation {
             }
             first = false;
             self.forces_now();
-            self.integrator.integrate(&mut self.system, &mut self.hydro, &self.qp, h, &mut self.noise).map_err(|e| {
-                fail(match e {
-                    SchemeError::NotPositiveDefinite(e) => FailureKind::NotPositiveDefinite(e),
-                    SchemeError::Unstable { scheme, quantity, value, limit, advice } => FailureKind::Unstable { scheme, quantity, value, limit, advice },
-                    SchemeError::Other(m) => FailureKind::Other(m),
-                })
-            })?;
+            self.integrator.integrate(&mut self.system, &mut self.hydro, &self.qp, h, &mut self.noise).map_err(
+                |e| {
+                    fail(match e {
+                        SchemeError::NotPositiveDefinite(e) => FailureKind::NotPositiveDefinite(e),
+                        SchemeError::Unstable { scheme, quantity, value, limit, advice } => {
+                            FailureKind::Unstable { scheme, quantity, value, limit, advice }
+                        }
+                        SchemeError::Other(m) => FailureKind::Other(m),
+                    })
+                },
+            )?;
             if let Some(kind) = non_finite(&self.system) {
                 return Err(fail(kind));
             }

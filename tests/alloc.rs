@@ -86,5 +86,8 @@ fn near_field_steps_allocate_no_matrix() {
     let (allocs, large) = count(Model::RpyLubrication, "drag-implicit", 160, 298.15, 5);
     let matrix = 8 * 960 * 960;
     assert!((large as f64) < 3.0 * small as f64, "bytes per 5 steps: {small} at N = 80, {large} at N = 160");
-    assert!(large / 5 * 10 < matrix, "{allocs} allocations, {large} bytes in 5 steps at N = 160 (one matrix: {matrix})");
+    assert!(
+        large / 5 * 10 < matrix,
+        "{allocs} allocations, {large} bytes in 5 steps at N = 160 (one matrix: {matrix})"
+    );
 }

@@ -36,7 +36,9 @@ fn read_xyz(path: &Path) -> Vec<(String, Vec<Vec<f64>>)> {
         let n: usize = n.trim().parse().expect("atom count");
         let header = lines.next().expect("comment line").to_string();
         let rows = (0..n)
-            .map(|_| lines.next().expect("row").split_whitespace().skip(1).map(|v| v.parse().expect("number")).collect())
+            .map(|_| {
+                lines.next().expect("row").split_whitespace().skip(1).map(|v| v.parse().expect("number")).collect()
+            })
             .collect();
         frames.push((header, rows));
     }
@@ -61,15 +63,28 @@ fn brownian_pair_runs_and_writes_every_output() {
     assert!((norm - 1.0).abs() < 1e-12, "unit quaternion, |q|^2 = {norm}");
     let csv = std::fs::read_to_string(out.join("observables.csv")).expect("csv");
     let mut lines = csv.lines();
-    assert!(lines.next().expect("header").starts_with("step,time,kinetic_translational,kinetic_rotational,temperature_kinetic"));
+    assert!(lines
+        .next()
+        .expect("header")
+        .starts_with("step,time,kinetic_translational,kinetic_rotational,temperature_kinetic"));
     assert_eq!(lines.count(), 11);
     let info: String = std::fs::read_to_string(out.join("run.json")).expect("run.json");
-    for key in ["\"version\"", "\"seed\": 1", "\"threads\"", "\"wall_time_s\"", "\"steps_per_second\"", "\"completed\"", "\"scene_hash\"", "\"command\""] {
+    for key in [
+        "\"version\"",
+        "\"seed\": 1",
+        "\"threads\"",
+        "\"wall_time_s\"",
+        "\"steps_per_second\"",
+        "\"completed\"",
+        "\"scene_hash\"",
+        "\"command\"",
+    ] {
         assert!(info.contains(key), "run.json lacks {key}: {info}");
     }
     // the resolved scene repeats the run exactly
     let again = tmp("pair-again");
-    let (ok, _, err) = run(&["run", out.join("scene.resolved.toml").to_str().expect("utf8"), "--out", again.to_str().expect("utf8")]);
+    let (ok, _, err) =
+        run(&["run", out.join("scene.resolved.toml").to_str().expect("utf8"), "--out", again.to_str().expect("utf8")]);
     assert!(ok, "{err}");
     assert_eq!(
         std::fs::read(out.join("trajectory.xyz")).expect("a"),
@@ -84,10 +99,24 @@ fn same_trajectory_on_one_and_two_threads() {
     let scene = "configs/colloid_cloud.toml";
     let (a, b) = (tmp("t1"), tmp("t2"));
     for (t, d) in [("1", &a), ("2", &b)] {
-        let (ok, _, err) = run(&["--threads", t, "run", scene, "--out", d.to_str().expect("utf8"), "--set", "integrator.steps=4", "--set", "output.every=1"]);
+        let (ok, _, err) = run(&[
+            "--threads",
+            t,
+            "run",
+            scene,
+            "--out",
+            d.to_str().expect("utf8"),
+            "--set",
+            "integrator.steps=4",
+            "--set",
+            "output.every=1",
+        ]);
         assert!(ok, "{err}");
     }
-    assert_eq!(std::fs::read(a.join("trajectory.xyz")).expect("a"), std::fs::read(b.join("trajectory.xyz")).expect("b"));
+    assert_eq!(
+        std::fs::read(a.join("trajectory.xyz")).expect("a"),
+        std::fs::read(b.join("trajectory.xyz")).expect("b")
+    );
 }
 
 #[test]
@@ -103,17 +132,37 @@ fn same_trajectory_on_one_and_two_threads_with_parallel_factorisations() {
         let (a, b) = (dir.join(format!("{model}-1")), dir.join(format!("{model}-2")));
         for (t, d) in [("1", &a), ("2", &b)] {
             let set = format!("hydrodynamics.model=\"{model}\"");
-            let (ok, _, err) = run(&["--threads", t, "run", scene.to_str().expect("utf8"), "--out", d.to_str().expect("utf8"), "--set", &set]);
+            let (ok, _, err) = run(&[
+                "--threads",
+                t,
+                "run",
+                scene.to_str().expect("utf8"),
+                "--out",
+                d.to_str().expect("utf8"),
+                "--set",
+                &set,
+            ]);
             assert!(ok, "{err}");
         }
-        assert_eq!(std::fs::read(a.join("trajectory.xyz")).expect("a"), std::fs::read(b.join("trajectory.xyz")).expect("b"), "{model}");
+        assert_eq!(
+            std::fs::read(a.join("trajectory.xyz")).expect("a"),
+            std::fs::read(b.join("trajectory.xyz")).expect("b"),
+            "{model}"
+        );
     }
 }
 
 #[test]
 fn output_numbers_round_trip() {
     let out = tmp("roundtrip");
-    let (ok, _, err) = run(&["run", "configs/settling_doublet.toml", "--out", out.to_str().expect("utf8"), "--set", "integrator.steps=20"]);
+    let (ok, _, err) = run(&[
+        "run",
+        "configs/settling_doublet.toml",
+        "--out",
+        out.to_str().expect("utf8"),
+        "--set",
+        "integrator.steps=20",
+    ]);
     assert!(ok, "{err}");
     let frames = read_xyz(&out.join("trajectory.xyz"));
     // the first frame holds the scene's exact positions
@@ -129,7 +178,11 @@ fn output_numbers_round_trip() {
 fn check_reports_plan_and_bad_scenes_exit_non_zero() {
     let (ok, out, _) = run(&["check", "configs/settling_doublet.toml"]);
     assert!(ok && out.contains("ok") && out.contains("no Brownian force"), "{out}");
-    let text = std::fs::read_to_string("configs/settling_doublet.toml").expect("scene").replacen("radius = 1.0e-5", "radius = -1.0e-5", 1);
+    let text = std::fs::read_to_string("configs/settling_doublet.toml").expect("scene").replacen(
+        "radius = 1.0e-5",
+        "radius = -1.0e-5",
+        1,
+    );
     let (dir, bad) = scene_file("bad", "bad.toml", &text);
     let (ok, _, err) = run(&["check", bad.to_str().expect("utf8")]);
     assert!(!ok);
@@ -187,11 +240,23 @@ fn a_dry_collision_writes_the_contact_network_and_sub_steps() {
     assert!(contacts.lines().skip(1).any(|l| l.split(',').nth(3) == Some("-1")), "a wall contact is listed");
     assert!(std::fs::metadata(out.join("force_network.png")).expect("png").len() > 1000);
     let info = std::fs::read_to_string(out.join("run.json")).expect("run.json");
-    let substeps: u64 = info.split("\"substeps\": ").nth(1).and_then(|s| s.split(',').next()).and_then(|s| s.trim().parse().ok()).expect("substeps");
+    let substeps: u64 = info
+        .split("\"substeps\": ")
+        .nth(1)
+        .and_then(|s| s.split(',').next())
+        .and_then(|s| s.trim().parse().ok())
+        .expect("substeps");
     assert!(substeps > 40 * 10, "contacts are sub-stepped: {substeps} sub-steps for 40 steps");
     // and a scene without contacts takes one sub-step per step
     let plain = tmp("plain");
-    let (ok, _, err) = run(&["run", "configs/settling_doublet.toml", "--out", plain.to_str().expect("utf8"), "--set", "integrator.steps=30"]);
+    let (ok, _, err) = run(&[
+        "run",
+        "configs/settling_doublet.toml",
+        "--out",
+        plain.to_str().expect("utf8"),
+        "--set",
+        "integrator.steps=30",
+    ]);
     assert!(ok, "{err}");
     let info = std::fs::read_to_string(plain.join("run.json")).expect("run.json");
     assert!(info.contains("\"substeps\": 30,"), "{info}");
@@ -202,7 +267,12 @@ fn chart_maps_stability_and_cost() {
     let out = tmp("chart");
     let (ok, stdout, err) = run(&["chart", "--quick", "--out", out.to_str().expect("utf8")]);
     assert!(ok, "{err}");
-    for f in ["chart.csv", "stability_map.png", "error_vs_cost_kinetic_temperature.png", "error_vs_cost_pair_near_contact_gap_0_05_a.png"] {
+    for f in [
+        "chart.csv",
+        "stability_map.png",
+        "error_vs_cost_kinetic_temperature.png",
+        "error_vs_cost_pair_near_contact_gap_0_05_a.png",
+    ] {
         assert!(out.join(f).exists(), "{f} missing");
     }
     let csv = std::fs::read_to_string(out.join("chart.csv")).expect("csv");
@@ -232,10 +302,18 @@ fn a_full_disk_is_reported_as_such() {
     let out = tmp("full");
     std::fs::create_dir_all(&out).expect("dir");
     // trajectory.xyz is a link to /dev/full: every write fails with ENOSPC
-    if std::os::unix::fs::symlink("/dev/full", out.join("trajectory.xyz")).is_err() || !Path::new("/dev/full").exists() {
+    if std::os::unix::fs::symlink("/dev/full", out.join("trajectory.xyz")).is_err() || !Path::new("/dev/full").exists()
+    {
         return;
     }
-    let (ok, _, err) = run(&["run", "configs/settling_doublet.toml", "--out", out.to_str().expect("utf8"), "--set", "integrator.steps=10"]);
+    let (ok, _, err) = run(&[
+        "run",
+        "configs/settling_doublet.toml",
+        "--out",
+        out.to_str().expect("utf8"),
+        "--set",
+        "integrator.steps=10",
+    ]);
     assert!(!ok);
     assert!(err.contains("disk is full") && !err.contains("panicked"), "{err}");
 }
@@ -244,5 +322,8 @@ fn a_full_disk_is_reported_as_such() {
 fn an_empty_scene_file_is_an_error() {
     let (_, empty) = scene_file("empty", "empty.toml", "");
     let (ok, _, err) = run(&["check", empty.to_str().expect("utf8")]);
-    assert!(!ok && err.lines().count() == 1 && err.contains("empty.toml") && err.contains("missing table [fluid]"), "{err}");
+    assert!(
+        !ok && err.lines().count() == 1 && err.contains("empty.toml") && err.contains("missing table [fluid]"),
+        "{err}"
+    );
 }

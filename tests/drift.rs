@@ -55,11 +55,16 @@ fn check(p: Vec<f64>, seed: u64) {
     let mut out = vec![0.0; n];
     for _ in 0..draws {
         let pp = p.clone();
-        rfd.drift_paired(&sim.system, &mut noise, |w, pw| {
-            for k in 0..w.len() {
-                pw[k] = pp[k] * w[k];
-            }
-        }, &mut out)
+        rfd.drift_paired(
+            &sim.system,
+            &mut noise,
+            |w, pw| {
+                for k in 0..w.len() {
+                    pw[k] = pp[k] * w[k];
+                }
+            },
+            &mut out,
+        )
         .expect("drift");
         for l in 0..n {
             sum[l] += out[l];
@@ -71,7 +76,11 @@ fn check(p: Vec<f64>, seed: u64) {
         let mean = sum[l] / draws as f64;
         let se = ((sq[l] / draws as f64 - mean * mean) / (draws as f64 - 1.0)).sqrt();
         // 20 000 draws: 4 standard errors per component
-        assert!((mean - reference[l]).abs() <= 4.0 * se + 1e-6 * scale, "component {l}: {mean:e} +- {se:e} against {:e}", reference[l]);
+        assert!(
+            (mean - reference[l]).abs() <= 4.0 * se + 1e-6 * scale,
+            "component {l}: {mean:e} +- {se:e} against {:e}",
+            reference[l]
+        );
         if reference[l].abs() == scale {
             assert!(scale > 10.0 * se, "the drift must be resolved: {scale:e} against SE {se:e}");
         }

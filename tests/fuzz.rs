@@ -7,7 +7,22 @@ use dhd::scene::Scene;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-const VALUES: [&str; 14] = ["-1", "0", "nan", "inf", "-inf", "1e308", "\"x\"", "[1, 2]", "[]", "true", "{ a = 1 }", "1e-320", "[1, 2, 3]", "\"none\""];
+const VALUES: [&str; 14] = [
+    "-1",
+    "0",
+    "nan",
+    "inf",
+    "-inf",
+    "1e308",
+    "\"x\"",
+    "[1, 2]",
+    "[]",
+    "true",
+    "{ a = 1 }",
+    "1e-320",
+    "[1, 2, 3]",
+    "\"none\"",
+];
 
 fn mutate(rng: &mut ChaCha8Rng, text: &str) -> String {
     let mut lines: Vec<String> = text.lines().map(|l| l.to_string()).collect();
@@ -50,7 +65,18 @@ fn mutated_scenes_never_panic() {
         .iter()
         .map(|s| std::fs::read_to_string(format!("configs/{s}.toml")).expect("scene"))
         .collect();
-    let keys = ["fluid.viscosity", "integrator.dt", "particles.0.radius", "particles.9.radius", "hydrodynamics.model", "output.every", "gravity", "x.y.z", "particles.0", "materials.a.young"];
+    let keys = [
+        "fluid.viscosity",
+        "integrator.dt",
+        "particles.0.radius",
+        "particles.9.radius",
+        "hydrodynamics.model",
+        "output.every",
+        "gravity",
+        "x.y.z",
+        "particles.0",
+        "materials.a.young",
+    ];
     let mut rng = ChaCha8Rng::seed_from_u64(2026);
     let mut errors = 0;
     for _ in 0..cases {

@@ -34,8 +34,16 @@ assert c['pair'].shape[1] == 2 and c['pair'].shape[0] == c['normal_force'].shape
 assert (c['pair'][:, 1] == -1).any()   # a wall contact
 print("ok")
 "#;
-    let o = Command::new("python3").args(["-c", script, out.join("trajectory.h5").to_str().expect("utf8")]).output().expect("python3");
-    assert!(o.status.success(), "h5py check failed: {}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    let o = Command::new("python3")
+        .args(["-c", script, out.join("trajectory.h5").to_str().expect("utf8")])
+        .output()
+        .expect("python3");
+    assert!(
+        o.status.success(),
+        "h5py check failed: {}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
 }
 
 #[test]
@@ -45,7 +53,12 @@ fn h5md_resume_is_bit_identical() {
     let args = |out: &std::path::Path| -> Vec<String> {
         let mut v: Vec<String> = ["run", "configs/colloid_cloud.toml", "--out"].iter().map(|s| s.to_string()).collect();
         v.push(out.to_str().expect("utf8").into());
-        for s in ["integrator.steps=60", "output.every=5", "output.checkpoint_every=10", "output.format=[\"xyz\", \"csv\", \"h5md\"]"] {
+        for s in [
+            "integrator.steps=60",
+            "output.every=5",
+            "output.checkpoint_every=10",
+            "output.format=[\"xyz\", \"csv\", \"h5md\"]",
+        ] {
             v.push("--set".into());
             v.push(s.into());
         }
@@ -54,7 +67,12 @@ fn h5md_resume_is_bit_identical() {
     let (a, b) = (base.join("a"), base.join("b"));
     let bin = env!("CARGO_BIN_EXE_dhd");
     assert!(Command::new(bin).args(args(&a)).output().expect("run").status.success());
-    let mut child = Command::new(bin).args(args(&b)).stdout(std::process::Stdio::null()).stderr(std::process::Stdio::null()).spawn().expect("spawn");
+    let mut child = Command::new(bin)
+        .args(args(&b))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("spawn");
     let t = std::time::Instant::now();
     while !b.join("checkpoint.json").exists() && t.elapsed().as_secs() < 60 {
         std::thread::sleep(std::time::Duration::from_millis(5));
@@ -74,6 +92,14 @@ for k in ['particles/all/position/value', 'particles/all/velocity/value', 'parti
     assert np.array_equal(a[k][()], b[k][()]), k
 print("ok")
 "#;
-    let o = Command::new("python3").args(["-c", script, a.join("trajectory.h5").to_str().expect("utf8"), b.join("trajectory.h5").to_str().expect("utf8")]).output().expect("python3");
+    let o = Command::new("python3")
+        .args([
+            "-c",
+            script,
+            a.join("trajectory.h5").to_str().expect("utf8"),
+            b.join("trajectory.h5").to_str().expect("utf8"),
+        ])
+        .output()
+        .expect("python3");
     assert!(o.status.success(), "{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
 }

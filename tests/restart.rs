@@ -15,16 +15,33 @@ fn tmp(name: &str) -> PathBuf {
     d
 }
 
-const SETS: [&str; 8] = ["--set", "integrator.steps=60", "--set", "output.every=5", "--set", "output.checkpoint_every=10", "--set", "integrator.seed=9"];
+const SETS: [&str; 8] = [
+    "--set",
+    "integrator.steps=60",
+    "--set",
+    "output.every=5",
+    "--set",
+    "output.checkpoint_every=10",
+    "--set",
+    "integrator.seed=9",
+];
 
 fn run_args(out: &Path) -> Vec<String> {
-    let mut v = vec!["run".to_string(), "configs/colloid_cloud.toml".into(), "--out".into(), out.to_str().expect("utf8").into()];
+    let mut v = vec![
+        "run".to_string(),
+        "configs/colloid_cloud.toml".into(),
+        "--out".into(),
+        out.to_str().expect("utf8").into(),
+    ];
     v.extend(SETS.iter().map(|s| s.to_string()));
     v
 }
 
 fn outputs(dir: &Path) -> Vec<String> {
-    ["trajectory.xyz", "observables.csv"].iter().map(|f| std::fs::read_to_string(dir.join(f)).expect("output")).collect()
+    ["trajectory.xyz", "observables.csv"]
+        .iter()
+        .map(|f| std::fs::read_to_string(dir.join(f)).expect("output"))
+        .collect()
 }
 
 /// Asserts identical outputs, naming the first line that differs.

@@ -48,7 +48,12 @@ fn base_scene_is_valid_and_round_trips() {
 
 #[test]
 fn overrides_apply() {
-    let sets = ["fluid.viscosity=2e-3", "particles.1.radius=0.5e-6", "integrator.dt=1e-6", "gravity.acceleration=[0, 0, -9.81]"];
+    let sets = [
+        "fluid.viscosity=2e-3",
+        "particles.1.radius=0.5e-6",
+        "integrator.dt=1e-6",
+        "gravity.acceleration=[0, 0, -9.81]",
+    ];
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
     let s = Scene::parse(BASE, "scene.toml", &sets).expect("valid");
     assert_eq!(s.fluid.viscosity, 2e-3);
@@ -107,14 +112,39 @@ fn bad_scenes_give_one_line_errors() {
         ("negative temperature", &neg_temp, vec![], vec!["fluid.temperature", "zero or positive"]),
         ("zero output interval", &zero_every, vec![], vec!["output.every", "at least 1"]),
         ("missing position", &no_pos, vec![], vec!["particles.0.position", "missing"]),
-        ("--set unknown key", BASE, vec!["fluid.viscositty=1"], vec!["--set", "fluid.viscositty", "did you mean `fluid.viscosity`"]),
-        ("--set out of range", BASE, vec!["particles.5.radius=1e-6"], vec!["--set", "particles.5.radius", "out of range", "2 entries"]),
+        (
+            "--set unknown key",
+            BASE,
+            vec!["fluid.viscositty=1"],
+            vec!["--set", "fluid.viscositty", "did you mean `fluid.viscosity`"],
+        ),
+        (
+            "--set out of range",
+            BASE,
+            vec!["particles.5.radius=1e-6"],
+            vec!["--set", "particles.5.radius", "out of range", "2 entries"],
+        ),
         ("--set without =", BASE, vec!["fluid.viscosity"], vec!["--set", "KEY=VALUE"]),
         ("--set bad value", BASE, vec!["integrator.dt=-1"], vec!["--set", "integrator.dt", "positive"]),
         ("--set through a value", BASE, vec!["fluid.viscosity.x=1"], vec!["--set", "is a value"]),
-        ("drift correction not a bool", BASE, vec!["integrator.drift_correction=1"], vec!["integrator.drift_correction", "true or false"]),
-        ("reuse distance out of range", BASE, vec!["hydrodynamics.reuse_distance=2"], vec!["hydrodynamics.reuse_distance", "[0, 1]"]),
-        ("reuse distance NaN", BASE, vec!["hydrodynamics.reuse_distance=nan"], vec!["hydrodynamics.reuse_distance", "finite"]),
+        (
+            "drift correction not a bool",
+            BASE,
+            vec!["integrator.drift_correction=1"],
+            vec!["integrator.drift_correction", "true or false"],
+        ),
+        (
+            "reuse distance out of range",
+            BASE,
+            vec!["hydrodynamics.reuse_distance=2"],
+            vec!["hydrodynamics.reuse_distance", "[0, 1]"],
+        ),
+        (
+            "reuse distance NaN",
+            BASE,
+            vec!["hydrodynamics.reuse_distance=nan"],
+            vec!["hydrodynamics.reuse_distance", "finite"],
+        ),
     ];
     for (what, text, sets, want) in cases {
         let e = err(text, &sets);
@@ -159,15 +189,51 @@ fn dry_scene_with_materials_and_walls_is_valid() {
 fn bad_contact_input_gives_one_line_errors() {
     let cases: Vec<(&str, String, Vec<&str>)> = vec![
         ("negative modulus", DRY.replace("young = 4.0e7", "young = -4.0e7"), vec!["materials.glass.young", "positive"]),
-        ("poisson too large", DRY.replace("poisson = 0.4", "poisson = 0.6"), vec!["materials.glass.poisson", "(-1, 0.5]"]),
-        ("poisson too small", DRY.replace("poisson = 0.4", "poisson = -1.0"), vec!["materials.glass.poisson", "(-1, 0.5]"]),
-        ("negative friction", DRY.replace("friction = 0.3", "friction = -0.1"), vec!["materials.glass.friction", "zero or positive"]),
-        ("inside a wall", DRY.replace("position = [0.0, 0.0, 2.0e-3]", "position = [0.0, 0.0, 0.5e-3]"), vec!["particles.0.position", "wall 0"]),
-        ("behind a wall", DRY.replace("position = [0.0, 0.0, 2.0e-3]", "position = [0.0, 0.0, -5.0e-3]"), vec!["behind wall 0"]),
-        ("unknown material", DRY.replace("material = \"glass\"\n[[particles]]", "material = \"glas\"\n[[particles]]"), vec!["walls.0.material", "did you mean \"glass\""]),
-        ("zero wall normal", DRY.replace("normal = [0.0, 0.0, 1.0]", "normal = [0.0, 0.0, 0.0]"), vec!["walls.0.normal", "non-zero"]),
-        ("Brownian without fluid", DRY.replace("[hydrodynamics]", "[fluid]\ntemperature = 300.0\n[hydrodynamics]"), vec!["fluid.temperature", "no fluid"]),
-        ("too few sub-steps", DRY.replace("steps = 10", "steps = 10\nsubsteps_per_collision = 10"), vec!["integrator.substeps_per_collision", "at least 50"]),
+        (
+            "poisson too large",
+            DRY.replace("poisson = 0.4", "poisson = 0.6"),
+            vec!["materials.glass.poisson", "(-1, 0.5]"],
+        ),
+        (
+            "poisson too small",
+            DRY.replace("poisson = 0.4", "poisson = -1.0"),
+            vec!["materials.glass.poisson", "(-1, 0.5]"],
+        ),
+        (
+            "negative friction",
+            DRY.replace("friction = 0.3", "friction = -0.1"),
+            vec!["materials.glass.friction", "zero or positive"],
+        ),
+        (
+            "inside a wall",
+            DRY.replace("position = [0.0, 0.0, 2.0e-3]", "position = [0.0, 0.0, 0.5e-3]"),
+            vec!["particles.0.position", "wall 0"],
+        ),
+        (
+            "behind a wall",
+            DRY.replace("position = [0.0, 0.0, 2.0e-3]", "position = [0.0, 0.0, -5.0e-3]"),
+            vec!["behind wall 0"],
+        ),
+        (
+            "unknown material",
+            DRY.replace("material = \"glass\"\n[[particles]]", "material = \"glas\"\n[[particles]]"),
+            vec!["walls.0.material", "did you mean \"glass\""],
+        ),
+        (
+            "zero wall normal",
+            DRY.replace("normal = [0.0, 0.0, 1.0]", "normal = [0.0, 0.0, 0.0]"),
+            vec!["walls.0.normal", "non-zero"],
+        ),
+        (
+            "Brownian without fluid",
+            DRY.replace("[hydrodynamics]", "[fluid]\ntemperature = 300.0\n[hydrodynamics]"),
+            vec!["fluid.temperature", "no fluid"],
+        ),
+        (
+            "too few sub-steps",
+            DRY.replace("steps = 10", "steps = 10\nsubsteps_per_collision = 10"),
+            vec!["integrator.substeps_per_collision", "at least 50"],
+        ),
     ];
     for (what, text, want) in cases {
         let e = err(&text, &[]);

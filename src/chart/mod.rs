@@ -104,11 +104,13 @@ fn free_spheres(scheme: &'static str, ratio: f64, out: &mut Vec<Point>) {
         }
     }
     let cost = t0.elapsed().as_secs_f64() / ((burn + steps) as f64 * dt);
-    let stats = |v: &[f64], c: usize| crate::validation::mean_se(&v.iter().map(|x| x / c.max(1) as f64).collect::<Vec<_>>());
+    let stats =
+        |v: &[f64], c: usize| crate::validation::mean_se(&v.iter().map(|x| x / c.max(1) as f64).collect::<Vec<_>>());
     let d = kt / (6.0 * PI * MU * A);
     let t = lag_x as f64 * dt;
     let mut push = |quantity, value: f64, se: f64, exact: f64| {
-        let (error, se) = if ok && value.is_finite() { ((value - exact).abs() / exact, se / exact) } else { (f64::INFINITY, 0.0) };
+        let (error, se) =
+            if ok && value.is_finite() { ((value - exact).abs() / exact, se / exact) } else { (f64::INFINITY, 0.0) };
         out.push(Point { scheme, ratio, quantity, error, se, cost, status: classify(error, se) });
     };
     if scheme != "overdamped" {
@@ -120,7 +122,12 @@ fn free_spheres(scheme: &'static str, ratio: f64, out: &mut Vec<Point>) {
         }
     }
     let (mx, sx) = stats(&msd, nx);
-    push("long-time diffusion coefficient", mx / (2.0 * t), sx / (2.0 * t), d * (1.0 - (1.0 - (-t / tau).exp()) * tau / t));
+    push(
+        "long-time diffusion coefficient",
+        mx / (2.0 * t),
+        sx / (2.0 * t),
+        d * (1.0 - (1.0 - (-t / tau).exp()) * tau / t),
+    );
 }
 
 /// The settling unequal doublet shared by `dhd chart` and the `deterministic_limit` case: glass spheres
@@ -159,7 +166,8 @@ pub fn run(progress: bool, quick: bool) -> Vec<Point> {
     let (a, rho) = (1e-5, 2500.0);
     let tau_d = 2.0 * rho * a * a / (9.0 * MU);
     let us = 2.0 * (rho - 1000.0) * 9.81 * (0.6 * a).powi(2) / (9.0 * MU);
-    let reference = doublet("drag-implicit", 256.0).expect("reference").0 * 2.0 - doublet("drag-implicit", 128.0).expect("reference").0;
+    let reference = doublet("drag-implicit", 256.0).expect("reference").0 * 2.0
+        - doublet("drag-implicit", 128.0).expect("reference").0;
     for scheme in SCHEMES {
         if progress {
             eprintln!("chart: {scheme} ...");
@@ -173,7 +181,15 @@ pub fn run(progress: bool, quick: bool) -> Vec<Point> {
                 Some((x, c)) => ((x - reference).norm() / (us * DOUBLET_TAUS * tau_d), c),
                 None => (f64::INFINITY, f64::NAN),
             };
-            out.push(Point { scheme, ratio, quantity: "settling doublet position", error, se: 0.0, cost, status: classify(error, 0.0) });
+            out.push(Point {
+                scheme,
+                ratio,
+                quantity: "settling doublet position",
+                error,
+                se: 0.0,
+                cost,
+                status: classify(error, 0.0),
+            });
         }
         pair::points(scheme, scheme, true, quick, &mut out);
     }
@@ -186,7 +202,11 @@ pub fn run(progress: bool, quick: bool) -> Vec<Point> {
 
 /// `1e-3`, `0.1`, `1`, `10`, `1e3`.
 fn fmt_ratio(r: f64) -> String {
-    if (0.1..=100.0).contains(&r) { format!("{r}") } else { format!("{r:.0e}") }
+    if (0.1..=100.0).contains(&r) {
+        format!("{r}")
+    } else {
+        format!("{r:.0e}")
+    }
 }
 
 /// A file-name form of a quantity: letters and digits, runs of anything else as one `_`.
@@ -197,18 +217,32 @@ fn slug(q: &str) -> String {
 
 /// Writes `chart.csv`, `stability_map.png` and one `error_vs_cost_*.png` per quantity into `dir`.
 pub fn write(points: &[Point], dir: &Path) -> Result<Vec<String>, String> {
-    let mut csv = String::from("scheme,dt_over_tau,quantity,relative_error,standard_error,cost_s_per_simulated_s,status\n");
+    let mut csv =
+        String::from("scheme,dt_over_tau,quantity,relative_error,standard_error,cost_s_per_simulated_s,status\n");
     for p in points {
-        csv.push_str(&format!("{},{:e},{},{:e},{:e},{:e},{}\n", p.scheme, p.ratio, p.quantity, p.error, p.se, p.cost, p.status));
+        csv.push_str(&format!(
+            "{},{:e},{},{:e},{:e},{:e},{}\n",
+            p.scheme, p.ratio, p.quantity, p.error, p.se, p.cost, p.status
+        ));
     }
     crate::io::write_text(&dir.join("chart.csv"), &csv).map_err(|e| e.to_string())?;
     let mut files = vec!["chart.csv".to_string()];
     // stability map: one row per scheme (y = index), worst status over the quantities at each dt/tau
-    let rank = |s: &str| match s { "accurate" => 0, "biased" => 1, _ => 2 };
-    let mut series: Vec<Series> = ["accurate", "biased", "unstable"].iter().map(|s| Series::new(*s, Vec::new(), Style::Points)).collect();
+    let rank = |s: &str| match s {
+        "accurate" => 0,
+        "biased" => 1,
+        _ => 2,
+    };
+    let mut series: Vec<Series> =
+        ["accurate", "biased", "unstable"].iter().map(|s| Series::new(*s, Vec::new(), Style::Points)).collect();
     for (k, scheme) in SCHEMES.iter().enumerate() {
         for ratio in RATIOS {
-            let worst = points.iter().filter(|p| p.scheme == *scheme && p.ratio == ratio).map(|p| rank(p.status)).max().unwrap_or(2);
+            let worst = points
+                .iter()
+                .filter(|p| p.scheme == *scheme && p.ratio == ratio)
+                .map(|p| rank(p.status))
+                .max()
+                .unwrap_or(2);
             series[worst].points.push((ratio, k as f64 + 1.0));
         }
     }
@@ -235,12 +269,15 @@ pub fn write(points: &[Point], dir: &Path) -> Result<Vec<String>, String> {
         let series: Vec<Series> = names
             .iter()
             .map(|s| {
-                let ps: Vec<&Point> = points.iter().filter(|p| p.scheme == *s && p.quantity == q && p.error.is_finite()).collect();
+                let ps: Vec<&Point> =
+                    points.iter().filter(|p| p.scheme == *s && p.quantity == q && p.error.is_finite()).collect();
                 let pts = ps.iter().map(|p| (p.cost, p.error.max(1e-12))).collect();
                 let labels = ps.iter().map(|p| fmt_ratio(p.ratio)).collect();
                 // statistical quantities: bars of 3 standard errors, the level below which an error is noise
                 let bars = ps.iter().map(|p| 3.0 * p.se).collect();
-                Series::new(format!("{s} (labels: dt/tau)"), pts, Style::Line).with_point_labels(labels).with_y_errors(bars)
+                Series::new(format!("{s} (labels: dt/tau)"), pts, Style::Line)
+                    .with_point_labels(labels)
+                    .with_y_errors(bars)
             })
             .filter(|s| !s.points.is_empty())
             .collect();

@@ -58,7 +58,12 @@ fn scene(model: &str, centres: &[[f64; 3]]) -> Scene {
          [integrator]\nscheme = \"overdamped\"\ndt = 1e-3\nsteps = 1\n"
     );
     for c in centres {
-        text.push_str(&format!("[[particles]]\nposition = [{:e}, {:e}, {:e}]\nradius = {A:e}\ndensity = 2500.0\n", c[0] * A, c[1] * A, c[2] * A));
+        text.push_str(&format!(
+            "[[particles]]\nposition = [{:e}, {:e}, {:e}]\nradius = {A:e}\ndensity = 2500.0\n",
+            c[0] * A,
+            c[1] * A,
+            c[2] * A
+        ));
     }
     Scene::parse(&text, "models chart", &[]).expect("models chart scene")
 }

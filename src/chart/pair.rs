@@ -26,7 +26,11 @@ pub const UNCORRECTED: &str = "drag-implicit without drift correction";
 
 /// Runs per point and simulated time per run, in `a^2 / D`.
 fn effort(quick: bool) -> (usize, f64) {
-    if quick { (16, 4.0) } else { (16, 10.0) }
+    if quick {
+        (16, 4.0)
+    } else {
+        (16, 10.0)
+    }
 }
 
 /// Whether `--quick` runs this point: `drag-implicit` (with and without the correction) at `dt / tau = 10`,

@@ -166,12 +166,21 @@ impl Contact {
     }
 }
 
-fn record(i: usize, j: Option<usize>, wall: usize, pair: &Pair, xi: f64, n: Vector3<f64>, g: Vector3<f64>) -> ContactRecord {
+fn record(
+    i: usize,
+    j: Option<usize>,
+    wall: usize,
+    pair: &Pair,
+    xi: f64,
+    n: Vector3<f64>,
+    g: Vector3<f64>,
+) -> ContactRecord {
     let xi_dot = -g.dot(&n);
     let fnorm = pair.normal(xi, xi_dot);
     let gt = g - n * g.dot(&n);
     let slip = gt.norm();
-    let tangential = if slip > 0.0 { -gt / slip * (pair.gamma_t * slip).min(pair.friction * fnorm) } else { Vector3::zeros() };
+    let tangential =
+        if slip > 0.0 { -gt / slip * (pair.gamma_t * slip).min(pair.friction * fnorm) } else { Vector3::zeros() };
     ContactRecord { i, j, wall, overlap: xi, normal: fnorm, tangential }
 }
 

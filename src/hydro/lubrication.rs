@@ -303,7 +303,14 @@ mod tests {
     fn singular_terms_are_positive_semidefinite() {
         for lambda in [0.1, 0.3, 1.0, 2.5, 10.0] {
             let rij = Vector3::new(0.2, -0.9, 0.4).normalize() * (1.0 + lambda) * 1.01;
-            let m = assemble(1.0, lambda, &rij, &singular_terms(lambda, 10.0, 3.0), &singular_terms(1.0 / lambda, 10.0, 3.0), 1.0);
+            let m = assemble(
+                1.0,
+                lambda,
+                &rij,
+                &singular_terms(lambda, 10.0, 3.0),
+                &singular_terms(1.0 / lambda, 10.0, 3.0),
+                1.0,
+            );
             let min = m.symmetric_eigenvalues().min();
             assert!(min > -1e-12 * m.abs().max(), "lambda {lambda}: eigenvalue {min:e}");
         }
@@ -317,7 +324,8 @@ mod tests {
         let size = |xi: f64| {
             let r = 2.0 + xi;
             let rij = Vector3::new(r, 0.0, 0.0);
-            let d = exact_pair(&cache, 1.0, 1.0, &rij, xi, 1.0) - rpy_pair_mobility(1.0, 1.0, &rij, 1.0).try_inverse().expect("inv");
+            let d = exact_pair(&cache, 1.0, 1.0, &rij, xi, 1.0)
+                - rpy_pair_mobility(1.0, 1.0, &rij, 1.0).try_inverse().expect("inv");
             d.abs().max() / (6.0 * PI)
         };
         let (n4, n8) = (size(4.0), size(8.0));

@@ -2,8 +2,8 @@
 //! (PHYSICS.md §2-§4). Integrators see only the [`Hydrodynamics`] operations, never the storage, so a
 //! new model (lubrication, walls) changes nothing in `integrate`.
 
-pub mod mobility;
 pub mod lubrication;
+pub mod mobility;
 pub mod neighbors;
 pub mod rpy;
 pub mod twobody;
@@ -156,8 +156,12 @@ impl Hydrodynamics {
         };
         let mut h = Hydrodynamics { model, lub, brownian, corrections: Vec::new(), storage };
         match model {
-            Model::RpyLubrication => h.add_correction(Box::new(lubrication::Lubrication::new(lub, lubrication::Baseline::RpyPair))),
-            Model::Lubrication => h.add_correction(Box::new(lubrication::Lubrication::new(lub, lubrication::Baseline::SelfOnly))),
+            Model::RpyLubrication => {
+                h.add_correction(Box::new(lubrication::Lubrication::new(lub, lubrication::Baseline::RpyPair)))
+            }
+            Model::Lubrication => {
+                h.add_correction(Box::new(lubrication::Lubrication::new(lub, lubrication::Baseline::SelfOnly)))
+            }
             _ => {}
         }
         h
@@ -207,7 +211,11 @@ impl Hydrodynamics {
             Storage::Dense(b) => {
                 let n = xi.len();
                 let rhs = faer::MatMut::from_column_major_slice_mut(xi, n, 1);
-                faer::linalg::triangular_solve::solve_upper_triangular_in_place(b.noise.as_ref().transpose(), rhs, faer::Par::Seq);
+                faer::linalg::triangular_solve::solve_upper_triangular_in_place(
+                    b.noise.as_ref().transpose(),
+                    rhs,
+                    faer::Par::Seq,
+                );
             }
         }
     }
@@ -262,7 +270,8 @@ impl Hydrodynamics {
                     let v = if i >= j { b.resistance[(i, j)] } else { b.resistance[(j, i)] };
                     v * s[i] * s[j]
                 });
-                let e = a.self_adjoint_eigen(faer::Side::Lower).map_err(|e| format!("eigendecomposition failed: {e:?}"))?;
+                let e =
+                    a.self_adjoint_eigen(faer::Side::Lower).map_err(|e| format!("eigendecomposition failed: {e:?}"))?;
                 let lambda = (0..n).map(|k| e.S()[k].max(0.0)).collect();
                 Ok((lambda, Some(e.U().to_owned())))
             }

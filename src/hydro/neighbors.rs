@@ -12,7 +12,8 @@ pub fn pairs_within(
     range: impl Fn(f64, f64) -> f64,
 ) -> Vec<(usize, usize)> {
     let cell = max_range.max(f64::MIN_POSITIVE);
-    let key = |p: &Vector3<f64>| [(p.x / cell).floor() as i64, (p.y / cell).floor() as i64, (p.z / cell).floor() as i64];
+    let key =
+        |p: &Vector3<f64>| [(p.x / cell).floor() as i64, (p.y / cell).floor() as i64, (p.z / cell).floor() as i64];
     let mut grid: HashMap<[i64; 3], Vec<usize>> = HashMap::new();
     for (i, p) in x.iter().enumerate() {
         grid.entry(key(p)).or_default().push(i);
@@ -46,7 +47,8 @@ mod tests {
     fn same_pairs_as_brute_force() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
         let n = 300;
-        let x: Vec<Vector3<f64>> = (0..n).map(|_| Vector3::new(rng.random(), rng.random(), rng.random()) * 10.0).collect();
+        let x: Vec<Vector3<f64>> =
+            (0..n).map(|_| Vector3::new(rng.random(), rng.random(), rng.random()) * 10.0).collect();
         let a: Vec<f64> = (0..n).map(|_| rng.random_range(0.1..0.5)).collect();
         let range = |ai: f64, aj: f64| 2.0 * (ai + aj);
         let got = pairs_within(&x, &a, 2.0, range);

@@ -39,8 +39,7 @@ pub fn coupling(ai: f64, aj: f64, r: f64, mu: f64) -> f64 {
         1.0 / (8.0 * PI * mu * r * r)
     } else if r > (ai - aj).abs() {
         let s = aj - ai + r;
-        s * s * (ai * ai + 2.0 * ai * (aj + r) - 3.0 * (aj - r).powi(2))
-            / (128.0 * PI * mu * ai * aj.powi(3) * r * r)
+        s * s * (ai * ai + 2.0 * ai * (aj + r) - 3.0 * (aj - r).powi(2)) / (128.0 * PI * mu * ai * aj.powi(3) * r * r)
     } else if aj > ai {
         r / (8.0 * PI * mu * aj.powi(3))
     } else {

@@ -44,7 +44,6 @@ impl Integrator for DragImplicit {
         self.no_drift = !on;
     }
 
-
     fn setup(&mut self, system: &System, hydro: &mut Hydrodynamics) {
         let n = 6 * system.len();
         self.mass = system.mass_diagonal();

@@ -87,7 +87,14 @@ impl Midpoint {
     }
 
     /// Solves `(M_m + dt R(x + u* dt / 2)) x = rhs` in place, `u*` the predicted velocity (6N).
-    pub fn solve(&mut self, system: &System, predicted: &[f64], m: &[f64], dt: f64, rhs: &mut [f64]) -> Result<(), SchemeError> {
+    pub fn solve(
+        &mut self,
+        system: &System,
+        predicted: &[f64],
+        m: &[f64],
+        dt: f64,
+        rhs: &mut [f64],
+    ) -> Result<(), SchemeError> {
         self.at.update_at(system, predicted, 0.5 * dt)?.solve_shifted(m, dt, rhs)?;
         Ok(())
     }
@@ -109,7 +116,13 @@ impl RandomFiniteDifference {
     pub fn new(system: &System, hydro: &Hydrodynamics) -> Self {
         let n = 6 * system.len();
         let amin = system.particles.iter().map(|p| p.radius).fold(f64::INFINITY, f64::min);
-        RandomFiniteDifference { at: Displaced::new(system, hydro, true), delta: 1e-4 * amin, w: vec![0.0; n], pw: vec![0.0; n], mw: vec![0.0; n] }
+        RandomFiniteDifference {
+            at: Displaced::new(system, hydro, true),
+            delta: 1e-4 * amin,
+            w: vec![0.0; n],
+            pw: vec![0.0; n],
+            mw: vec![0.0; n],
+        }
     }
 
     /// `out = kT div M` at the configuration of `system` (one draw; uses `6N` numbers of `noise`).
@@ -119,7 +132,13 @@ impl RandomFiniteDifference {
 
     /// `out = kT d_k M_lm P_mk`, an unbiased estimate from one draw: `M(x +- delta W / 2)` is applied to
     /// `P W`, which `pair(W, P W)` writes, since `E[(P W)_m W_k] = P_mk`.
-    pub fn drift_paired(&mut self, system: &System, noise: &mut Noise, pair: impl FnOnce(&[f64], &mut [f64]), out: &mut [f64]) -> Result<(), SchemeError> {
+    pub fn drift_paired(
+        &mut self,
+        system: &System,
+        noise: &mut Noise,
+        pair: impl FnOnce(&[f64], &mut [f64]),
+        out: &mut [f64],
+    ) -> Result<(), SchemeError> {
         noise.fill_normal(&mut self.w);
         for i in 0..system.len() {
             // M does not depend on orientations: rotational components of W would only add variance

@@ -35,7 +35,14 @@ impl Integrator for Explicit {
         self.du = vec![0.0; n];
     }
 
-    fn integrate(&mut self, system: &mut System, hydro: &mut Hydrodynamics, qp: &[f64], dt: f64, noise: &mut Noise) -> Result<(), SchemeError> {
+    fn integrate(
+        &mut self,
+        system: &mut System,
+        hydro: &mut Hydrodynamics,
+        qp: &[f64],
+        dt: f64,
+        noise: &mut Noise,
+    ) -> Result<(), SchemeError> {
         let rate = hydro.max_rate(&self.mass);
         if rate * dt > 2.0 {
             return Err(SchemeError::Unstable {

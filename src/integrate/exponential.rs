@@ -40,7 +40,11 @@ pub fn impulse_weight(x: f64) -> f64 {
 
 /// `(1 - e^-x)/x`, accurate for small x.
 fn phi1(x: f64) -> f64 {
-    if x < 1e-8 { 1.0 - 0.5 * x } else { -(-x).exp_m1() / x }
+    if x < 1e-8 {
+        1.0 - 0.5 * x
+    } else {
+        -(-x).exp_m1() / x
+    }
 }
 
 impl Integrator for Exponential {
@@ -66,7 +70,14 @@ impl Integrator for Exponential {
         self.buf = std::array::from_fn(|_| vec![0.0; n]);
     }
 
-    fn integrate(&mut self, system: &mut System, hydro: &mut Hydrodynamics, qp: &[f64], h: f64, noise: &mut Noise) -> Result<(), SchemeError> {
+    fn integrate(
+        &mut self,
+        system: &mut System,
+        hydro: &mut Hydrodynamics,
+        qp: &[f64],
+        h: f64,
+        noise: &mut Noise,
+    ) -> Result<(), SchemeError> {
         let n = self.mass.len();
         let (lambda, v) = hydro.modes(&self.mass).map_err(SchemeError::Other)?;
         let [force, y, g, xi, gd, ym, xi2, disp] = &mut self.buf;
@@ -138,7 +149,11 @@ impl Integrator for Exponential {
             let (mut ny, mut nint) = (0.0, 0.0);
             if kt > 0.0 && x > 0.0 {
                 let var_y = kt * (-(-2.0 * x).exp_m1());
-                let bracket = if x < 1e-3 { x.powi(3) / 3.0 - x.powi(4) / 4.0 + 7.0 * x.powi(5) / 60.0 } else { x - 2.0 * one_minus_e - 0.5 * (-2.0 * x).exp_m1() };
+                let bracket = if x < 1e-3 {
+                    x.powi(3) / 3.0 - x.powi(4) / 4.0 + 7.0 * x.powi(5) / 60.0
+                } else {
+                    x - 2.0 * one_minus_e - 0.5 * (-2.0 * x).exp_m1()
+                };
                 let var_int = 2.0 * kt * bracket / (l * l);
                 let cov = kt * one_minus_e * one_minus_e / l;
                 // 2x2 Cholesky of [[var_y, cov], [cov, var_int]]

@@ -1,8 +1,8 @@
 //! Time integration schemes for the DHD equation (PHYSICS.md §1, §5). One struct per scheme behind the
 //! [`Integrator`] trait; forces and hydrodynamics arrive already evaluated at the start of the step.
 
-pub mod drift;
 mod drag_implicit;
+pub mod drift;
 mod explicit;
 mod exponential;
 mod overdamped;
@@ -64,7 +64,13 @@ pub fn by_name(name: &str) -> Option<Box<dyn Integrator>> {
 pub enum SchemeError {
     NotPositiveDefinite(NotPositiveDefinite),
     /// The scheme is outside its stable range: `value` (e.g. `dt lambda_max`) exceeds `limit`.
-    Unstable { scheme: &'static str, quantity: &'static str, value: f64, limit: f64, advice: &'static str },
+    Unstable {
+        scheme: &'static str,
+        quantity: &'static str,
+        value: f64,
+        limit: f64,
+        advice: &'static str,
+    },
     Other(String),
 }
 

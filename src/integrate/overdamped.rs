@@ -44,7 +44,14 @@ impl Integrator for Overdamped {
         self.rfd = drift::build(!self.no_drift, system, hydro, || RandomFiniteDifference::new(system, hydro));
     }
 
-    fn integrate(&mut self, system: &mut System, hydro: &mut Hydrodynamics, qp: &[f64], h: f64, noise: &mut Noise) -> Result<(), SchemeError> {
+    fn integrate(
+        &mut self,
+        system: &mut System,
+        hydro: &mut Hydrodynamics,
+        qp: &[f64],
+        h: f64,
+        noise: &mut Noise,
+    ) -> Result<(), SchemeError> {
         let n = qp.len();
         let [dx, xi, w] = &mut self.buf;
         dx.copy_from_slice(qp);

@@ -60,7 +60,8 @@ impl Checkpoint {
     }
 
     pub fn read(path: &Path) -> std::result::Result<Checkpoint, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: cannot read the checkpoint: {e}", path.display()))?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| format!("{}: cannot read the checkpoint: {e}", path.display()))?;
         serde_json::from_str(&text).map_err(|e| format!("{}: not a dhd checkpoint: {e}", path.display()))
     }
 }

@@ -34,7 +34,10 @@ impl ContactsWriter {
                 None => (-1, c.wall as i64),
             };
             let t = c.tangential;
-            b.push_str(&format!("{step},{time:e},{},{j},{w},{:e},{:e},{:e},{:e},{:e}\n", c.i, c.overlap, c.normal, t.x, t.y, t.z));
+            b.push_str(&format!(
+                "{step},{time:e},{},{j},{w},{:e},{:e},{:e},{:e},{:e}\n",
+                c.i, c.overlap, c.normal, t.x, t.y, t.z
+            ));
         }
         at(&self.path, self.out.write_all(b.as_bytes()))?;
         at(&self.path, self.out.flush())

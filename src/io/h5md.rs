@@ -79,7 +79,13 @@ const OBSERVABLES: [(&str, &str); 11] = [
 
 impl H5mdWriter {
     /// `parameters`: scalar scene parameters stored as attributes of `/parameters` beside the scene text.
-    pub fn create(path: &Path, system: &System, scene_toml: &str, parameters: &[(&str, String)], with_contacts: bool) -> Result<Self> {
+    pub fn create(
+        path: &Path,
+        system: &System,
+        scene_toml: &str,
+        parameters: &[(&str, String)],
+        with_contacts: bool,
+    ) -> Result<Self> {
         let err = e(path);
         let file = File::create(path).map_err(&err)?;
         let build = || -> hdf5::Result<H5mdWriter> {
@@ -94,7 +100,11 @@ impl H5mdWriter {
             let bx = all.create_group("box")?;
             bx.new_attr::<i32>().shape(()).create("dimension")?.write_scalar(&3)?;
             let none = VarLenUnicode::from_str("none").expect("ascii");
-            bx.new_attr::<VarLenUnicode>().shape(3).create("boundary")?.write_raw(&[none.clone(), none.clone(), none])?;
+            bx.new_attr::<VarLenUnicode>().shape(3).create("boundary")?.write_raw(&[
+                none.clone(),
+                none.clone(),
+                none,
+            ])?;
             let n = system.len();
             let particles = vec![
                 element(&all, "position", n, 3, "m")?,
@@ -109,7 +119,10 @@ impl H5mdWriter {
             text_attr(&radius, "unit", "m")?;
             all.new_dataset::<i32>().shape(n).create("species")?.write_raw(&vec![0i32; n])?;
             let obs = file.create_group("observables")?;
-            let observables = OBSERVABLES.iter().map(|(name, unit)| element(&obs, name, 0, 1, unit)).collect::<hdf5::Result<Vec<_>>>()?;
+            let observables = OBSERVABLES
+                .iter()
+                .map(|(name, unit)| element(&obs, name, 0, 1, unit))
+                .collect::<hdf5::Result<Vec<_>>>()?;
             let params = file.create_group("parameters")?;
             text_attr(&params, "scene", scene_toml)?;
             params.new_attr::<i64>().shape(()).create("particles")?.write_scalar(&(n as i64))?;
@@ -134,7 +147,16 @@ impl H5mdWriter {
             } else {
                 None
             };
-            Ok(H5mdWriter { file: file.clone(), path: path.to_path_buf(), n, frames: 0, particles, observables, contacts, contact_rows: 0 })
+            Ok(H5mdWriter {
+                file: file.clone(),
+                path: path.to_path_buf(),
+                n,
+                frames: 0,
+                particles,
+                observables,
+                contacts,
+                contact_rows: 0,
+            })
         };
         build().map_err(&err)
     }
@@ -155,7 +177,14 @@ impl H5mdWriter {
                 })
             };
             let mut particles = Vec::new();
-            for (name, w) in [("position", 3), ("velocity", 3), ("angular_velocity", 3), ("orientation", 4), ("force", 3), ("contact_force", 3)] {
+            for (name, w) in [
+                ("position", 3),
+                ("velocity", 3),
+                ("angular_velocity", 3),
+                ("orientation", 4),
+                ("force", 3),
+                ("contact_force", 3),
+            ] {
                 let x = el(&format!("particles/all/{name}"), w)?;
                 x.step.resize(frames)?;
                 x.time.resize(frames)?;
@@ -172,7 +201,15 @@ impl H5mdWriter {
             }
             let (contacts, rows) = if file.link_exists("contacts") {
                 let d = |name: &str| file.dataset(&format!("contacts/{name}"));
-                let sets = [d("step")?, d("time")?, d("offset")?, d("pair")?, d("overlap")?, d("normal_force")?, d("tangential_force")?];
+                let sets = [
+                    d("step")?,
+                    d("time")?,
+                    d("offset")?,
+                    d("pair")?,
+                    d("overlap")?,
+                    d("normal_force")?,
+                    d("tangential_force")?,
+                ];
                 let offsets: Vec<i64> = sets[2].read_raw()?;
                 let rows = offsets.get(frames).map_or(sets[3].shape()[0], |&o| o as usize);
                 for k in 0..3 {
@@ -186,13 +223,29 @@ impl H5mdWriter {
             } else {
                 (None, 0)
             };
-            Ok(H5mdWriter { file: file.clone(), path: path.to_path_buf(), n, frames, particles, observables, contacts, contact_rows: rows })
+            Ok(H5mdWriter {
+                file: file.clone(),
+                path: path.to_path_buf(),
+                n,
+                frames,
+                particles,
+                observables,
+                contacts,
+                contact_rows: rows,
+            })
         };
         open().map_err(&err)
     }
 
     /// Appends one frame; `qp` (6N) and `contact` (3N) as in the XYZ writer.
-    pub fn write_frame(&mut self, system: &System, qp: &[f64], contact: &[f64], obs: &[f64; 11], contacts: &[ContactRecord]) -> Result<()> {
+    pub fn write_frame(
+        &mut self,
+        system: &System,
+        qp: &[f64],
+        contact: &[f64],
+        obs: &[f64; 11],
+        contacts: &[ContactRecord],
+    ) -> Result<()> {
         let path = self.path.clone();
         let err = e(&path);
         let k = self.frames;
@@ -235,14 +288,18 @@ impl H5mdWriter {
                 co.resize(k + 1)?;
                 co.write_slice(&[r0 as i64], s![k..k + 1])?;
                 if m > 0 {
-                    let pairs: Vec<i64> = contacts.iter().flat_map(|c| [c.i as i64, c.j.map_or(-1 - c.wall as i64, |j| j as i64)]).collect();
+                    let pairs: Vec<i64> = contacts
+                        .iter()
+                        .flat_map(|c| [c.i as i64, c.j.map_or(-1 - c.wall as i64, |j| j as i64)])
+                        .collect();
                     cp.resize((r0 + m, 2))?;
                     cp.write_slice(&Array2::from_shape_vec((m, 2), pairs).expect("pairs"), s![r0..r0 + m, ..])?;
                     cx.resize(r0 + m)?;
                     cx.write_slice(&Array1::from_iter(contacts.iter().map(|c| c.overlap)), s![r0..r0 + m])?;
                     cn.resize(r0 + m)?;
                     cn.write_slice(&Array1::from_iter(contacts.iter().map(|c| c.normal)), s![r0..r0 + m])?;
-                    let t: Vec<f64> = contacts.iter().flat_map(|c| [c.tangential.x, c.tangential.y, c.tangential.z]).collect();
+                    let t: Vec<f64> =
+                        contacts.iter().flat_map(|c| [c.tangential.x, c.tangential.y, c.tangential.z]).collect();
                     ctf.resize((r0 + m, 3))?;
                     ctf.write_slice(&Array2::from_shape_vec((m, 3), t).expect("tangential"), s![r0..r0 + m, ..])?;
                 }

@@ -8,8 +8,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 /// The per-atom columns, in order.
-pub const PROPERTIES: &str =
-    "species:S:1:pos:R:3:radius:R:1:velo:R:3:omega:R:3:orientation:R:4:force:R:3:contact:R:3";
+pub const PROPERTIES: &str = "species:S:1:pos:R:3:radius:R:1:velo:R:3:omega:R:3:orientation:R:4:force:R:3:contact:R:3";
 
 pub struct XyzWriter {
     path: PathBuf,
@@ -44,7 +43,8 @@ impl XyzWriter {
             let q = s.orientations[i].coords;
             let u = &s.velocity[6 * i..6 * i + 6];
             let f = &qp[6 * i..6 * i + 3];
-            let _ = writeln!(
+            let _ =
+                writeln!(
                 b,
                 "P {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e} {:e}",
                 x[0], x[1], x[2], system.particles[i].radius, u[0], u[1], u[2], u[3], u[4], u[5],

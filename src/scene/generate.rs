@@ -1,8 +1,8 @@
 //! Particle generators: `[[lattice]]` (simple cubic block) and `[[random]]` (non-overlapping random
 //! placement in a box). Both expand into plain particles in `scene.resolved.toml`.
 
-use super::reader::Tab;
 use super::parse::read_material;
+use super::reader::Tab;
 use super::{ParticleSpec, SceneError};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -36,13 +36,21 @@ pub fn lattices(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
         let spacing: [f64; 3] = match sp.len() {
             1 => [sp[0]; 3],
             3 => [sp[0], sp[1], sp[2]],
-            0 => return Err(t.error("spacing", "missing; add `spacing = ...` (centre-to-centre distance in m, or [sx, sy, sz])")),
+            0 => {
+                return Err(t.error(
+                    "spacing",
+                    "missing; add `spacing = ...` (centre-to-centre distance in m, or [sx, sy, sz])",
+                ))
+            }
             n => return Err(t.error("spacing", format!("expected one number or three, found {n}"))),
         };
         let least = 2.0 * radius * (1.0 - super::MAX_INITIAL_OVERLAP);
         for (k, &s) in spacing.iter().enumerate() {
             if s < least && c[k] > 1.0 {
-                return Err(t.error("spacing", format!("must be at least 2 * radius (less the accepted overlap) = {least:e} m")));
+                return Err(t.error(
+                    "spacing",
+                    format!("must be at least 2 * radius (less the accepted overlap) = {least:e} m"),
+                ));
             }
         }
         let material = t.opt_str("material")?;
@@ -52,7 +60,12 @@ pub fn lattices(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
             for j in 0..ny {
                 for i in 0..nx {
                     let p = [i as f64 * spacing[0], j as f64 * spacing[1], k as f64 * spacing[2]];
-                    out.push(particle([origin[0] + p[0], origin[1] + p[1], origin[2] + p[2]], radius, density, &material));
+                    out.push(particle(
+                        [origin[0] + p[0], origin[1] + p[1], origin[2] + p[2]],
+                        radius,
+                        density,
+                        &material,
+                    ));
                 }
             }
         }
@@ -88,7 +101,10 @@ pub fn random(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
             if tries > max_tries {
                 return Err(t.error(
                     "count",
-                    format!("placed only {} of {count} spheres without overlap; enlarge the box or lower count", out.len() - start),
+                    format!(
+                        "placed only {} of {count} spheres without overlap; enlarge the box or lower count",
+                        out.len() - start
+                    ),
                 ));
             }
             let x = [0, 1, 2].map(|k| rng.random_range(lo[k]..hi[k]));

@@ -157,7 +157,10 @@ impl Scene {
                 &file,
                 "",
                 None,
-                format!("not UTF-8 text (invalid byte at offset {}); save the scene as UTF-8", e.utf8_error().valid_up_to()),
+                format!(
+                    "not UTF-8 text (invalid byte at offset {}); save the scene as UTF-8",
+                    e.utf8_error().valid_up_to()
+                ),
             )
         })?;
         Scene::parse(&text, &file, sets)
@@ -191,14 +194,24 @@ impl Scene {
         use crate::contact::{Contact, Material, Wall};
         let mat = |name: &str| {
             let m = &self.materials[name];
-            Material { young: m.young, poisson: m.poisson, damping: m.damping, friction: m.friction, tangential_damping: m.tangential_damping }
+            Material {
+                young: m.young,
+                poisson: m.poisson,
+                damping: m.damping,
+                friction: m.friction,
+                tangential_damping: m.tangential_damping,
+            }
         };
         let materials: Vec<Option<Material>> = self.particles.iter().map(|p| p.material.as_deref().map(mat)).collect();
         if materials.iter().all(|m| m.is_none()) {
             return None;
         }
         let v3 = |a: [f64; 3]| Vector3::new(a[0], a[1], a[2]);
-        let walls = self.walls.iter().map(|w| Wall { point: v3(w.point), normal: v3(w.normal), material: mat(&w.material) }).collect();
+        let walls = self
+            .walls
+            .iter()
+            .map(|w| Wall { point: v3(w.point), normal: v3(w.normal), material: mat(&w.material) })
+            .collect();
         Some(Contact { materials, walls, substeps_per_collision: self.integrator.substeps_per_collision })
     }
 
@@ -212,8 +225,15 @@ impl Scene {
         }
         let mut scheme = crate::integrate::by_name(&self.integrator.scheme).expect("scheme checked at parse time");
         scheme.set_drift_correction(self.integrator.drift_correction);
-        let mut sim =
-            crate::simulation::Simulation::new(system, self.model(), self.lubrication(), forces, scheme, self.integrator.dt, self.integrator.seed);
+        let mut sim = crate::simulation::Simulation::new(
+            system,
+            self.model(),
+            self.lubrication(),
+            forces,
+            scheme,
+            self.integrator.dt,
+            self.integrator.seed,
+        );
         sim.contact = contact;
         sim.refresh = self.integrator.hydro_refresh;
         sim.reuse = self.hydrodynamics.reuse_distance;
@@ -229,12 +249,8 @@ impl Scene {
     pub fn system(&self) -> System {
         let v3 = |a: [f64; 3]| Vector3::new(a[0], a[1], a[2]);
         let f = &self.fluid;
-        let fluid = Fluid {
-            viscosity: f.viscosity,
-            density: f.density,
-            temperature: f.temperature,
-            velocity: v3(f.velocity),
-        };
+        let fluid =
+            Fluid { viscosity: f.viscosity, density: f.density, temperature: f.temperature, velocity: v3(f.velocity) };
         let particles = self
             .particles
             .iter()
@@ -269,7 +285,9 @@ impl Scene {
         let unknown = |key: String, name: &str| {
             let hint = match error::nearest(name, self.materials.keys().map(|k| k.as_str())) {
                 Some(n) => format!("no [materials.{name}]; did you mean \"{n}\"? (known: {})", known()),
-                None => format!("no [materials.{name}]; define it, e.g. [materials.{name}] young = 4.0e7, poisson = 0.4"),
+                None => {
+                    format!("no [materials.{name}]; define it, e.g. [materials.{name}] young = 4.0e7, poisson = 0.4")
+                }
             };
             SceneError::new(file, &key, Some(format!("\"{name}\"")), hint)
         };
@@ -405,4 +423,3 @@ impl Scene {
         w
     }
 }
-

@@ -31,9 +31,13 @@ fn set(root: &mut Table, key: &str, value: Value, raw: &str) -> Result<(), Scene
     if parts.iter().any(|p| p.is_empty()) {
         return Err(err("empty component in the key path".into()));
     }
-    let mut cur: &mut Value = root
-        .entry(parts[0].to_string())
-        .or_insert_with(|| if parts.len() > 1 { Value::Table(Table::new()) } else { Value::Boolean(false) });
+    let mut cur: &mut Value = root.entry(parts[0].to_string()).or_insert_with(|| {
+        if parts.len() > 1 {
+            Value::Table(Table::new())
+        } else {
+            Value::Boolean(false)
+        }
+    });
     for (depth, part) in parts.iter().enumerate().skip(1) {
         let prefix = parts[..depth].join(".");
         cur = match cur {

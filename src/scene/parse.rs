@@ -41,13 +41,21 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
                 velocity: f.vec3_or("velocity", [0.0; 3])?,
             };
             if dry && spec.temperature > 0.0 {
-                return Err(f.error("temperature", "hydrodynamics.model = \"none\" has no fluid to be Brownian in; set 0 or choose a model"));
+                return Err(f.error(
+                    "temperature",
+                    "hydrodynamics.model = \"none\" has no fluid to be Brownian in; set 0 or choose a model",
+                ));
             }
             f.finish()?;
             spec
         }
         None if dry => FluidSpec { viscosity: 0.0, density: 0.0, temperature: 0.0, velocity: [0.0; 3] },
-        None => return Err(missing("fluid", "add [fluid] with viscosity = ... (Pa s), or hydrodynamics.model = \"none\" for dry grains")),
+        None => {
+            return Err(missing(
+                "fluid",
+                "add [fluid] with viscosity = ... (Pa s), or hydrodynamics.model = \"none\" for dry grains",
+            ))
+        }
     };
 
     let gravity = match root.table("gravity")? {
@@ -75,12 +83,15 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     }
     let substeps_per_collision = it.f64_or("substeps_per_collision", 50.0)?;
     if substeps_per_collision < 50.0 {
-        return Err(it.error("substeps_per_collision", "must be at least 50 (PHYSICS.md §5.6: sub-steps of at most t_c / 50)"));
+        return Err(
+            it.error("substeps_per_collision", "must be at least 50 (PHYSICS.md §5.6: sub-steps of at most t_c / 50)")
+        );
     }
     let hydro_refresh = positive(&it, "hydro_refresh", it.f64_or("hydro_refresh", 0.1)?, "fraction of a radius")?;
     let drift_correction = it.bool_or("drift_correction", true)?;
     it.finish()?;
-    let integrator = IntegratorSpec { scheme, dt, steps, seed, substeps_per_collision, hydro_refresh, drift_correction };
+    let integrator =
+        IntegratorSpec { scheme, dt, steps, seed, substeps_per_collision, hydro_refresh, drift_correction };
 
     let output = match root.table("output")? {
         Some(o) => {
@@ -97,7 +108,12 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
             o.finish()?;
             OutputSpec { every, format, checkpoint_every, network_time }
         }
-        None => OutputSpec { every: 100, format: vec!["xyz".into(), "csv".into()], checkpoint_every: 1000, network_time: None },
+        None => OutputSpec {
+            every: 100,
+            format: vec!["xyz".into(), "csv".into()],
+            checkpoint_every: 1000,
+            network_time: None,
+        },
     };
 
     let mut particles = Vec::new();
@@ -128,7 +144,12 @@ fn read_hydro(root: &Tab) -> Result<HydroSpec, SceneError> {
             if Model::parse(&model).is_none() {
                 return Err(h.error("model", format!("unknown model; use one of {}", Model::NAMES.join(", "))));
             }
-            let roughness = positive(&h, "roughness", h.f64_or("roughness", lub.roughness)?, "relative gap 2h/(a_i + a_j), e.g. 1e-3")?;
+            let roughness = positive(
+                &h,
+                "roughness",
+                h.f64_or("roughness", lub.roughness)?,
+                "relative gap 2h/(a_i + a_j), e.g. 1e-3",
+            )?;
             let cutoff = h.f64_or("lubrication_cutoff", lub.cutoff)?;
             if !(cutoff > roughness && cutoff <= XI_MAX) {
                 return Err(h.error(
@@ -138,12 +159,19 @@ fn read_hydro(root: &Tab) -> Result<HydroSpec, SceneError> {
             }
             let reuse_distance = h.f64_or("reuse_distance", 0.0)?;
             if !(0.0..=1.0).contains(&reuse_distance) {
-                return Err(h.error("reuse_distance", "must lie in [0, 1] (fraction of a radius; 0 = update every step)"));
+                return Err(
+                    h.error("reuse_distance", "must lie in [0, 1] (fraction of a radius; 0 = update every step)")
+                );
             }
             h.finish()?;
             HydroSpec { model, roughness, lubrication_cutoff: cutoff, reuse_distance }
         }
-        None => HydroSpec { model: "rpy".into(), roughness: lub.roughness, lubrication_cutoff: lub.cutoff, reuse_distance: 0.0 },
+        None => HydroSpec {
+            model: "rpy".into(),
+            roughness: lub.roughness,
+            lubrication_cutoff: lub.cutoff,
+            reuse_distance: 0.0,
+        },
     };
     Ok(hydrodynamics)
 }
@@ -178,7 +206,11 @@ fn read_formats(o: &Tab) -> Result<Vec<String>, SceneError> {
     let Some(v) = o.raw("format") else { return Ok(vec!["xyz".into(), "csv".into()]) };
     let list: Vec<String> = match v {
         toml::Value::String(s) => vec![s.clone()],
-        toml::Value::Array(a) => a.iter().map(|x| x.as_str().map(str::to_string)).collect::<Option<Vec<_>>>().ok_or_else(|| o.error("format", "expected strings, e.g. [\"xyz\", \"csv\", \"h5md\"]"))?,
+        toml::Value::Array(a) => a
+            .iter()
+            .map(|x| x.as_str().map(str::to_string))
+            .collect::<Option<Vec<_>>>()
+            .ok_or_else(|| o.error("format", "expected strings, e.g. [\"xyz\", \"csv\", \"h5md\"]"))?,
         _ => return Err(o.error("format", "expected a list of formats, e.g. [\"xyz\", \"csv\", \"h5md\"]")),
     };
     for f in &list {
@@ -201,7 +233,8 @@ fn read_materials(root: &Tab) -> Result<std::collections::BTreeMap<String, Mater
     let mut out = std::collections::BTreeMap::new();
     let Some(t) = root.table("materials")? else { return Ok(out) };
     for (name, m) in t.any_tables()? {
-        let young = positive(&m, "young", m.f64_req("young", "Young's modulus in Pa, e.g. 4.0e7")?, "Young's modulus in Pa")?;
+        let young =
+            positive(&m, "young", m.f64_req("young", "Young's modulus in Pa, e.g. 4.0e7")?, "Young's modulus in Pa")?;
         let poisson = m.f64_req("poisson", "Poisson ratio, e.g. 0.4")?;
         if !(poisson > -1.0 && poisson <= 0.5) {
             return Err(m.error("poisson", "must lie in (-1, 0.5]"));
@@ -228,7 +261,8 @@ fn read_walls(root: &Tab) -> Result<Vec<WallSpec>, SceneError> {
         if !(len > 0.0) {
             return Err(w.error("normal", "must be a non-zero vector"));
         }
-        let material = w.opt_str("material")?.ok_or_else(|| w.error("material", "missing; name a [materials.NAME] table"))?;
+        let material =
+            w.opt_str("material")?.ok_or_else(|| w.error("material", "missing; name a [materials.NAME] table"))?;
         w.finish()?;
         out.push(WallSpec { point, normal: n.map(|c| c / len), material });
     }

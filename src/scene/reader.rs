@@ -45,7 +45,13 @@ fn type_name(v: &Value) -> &'static str {
 
 impl<'a> Tab<'a> {
     pub fn root(origin: &'a Origin, table: &'a Table) -> Self {
-        Tab { origin, path: String::new(), table, known: RefCell::new(Vec::new()), all_known: std::cell::Cell::new(false) }
+        Tab {
+            origin,
+            path: String::new(),
+            table,
+            known: RefCell::new(Vec::new()),
+            all_known: std::cell::Cell::new(false),
+        }
     }
 
     /// Full dotted path of `key` in this table.
@@ -114,8 +120,7 @@ impl<'a> Tab<'a> {
 
     pub fn vec3_or(&self, key: &'static str, default: [f64; 3]) -> Result<[f64; 3], SceneError> {
         let v = self.f64s_or(key, &default)?;
-        v.try_into()
-            .map_err(|v: Vec<f64>| self.error(key, format!("expected 3 numbers [x, y, z], found {}", v.len())))
+        v.try_into().map_err(|v: Vec<f64>| self.error(key, format!("expected 3 numbers [x, y, z], found {}", v.len())))
     }
 
     pub fn vec3_req(&self, key: &'static str, hint: &str) -> Result<[f64; 3], SceneError> {
@@ -173,7 +178,11 @@ impl<'a> Tab<'a> {
         for (k, v) in self.table.iter() {
             match v {
                 Value::Table(t) => out.push((k.clone(), self.child(k.clone(), t))),
-                other => return Err(self.error(k, format!("expected a table [{}.{k}], found {}", self.path, type_name(other)))),
+                other => {
+                    return Err(
+                        self.error(k, format!("expected a table [{}.{k}], found {}", self.path, type_name(other)))
+                    )
+                }
             }
         }
         self.all_known.set(true);
@@ -207,7 +216,13 @@ impl<'a> Tab<'a> {
 
     fn child(&self, name: String, t: &'a Table) -> Tab<'a> {
         let path = if self.path.is_empty() { name } else { format!("{}.{}", self.path, name) };
-        Tab { origin: self.origin, path, table: t, known: RefCell::new(Vec::new()), all_known: std::cell::Cell::new(false) }
+        Tab {
+            origin: self.origin,
+            path,
+            table: t,
+            known: RefCell::new(Vec::new()),
+            all_known: std::cell::Cell::new(false),
+        }
     }
 
     /// Fails on the first key that no getter asked for, suggesting the nearest known key.

@@ -53,7 +53,14 @@ fn v3s(v: Vector3<f64>) -> String {
 }
 
 /// A dry scene: `bodies` = (position, velocity, angular velocity); a floor at z = 0 if `wall`.
-fn scene(bodies: &[(Vector3<f64>, Vector3<f64>, Vector3<f64>)], damping: f64, friction: f64, gamma_t: f64, wall: bool, dt: f64) -> Simulation {
+fn scene(
+    bodies: &[(Vector3<f64>, Vector3<f64>, Vector3<f64>)],
+    damping: f64,
+    friction: f64,
+    gamma_t: f64,
+    wall: bool,
+    dt: f64,
+) -> Simulation {
     let mut text = format!(
         "[hydrodynamics]\nmodel = \"none\"\n[integrator]\ndt = {dt:e}\nsteps = 1\n\
          [materials.grain]\nyoung = {Y:e}\npoisson = {NU}\ndamping = {damping:e}\nfriction = {friction}\ntangential_damping = {gamma_t:e}\n"
@@ -99,7 +106,12 @@ fn collide(mut sim: Simulation, overlap: impl Fn(&crate::system::State) -> f64, 
         prev = now;
     }
     let drift = (momentum(&sim) - p0).norm() / p0.norm().max(1e-300);
-    Outcome { duration: end.unwrap_or(f64::NAN) - start.unwrap_or(f64::NAN), max_overlap: max, final_state: sim.system.state.clone(), momentum_drift: drift }
+    Outcome {
+        duration: end.unwrap_or(f64::NAN) - start.unwrap_or(f64::NAN),
+        max_overlap: max,
+        final_state: sim.system.state.clone(),
+        momentum_drift: drift,
+    }
 }
 
 fn momentum(sim: &Simulation) -> Vector3<f64> {
@@ -125,19 +137,45 @@ pub fn impacts(effort: Effort, _out: Option<&Path>) -> Report {
     let v = 0.1;
     let (xi_pair, tc_pair) = hertz(0.5 * m, 0.5 * A, es, v);
     let o = head_on(v, 0.0, tc_pair / 400.0);
-    rep.checks.push(Check::new("elastic pair: contact duration, s", tc_pair, o.duration, 0.01, "1 % (Hertz closed form, issue)"));
+    rep.checks.push(Check::new(
+        "elastic pair: contact duration, s",
+        tc_pair,
+        o.duration,
+        0.01,
+        "1 % (Hertz closed form, issue)",
+    ));
     rep.checks.push(Check::new("elastic pair: maximum overlap, m", xi_pair, o.max_overlap, 0.01, "1 %"));
-    let ke = |s: &crate::system::State| 0.5 * m * (s.translational(0).norm_squared() + s.translational(1).norm_squared());
+    let ke =
+        |s: &crate::system::State| 0.5 * m * (s.translational(0).norm_squared() + s.translational(1).norm_squared());
     let ke0 = 0.5 * m * 2.0 * (0.5 * v).powi(2);
     rep.checks.push(Check::new("elastic pair: kinetic energy recovered", ke0, ke(&o.final_state), 1e-4, "1e-4"));
-    rep.checks.push(Check::new("pair: total momentum drift (Newton's third law)", 0.0, o.momentum_drift, 1e-13, "round-off"));
+    rep.checks.push(Check::new(
+        "pair: total momentum drift (Newton's third law)",
+        0.0,
+        o.momentum_drift,
+        1e-13,
+        "round-off",
+    ));
     let (xi_w, tc_w) = hertz(m, A, es, v);
     let gap = 0.05 * A;
-    let sim = scene(&[(Vector3::new(0.0, 0.0, A + gap), Vector3::new(0.0, 0.0, -v), Vector3::zeros())], 0.0, 0.0, 0.0, true, tc_w / 400.0);
+    let sim = scene(
+        &[(Vector3::new(0.0, 0.0, A + gap), Vector3::new(0.0, 0.0, -v), Vector3::zeros())],
+        0.0,
+        0.0,
+        0.0,
+        true,
+        tc_w / 400.0,
+    );
     let o = collide(sim, |s| A - s.positions[0].z, 1_000_000);
     rep.checks.push(Check::new("elastic sphere on wall: contact duration, s", tc_w, o.duration, 0.01, "1 %"));
     rep.checks.push(Check::new("elastic sphere on wall: maximum overlap, m", xi_w, o.max_overlap, 0.01, "1 %"));
-    rep.checks.push(Check::new("elastic sphere on wall: rebound speed / impact speed", 1.0, o.final_state.translational(0).z / v, 1e-4, "1e-4 (energy)"));
+    rep.checks.push(Check::new(
+        "elastic sphere on wall: rebound speed / impact speed",
+        1.0,
+        o.final_state.translational(0).z / v,
+        1e-4,
+        "1e-4 (energy)",
+    ));
     // 2. viscoelastic restitution at four speeds over two decades, against the ODE
     let damping = 2.5e-5;
     let rho = 4.0 / 3.0 * es * (0.5 * A).sqrt() / (0.5 * m);
@@ -150,13 +188,22 @@ pub fn impacts(effort: Effort, _out: Option<&Path>) -> Report {
         let reference = restitution_ode(rho, damping, v, tc);
         let kappa = damping * rho.powf(0.4) * v.powf(0.2);
         rep.checks.push(Check::new(
-            format!("restitution at v = {v} m/s (kappa = {kappa:.3}; series 1 - C1 kappa + C2 kappa^2 = {:.4})", 1.0 - 1.153449 * kappa + 0.798267 * kappa * kappa),
+            format!(
+                "restitution at v = {v} m/s (kappa = {kappa:.3}; series 1 - C1 kappa + C2 kappa^2 = {:.4})",
+                1.0 - 1.153449 * kappa + 0.798267 * kappa * kappa
+            ),
             reference,
             eps,
             0.01,
             "1 % of the RK4 solution of the same clamped ODE",
         ));
-        rep.checks.push(Check::new(format!("restitution decreases with speed up to v = {v} (1 = yes)"), 1.0, f64::from(u8::from(eps < last)), 0.0, "Ramirez et al. 1999"));
+        rep.checks.push(Check::new(
+            format!("restitution decreases with speed up to v = {v} (1 = yes)"),
+            1.0,
+            f64::from(u8::from(eps < last)),
+            0.0,
+            "Ramirez et al. 1999",
+        ));
         last = eps;
     }
     // 4. sub-stepping is invisible: main dt = 1, 10, 100 t_c
@@ -166,13 +213,26 @@ pub fn impacts(effort: Effort, _out: Option<&Path>) -> Report {
     for k in [1.0, 10.0, 100.0] {
         let o = head_on(v, damping, k * tc);
         let eps = (o.final_state.translational(1).x - o.final_state.translational(0).x) / v;
-        rep.checks.push(Check::new(format!("restitution with main dt = {k} t_c (sub-stepped)"), base, eps, 0.005, "0.5 % (issue)"));
+        rep.checks.push(Check::new(
+            format!("restitution with main dt = {k} t_c (sub-stepped)"),
+            base,
+            eps,
+            0.005,
+            "0.5 % (issue)",
+        ));
     }
     // 3. oblique impact on a wall with friction: sliding throughout, or rolling reached (short contact)
     let (vn, vt) = (0.05, 0.2);
     let (_, tcw) = hertz(m, A, es, vn);
     for (mu_f, regime) in [(0.05, "sliding"), (0.8, "rolling")] {
-        let sim = scene(&[(Vector3::new(0.0, 0.0, A + gap), Vector3::new(vt, 0.0, -vn), Vector3::zeros())], damping, mu_f, 10.0, true, tcw / 400.0);
+        let sim = scene(
+            &[(Vector3::new(0.0, 0.0, A + gap), Vector3::new(vt, 0.0, -vn), Vector3::zeros())],
+            damping,
+            mu_f,
+            10.0,
+            true,
+            tcw / 400.0,
+        );
         let o = collide(sim, |s| A - s.positions[0].z, 1_000_000);
         let s = &o.final_state;
         let en = s.translational(0).z / vn;
@@ -181,8 +241,20 @@ pub fn impacts(effort: Effort, _out: Option<&Path>) -> Report {
         } else {
             (5.0 / 7.0 * vt, 5.0 / 7.0 * vt / A)
         };
-        rep.checks.push(Check::new(format!("oblique, {regime} (friction {mu_f}): tangential velocity after, m/s"), want_v, s.translational(0).x, 0.01, "1 % (seed eqs. 55-58, short contact)"));
-        rep.checks.push(Check::new(format!("oblique, {regime} (friction {mu_f}): spin after, rad/s"), want_w, s.angular(0).y, 0.01, "1 %"));
+        rep.checks.push(Check::new(
+            format!("oblique, {regime} (friction {mu_f}): tangential velocity after, m/s"),
+            want_v,
+            s.translational(0).x,
+            0.01,
+            "1 % (seed eqs. 55-58, short contact)",
+        ));
+        rep.checks.push(Check::new(
+            format!("oblique, {regime} (friction {mu_f}): spin after, rad/s"),
+            want_w,
+            s.angular(0).y,
+            0.01,
+            "1 %",
+        ));
     }
     rep
 }

@@ -28,7 +28,11 @@ fn run(model: &str, dt: f64, steps: usize, gravity: bool) -> Vec<(f64, f64, f64)
         format!("particles.0.torque=[0.0, 0.0, {T:e}]"),
     ];
     if gravity {
-        sets = vec![format!("hydrodynamics.model={model:?}"), format!("integrator.dt={dt:e}"), "gravity.acceleration=[0.0, 0.0, -9.81]".into()];
+        sets = vec![
+            format!("hydrodynamics.model={model:?}"),
+            format!("integrator.dt={dt:e}"),
+            "gravity.acceleration=[0.0, 0.0, -9.81]".into(),
+        ];
     }
     let sc = scene("single_sphere", &sets);
     let mut sim = simulation(&sc);
@@ -52,11 +56,7 @@ pub fn stokes_drag(_effort: Effort, out: Option<&Path>) -> Report {
         let dt = 0.1 * tau;
         let traj = run(model, dt, 400, false);
         let worst = |f: &dyn Fn(usize) -> f64, g: &dyn Fn(&(f64, f64, f64)) -> f64| {
-            traj.iter()
-                .take(100)
-                .enumerate()
-                .map(|(n, s)| (g(s) - f(n + 1)).abs() / f(n + 1).abs())
-                .fold(0.0, f64::max)
+            traj.iter().take(100).enumerate().map(|(n, s)| (g(s) - f(n + 1)).abs() / f(n + 1).abs()).fold(0.0, f64::max)
         };
         let disc = |n: usize| u_inf * (1.0 - (1.0 + dt / tau).powi(-(n as i32)));
         let disc_r = |n: usize| w_inf * (1.0 - (1.0 + dt / tau_r).powi(-(n as i32)));
@@ -75,8 +75,20 @@ pub fn stokes_drag(_effort: Effort, out: Option<&Path>) -> Report {
             "round-off",
         ));
         let last = traj.last().expect("steps");
-        rep.checks.push(Check::new(format!("{model}: terminal U = F/(6 pi mu a), m/s"), u_inf, last.0, ROUNDOFF, "round-off"));
-        rep.checks.push(Check::new(format!("{model}: terminal W = T/(8 pi mu a^3), rad/s"), w_inf, last.2, ROUNDOFF, "round-off"));
+        rep.checks.push(Check::new(
+            format!("{model}: terminal U = F/(6 pi mu a), m/s"),
+            u_inf,
+            last.0,
+            ROUNDOFF,
+            "round-off",
+        ));
+        rep.checks.push(Check::new(
+            format!("{model}: terminal W = T/(8 pi mu a^3), rad/s"),
+            w_inf,
+            last.2,
+            ROUNDOFF,
+            "round-off",
+        ));
         let settle = run(model, 10.0 * tau, 50, true);
         let us = -2.0 * (RHO - RHO_F) * 9.81 * A * A / (9.0 * MU);
         rep.checks.push(Check::new(
@@ -94,8 +106,11 @@ pub fn stokes_drag(_effort: Effort, out: Option<&Path>) -> Report {
         for (ratio, label) in [(0.1, "dt = 0.1 tau"), (1.0, "dt = tau")] {
             let dt = ratio * tau;
             let n = (5.0 / ratio) as usize;
-            let sim: Vec<(f64, f64)> =
-                run("free-draining", dt, n, false).iter().enumerate().map(|(k, s)| ((k + 1) as f64 * ratio, s.0 / u_inf)).collect();
+            let sim: Vec<(f64, f64)> = run("free-draining", dt, n, false)
+                .iter()
+                .enumerate()
+                .map(|(k, s)| ((k + 1) as f64 * ratio, s.0 / u_inf))
+                .collect();
             let disc: Vec<(f64, f64)> =
                 (0..=n).map(|k| (k as f64 * ratio, 1.0 - (1.0 + ratio).powi(-(k as i32)))).collect();
             series.push(Series::new(format!("drag-implicit, {label}"), sim, Style::Points));

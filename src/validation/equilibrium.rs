@@ -51,7 +51,13 @@ pub fn reference() -> [f64; NB] {
     let mut frac = [0.0; NB];
     for i in 0..=n {
         let r = lo + h * i as f64;
-        let w = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+        let w = if i == 0 || i == n {
+            1.0
+        } else if i % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
         frac[bin((r - 2.0 * A) / A)] += w * density(r);
     }
     outside_contact(frac)
@@ -153,7 +159,8 @@ pub struct Ensemble {
 
 /// `runs` independent runs of `steps` steps each, in parallel; seeds `seed0..seed0 + runs`.
 pub fn ensemble(setup: &Setup, runs: usize, steps: usize, seed0: u64) -> Result<Ensemble, FailureKind> {
-    let out: Result<Vec<([f64; NB], f64)>, FailureKind> = (0..runs as u64).into_par_iter().map(|s| run(setup, seed0 + s, steps)).collect();
+    let out: Result<Vec<([f64; NB], f64)>, FailureKind> =
+        (0..runs as u64).into_par_iter().map(|s| run(setup, seed0 + s, steps)).collect();
     let out = out?;
     let (mut mean, mut se) = ([0.0; NB], [0.0; NB]);
     for b in 0..NB {
@@ -194,14 +201,27 @@ pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
     let cases: &[(&str, f64)] = if effort == Effort::Quick {
         &[("drag-implicit", 10.0), ("exponential", 0.1), ("overdamped", 10.0)]
     } else {
-        &[("drag-implicit", 0.1), ("drag-implicit", 10.0), ("exponential", 0.1), ("exponential", 10.0), ("overdamped", 10.0)]
+        &[
+            ("drag-implicit", 0.1),
+            ("drag-implicit", 10.0),
+            ("exponential", 0.1),
+            ("exponential", 10.0),
+            ("overdamped", 10.0),
+        ]
     };
     for (ci, &(scheme, ratio)) in cases.iter().enumerate() {
         let name = if scheme == "overdamped" { scheme.to_string() } else { format!("{scheme} dt/tau = {ratio}") };
         match ensemble(&Setup::new(scheme, ratio), runs, steps, 1000 * (ci as u64 + 1)) {
             Ok(e) => {
                 for b in 1..NB {
-                    rep.checks.push(Check::within_se(format!("{name}: fraction {}", label(b)), reference[b], e.mean[b], e.se[b], k, &samples));
+                    rep.checks.push(Check::within_se(
+                        format!("{name}: fraction {}", label(b)),
+                        reference[b],
+                        e.mean[b],
+                        e.se[b],
+                        k,
+                        &samples,
+                    ));
                 }
                 rep.notes.push(format!(
                     "{name}: overlapping {:.5} +- {:.5} of the time against {:.5} ({:+.1} SE)",
@@ -215,7 +235,8 @@ pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
         }
     }
     // documented negative cases: without the correction the pair piles up at contact
-    let negative: &[&str] = if effort == Effort::Quick { &["drag-implicit"] } else { &["drag-implicit", "exponential", "overdamped"] };
+    let negative: &[&str] =
+        if effort == Effort::Quick { &["drag-implicit"] } else { &["drag-implicit", "exponential", "overdamped"] };
     for (ci, &scheme) in negative.iter().enumerate() {
         match ensemble(&Setup::new(scheme, 10.0).drift(false), runs, steps, 50_000 + 1000 * ci as u64) {
             Ok(e) => {
@@ -237,7 +258,13 @@ pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
                     "negative case: the error must be visible",
                 ));
             }
-            Err(f) => rep.checks.push(Check::new(format!("{scheme} without correction: ran ({f:?})"), 1.0, 0.0, 0.0, "must not fail")),
+            Err(f) => rep.checks.push(Check::new(
+                format!("{scheme} without correction: ran ({f:?})"),
+                1.0,
+                0.0,
+                0.0,
+                "must not fail",
+            )),
         }
     }
     if effort == Effort::Full {
@@ -245,7 +272,13 @@ pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
     }
     // explicit: lubrication stiffens the relative mode far beyond tau; the run must be refused
     let refused = matches!(run(&Setup::new("explicit", 0.1), 7, steps), Err(FailureKind::Unstable { .. }));
-    rep.checks.push(Check::new("explicit at dt/tau = 0.1 is refused (lubrication's stiff mode)", 1.0, if refused { 1.0 } else { 0.0 }, 0.0, "stability error expected"));
+    rep.checks.push(Check::new(
+        "explicit at dt/tau = 0.1 is refused (lubrication's stiff mode)",
+        1.0,
+        if refused { 1.0 } else { 0.0 },
+        0.0,
+        "stability error expected",
+    ));
     rep
 }
 
@@ -256,7 +289,8 @@ fn overlap_convergence(rep: &mut Report, boltzmann: f64, runs: usize, steps: usi
     let dt = scene("pair_trap", &[]).integrator.dt;
     let mut excess = Vec::new();
     for (k, div) in [1usize, 4, 16].into_iter().enumerate() {
-        let setup = Setup { extra: vec![format!("integrator.dt={:e}", dt / div as f64)], ..Setup::new("overdamped", 0.1) };
+        let setup =
+            Setup { extra: vec![format!("integrator.dt={:e}", dt / div as f64)], ..Setup::new("overdamped", 0.1) };
         match ensemble(&setup, runs, steps * div, 70_000 + 1000 * k as u64) {
             Ok(e) => {
                 rep.notes.push(format!(
@@ -270,7 +304,13 @@ fn overlap_convergence(rep: &mut Report, boltzmann: f64, runs: usize, steps: usi
                 excess.push(e.mean[0] - boltzmann);
             }
             Err(f) => {
-                rep.checks.push(Check::new(format!("overdamped at dt / {div}: ran ({f:?})"), 1.0, 0.0, 0.0, "must not fail"));
+                rep.checks.push(Check::new(
+                    format!("overdamped at dt / {div}: ran ({f:?})"),
+                    1.0,
+                    0.0,
+                    0.0,
+                    "must not fail",
+                ));
                 return;
             }
         }

@@ -40,8 +40,15 @@ pub struct Check {
 }
 
 impl Check {
-    pub fn new(quantity: impl Into<String>, reference: f64, result: f64, tolerance: f64, basis: impl Into<String>) -> Self {
-        let error = if reference != 0.0 { (result - reference).abs() / reference.abs() } else { (result - reference).abs() };
+    pub fn new(
+        quantity: impl Into<String>,
+        reference: f64,
+        result: f64,
+        tolerance: f64,
+        basis: impl Into<String>,
+    ) -> Self {
+        let error =
+            if reference != 0.0 { (result - reference).abs() / reference.abs() } else { (result - reference).abs() };
         Check { quantity: quantity.into(), reference, result, error, tolerance, basis: basis.into() }
     }
     /// A statistical check: passes within `k` standard errors `se` of the reference.
@@ -81,19 +88,59 @@ type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
 pub const CASES: [(&str, &str, CaseFn); 13] = [
-    ("stokes_drag", "terminal velocity, angular velocity and settling of one sphere; discrete relaxation", drag::stokes_drag),
+    (
+        "stokes_drag",
+        "terminal velocity, angular velocity and settling of one sphere; discrete relaxation",
+        drag::stokes_drag,
+    ),
     ("rpy_pair", "velocities of two unequal spheres, one pushed or twisted, against the RPY tensors", pair::rpy_pair),
     ("rpy_positive_definite", "regularised RPY stays positive definite with overlaps", pair::positive_definite),
     ("stokes_einstein", "translational and rotational diffusion coefficients", ou::stokes_einstein),
-    ("ou_process", "equipartition, velocity autocorrelation and MSD against the OU process for dt/tau = 0.01..100", ou::ou_process),
-    ("schemes", "explicit, drag-implicit, exponential, overdamped on free spheres: temperature, diffusion, failures", ou::schemes),
-    ("deterministic_limit", "settling doublet at kT = 0: every inertial scheme converges, order measured", ou::deterministic_limit),
-    ("coupled_diffusion", "cross-correlated displacements of two spheres against 2 kT M_ij t", coupled::coupled_diffusion),
-    ("two_spheres", "exact two-sphere hydrodynamics: Stimson-Jeffery, Brenner, JO series, broadside", nearfield::two_spheres),
-    ("batchelor_mobility", "Batchelor's pair mobility functions from the inverted pair resistance", nearfield::batchelor),
-    ("contact", "Hertz impacts, viscoelastic restitution, friction, sub-stepping, Newton's third law", contact::impacts),
-    ("pair_equilibrium", "Brownian pair with lubrication and contact: Boltzmann gap distribution per scheme, drift correction", equilibrium::pair_equilibrium),
-    ("three_spheres", "three settling spheres: symmetry, and rpy vs rpy+lubrication vs lubrication", nearfield::three_spheres),
+    (
+        "ou_process",
+        "equipartition, velocity autocorrelation and MSD against the OU process for dt/tau = 0.01..100",
+        ou::ou_process,
+    ),
+    (
+        "schemes",
+        "explicit, drag-implicit, exponential, overdamped on free spheres: temperature, diffusion, failures",
+        ou::schemes,
+    ),
+    (
+        "deterministic_limit",
+        "settling doublet at kT = 0: every inertial scheme converges, order measured",
+        ou::deterministic_limit,
+    ),
+    (
+        "coupled_diffusion",
+        "cross-correlated displacements of two spheres against 2 kT M_ij t",
+        coupled::coupled_diffusion,
+    ),
+    (
+        "two_spheres",
+        "exact two-sphere hydrodynamics: Stimson-Jeffery, Brenner, JO series, broadside",
+        nearfield::two_spheres,
+    ),
+    (
+        "batchelor_mobility",
+        "Batchelor's pair mobility functions from the inverted pair resistance",
+        nearfield::batchelor,
+    ),
+    (
+        "contact",
+        "Hertz impacts, viscoelastic restitution, friction, sub-stepping, Newton's third law",
+        contact::impacts,
+    ),
+    (
+        "pair_equilibrium",
+        "Brownian pair with lubrication and contact: Boltzmann gap distribution per scheme, drift correction",
+        equilibrium::pair_equilibrium,
+    ),
+    (
+        "three_spheres",
+        "three settling spheres: symmetry, and rpy vs rpy+lubrication vs lubrication",
+        nearfield::three_spheres,
+    ),
 ];
 
 /// A validation scene from `validation/NAME.toml` with overrides.
@@ -136,7 +183,11 @@ pub fn run_cases(names: &[String], effort: Effort, out: Option<&Path>, progress:
         let t = std::time::Instant::now();
         let mut r = f(effort, out);
         r.notes.push(format!("wall time {:.1} s", t.elapsed().as_secs_f64()));
-        bar.println(format!("{name}: {} ({:.1} s)", if r.passed() { "pass" } else { "FAIL" }, t.elapsed().as_secs_f64()));
+        bar.println(format!(
+            "{name}: {} ({:.1} s)",
+            if r.passed() { "pass" } else { "FAIL" },
+            t.elapsed().as_secs_f64()
+        ));
         bar.inc(1);
         reports.push(r);
     }
@@ -151,7 +202,14 @@ pub fn markdown(reports: &[Report]) -> String {
         for c in &r.checks {
             s.push_str(&format!(
                 "| {} | {} | {:.6e} | {:.6e} | {:.2e} | {:.2e} | {} | {} |\n",
-                r.name, c.quantity.replace('|', "\\|"), c.reference, c.result, c.error, c.tolerance, if c.pass() { "yes" } else { "**NO**" }, c.basis
+                r.name,
+                c.quantity.replace('|', "\\|"),
+                c.reference,
+                c.result,
+                c.error,
+                c.tolerance,
+                if c.pass() { "yes" } else { "**NO**" },
+                c.basis
             ));
         }
     }

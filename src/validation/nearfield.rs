@@ -38,7 +38,8 @@ pub fn velocities(model: &str, a0: f64, a1: f64, x1: Vector3<f64>, q: [Vector3<f
     // dt = 1 s is ~1e7 tau for micron spheres in water: the step returns R^-1 Q to 1e-7 or better;
     // use 1e10 tau explicitly
     let tau = 2.0 * 1000.0 * a0.max(a1).powi(2) / (9.0 * MU);
-    let sc = Scene::parse(&text, "validation/two_spheres", &[format!("integrator.dt={:e}", 1e10 * tau)]).expect("scene");
+    let sc =
+        Scene::parse(&text, "validation/two_spheres", &[format!("integrator.dt={:e}", 1e10 * tau)]).expect("scene");
     let mut sim = sc.simulation();
     sim.step().expect("two-sphere step");
     let s = &sim.system.state;
@@ -48,7 +49,9 @@ pub fn velocities(model: &str, a0: f64, a1: f64, x1: Vector3<f64>, q: [Vector3<f
 /// Stimson & Jeffery (1926): drag factor of two equal spheres moving together along their line of centres,
 /// bispherical series with `cosh alpha = r / (2a)`.
 pub fn stimson_jeffery(r_over_a: f64) -> f64 {
-    bispherical(r_over_a, |e, k, sh, sh2| 1.0 - ((1.0 - e).powi(2) - k * k * sh * sh * e) / ((1.0 - e * e) + k * sh2 * e))
+    bispherical(r_over_a, |e, k, sh, sh2| {
+        1.0 - ((1.0 - e).powi(2) - k * k * sh * sh * e) / ((1.0 - e * e) + k * sh2 * e)
+    })
 }
 
 /// Brenner (1961) / Maude (1961): drag factor of two equal spheres approaching each other with equal and
@@ -57,7 +60,9 @@ pub fn stimson_jeffery(r_over_a: f64) -> f64 {
 /// sphere-plane formula of PHYSICS.md §8: the mid-plane between approaching spheres is free of shear
 /// stress, not a no-slip wall; near contact this gives `1/(2 xi)`, the plane `2/xi`.)
 pub fn brenner(r_over_a: f64) -> f64 {
-    bispherical(r_over_a, |e, k, sh, sh2| ((1.0 + e).powi(2) + k * k * sh * sh * e) / ((1.0 - e * e) - k * sh2 * e) - 1.0)
+    bispherical(r_over_a, |e, k, sh, sh2| {
+        ((1.0 + e).powi(2) + k * k * sh * sh * e) / ((1.0 - e * e) - k * sh2 * e) - 1.0
+    })
 }
 
 /// `4/3 sinh a sum_n n(n+1)/((2n-1)(2n+3)) g_n`, where `g` receives `e = exp(-(2n+1) a)`, `k = 2n+1`,
@@ -103,7 +108,11 @@ pub fn two_spheres(effort: Effort, out: Option<&Path>) -> Report {
     let f = 1e-12;
     let trunc = 1e-4;
     let basis = "series truncation 5e-5 + O(tau/dt)";
-    let ratios: &[f64] = if effort == Effort::Quick { &[2.0001, 2.001, 2.01, 2.1, 2.5, 4.0, 10.0] } else { &[2.0001, 2.0003, 2.001, 2.003, 2.01, 2.03, 2.1, 2.3, 2.5, 3.0, 4.0, 6.0, 10.0] };
+    let ratios: &[f64] = if effort == Effort::Quick {
+        &[2.0001, 2.001, 2.01, 2.1, 2.5, 4.0, 10.0]
+    } else {
+        &[2.0001, 2.0003, 2.001, 2.003, 2.01, 2.03, 2.1, 2.3, 2.5, 3.0, 4.0, 6.0, 10.0]
+    };
     for &ro in ratios {
         let x1 = Vector3::new(ro * A, 0.0, 0.0);
         let fx = Vector3::new(f, 0.0, 0.0);
@@ -169,7 +178,12 @@ pub fn two_spheres(effort: Effort, out: Option<&Path>) -> Report {
     for (a1, ro) in [(A, 2.01), (A, 3.0), (2.0 * A, 3.5 * A / A)] {
         let r = ro * A.max(a1) * if a1 == A { 1.0 } else { 1.0 };
         let x1 = Vector3::new(r, 0.0, 0.0);
-        let q = [Vector3::new(0.0, f, 0.0), Vector3::new(0.0, 0.0, 3e-19), Vector3::new(0.0, -0.5 * f, 0.2 * f), Vector3::new(1e-19, 0.0, -2e-19)];
+        let q = [
+            Vector3::new(0.0, f, 0.0),
+            Vector3::new(0.0, 0.0, 3e-19),
+            Vector3::new(0.0, -0.5 * f, 0.2 * f),
+            Vector3::new(1e-19, 0.0, -2e-19),
+        ];
         let u = velocities("rpy+lubrication", A, a1, x1, q);
         let xi = 2.0 * (r - A - a1) / (A + a1);
         let m = exact_pair(&ScalarCache::default(), A, a1, &-x1, xi, MU);
@@ -251,10 +265,34 @@ pub fn batchelor(_effort: Effort, _out: Option<&Path>) -> Report {
         let v = velocities("rpy+lubrication", A, A, x1, [Vector3::new(0.0, f, 0.0), z, z, z]);
         let t = 1.0 / rho;
         let label = "next term of the far-field series, bound 30 rho^-n";
-        rep.checks.push(Check::new(format!("rho = {rho}: A11 - 1"), -15.0 / 4.0 * t.powi(4), u[0].x / unit - 1.0, 30.0 * t.powi(6) / (15.0 / 4.0 * t.powi(4)), label));
-        rep.checks.push(Check::new(format!("rho = {rho}: A12"), 1.5 * t - t.powi(3), u[2].x / unit, 30.0 * t.powi(7) / (1.5 * t), label));
-        rep.checks.push(Check::new(format!("rho = {rho}: B11 - 1"), -17.0 / 16.0 * t.powi(6), v[0].y / unit - 1.0, 30.0 * t.powi(8) / (17.0 / 16.0 * t.powi(6)), label));
-        rep.checks.push(Check::new(format!("rho = {rho}: B12"), 0.75 * t + 0.5 * t.powi(3), v[2].y / unit, 30.0 * t.powi(7) / (0.75 * t), label));
+        rep.checks.push(Check::new(
+            format!("rho = {rho}: A11 - 1"),
+            -15.0 / 4.0 * t.powi(4),
+            u[0].x / unit - 1.0,
+            30.0 * t.powi(6) / (15.0 / 4.0 * t.powi(4)),
+            label,
+        ));
+        rep.checks.push(Check::new(
+            format!("rho = {rho}: A12"),
+            1.5 * t - t.powi(3),
+            u[2].x / unit,
+            30.0 * t.powi(7) / (1.5 * t),
+            label,
+        ));
+        rep.checks.push(Check::new(
+            format!("rho = {rho}: B11 - 1"),
+            -17.0 / 16.0 * t.powi(6),
+            v[0].y / unit - 1.0,
+            30.0 * t.powi(8) / (17.0 / 16.0 * t.powi(6)),
+            label,
+        ));
+        rep.checks.push(Check::new(
+            format!("rho = {rho}: B12"),
+            0.75 * t + 0.5 * t.powi(3),
+            v[2].y / unit,
+            30.0 * t.powi(7) / (0.75 * t),
+            label,
+        ));
     }
     for xi in [1e-4, 1e-3] {
         let x1 = Vector3::new((2.0 + xi) * A, 0.0, 0.0);
@@ -269,7 +307,10 @@ pub fn batchelor(_effort: Effort, _out: Option<&Path>) -> Report {
             "O(xi ln(1/xi)) correction of the contact limit",
         ));
         let v = velocities("rpy+lubrication", A, A, x1, [Vector3::new(0.0, f, 0.0), z, z, z]);
-        rep.notes.push(format!("H = B11 - B12 at xi = {xi:e}: {:.4} (tends to 0.401 only like 1/ln(1/xi))", (v[0].y - v[2].y) / unit));
+        rep.notes.push(format!(
+            "H = B11 - B12 at xi = {xi:e}: {:.4} (tends to 0.401 only like 1/ln(1/xi))",
+            (v[0].y - v[2].y) / unit
+        ));
     }
     rep
 }
@@ -284,14 +325,20 @@ pub fn three_spheres(_effort: Effort, _out: Option<&Path>) -> Report {
     let (a, gap) = (A, 0.01 * A);
     let d = 2.0 * a + gap;
     let line = [Vector3::new(-d, 0.0, 0.0), Vector3::zeros(), Vector3::new(d, 0.0, 0.0)];
-    let tri = [Vector3::new(0.0, d / 3f64.sqrt(), 0.0), Vector3::new(-0.5 * d, -d / (2.0 * 3f64.sqrt()), 0.0), Vector3::new(0.5 * d, -d / (2.0 * 3f64.sqrt()), 0.0)];
+    let tri = [
+        Vector3::new(0.0, d / 3f64.sqrt(), 0.0),
+        Vector3::new(-0.5 * d, -d / (2.0 * 3f64.sqrt()), 0.0),
+        Vector3::new(0.5 * d, -d / (2.0 * 3f64.sqrt()), 0.0),
+    ];
     let configs: [(&str, [Vector3<f64>; 3], Vector3<f64>); 3] = [
         ("line, broadside", line, Vector3::new(0.0, 0.0, -1.0)),
         ("line, axial", line, Vector3::new(-1.0, 0.0, 0.0)),
         ("triangle, normal to its plane", tri, Vector3::new(0.0, 0.0, -1.0)),
     ];
     let us = 2.0 * 1500.0 * 9.81 * a * a / (9.0 * MU);
-    let mut table = String::from("| configuration | free-draining | rpy | rpy+lubrication | lubrication |\n|---|---|---|---|---|\n");
+    let mut table = String::from(
+        "| configuration | free-draining | rpy | rpy+lubrication | lubrication |\n|---|---|---|---|---|\n",
+    );
     let mut speeds = std::collections::HashMap::new();
     for (name, x, g) in configs {
         let mut row = format!("| {name} |");
@@ -313,8 +360,18 @@ pub fn three_spheres(_effort: Effort, _out: Option<&Path>) -> Report {
             let mean = v.iter().sum::<f64>() / 3.0;
             row.push_str(&format!(" {mean:.5} |"));
             speeds.insert((name, model), mean);
-            let (sym, what) = if name.starts_with("triangle") { ((v[0] - v[1]).abs().max((v[1] - v[2]).abs()), "all three equal") } else { ((v[0] - v[2]).abs(), "outer two equal") };
-            rep.checks.push(Check::new(format!("{name}, {model}: symmetry ({what}), |dU|/U_s"), 0.0, sym, 1e-9, "round-off"));
+            let (sym, what) = if name.starts_with("triangle") {
+                ((v[0] - v[1]).abs().max((v[1] - v[2]).abs()), "all three equal")
+            } else {
+                ((v[0] - v[2]).abs(), "outer two equal")
+            };
+            rep.checks.push(Check::new(
+                format!("{name}, {model}: symmetry ({what}), |dU|/U_s"),
+                0.0,
+                sym,
+                1e-9,
+                "round-off",
+            ));
             match model {
                 "rpy" | "rpy+lubrication" => rep.checks.push(Check::new(
                     format!("{name}, {model}: falls faster than one sphere (1 = yes)"),
@@ -325,7 +382,13 @@ pub fn three_spheres(_effort: Effort, _out: Option<&Path>) -> Report {
                 )),
                 // singular terms resist only relative motion: a rigidly translating cluster feels Stokes drag
                 // alone, the known blind spot of pairwise lubrication models
-                "lubrication" => rep.checks.push(Check::new(format!("{name}, lubrication: U / U_s (rigid motion feels no lubrication)"), 1.0, mean, 1e-9, "exact for the model")),
+                "lubrication" => rep.checks.push(Check::new(
+                    format!("{name}, lubrication: U / U_s (rigid motion feels no lubrication)"),
+                    1.0,
+                    mean,
+                    1e-9,
+                    "exact for the model",
+                )),
                 _ => {}
             }
         }
@@ -334,7 +397,13 @@ pub fn three_spheres(_effort: Effort, _out: Option<&Path>) -> Report {
     }
     for model in ["rpy", "rpy+lubrication"] {
         let ok = speeds[&("line, axial", model)] > speeds[&("line, broadside", model)];
-        rep.checks.push(Check::new(format!("{model}: a line falls faster along its axis than broadside (1 = yes)"), 1.0, f64::from(u8::from(ok)), 0.0, "physics (slender-body drag anisotropy)"));
+        rep.checks.push(Check::new(
+            format!("{model}: a line falls faster along its axis than broadside (1 = yes)"),
+            1.0,
+            f64::from(u8::from(ok)),
+            0.0,
+            "physics (slender-body drag anisotropy)",
+        ));
     }
     rep.notes.push(format!("mean settling speed / isolated Stokes speed, gaps 0.01 a:\n\n{table}"));
     rep

@@ -54,7 +54,10 @@ struct Ensemble {
 
 fn ensemble(effort: Effort, dt: f64, seed: u64) -> Ensemble {
     let count = if effort == Effort::Quick { "[6, 6, 6]" } else { "[10, 10, 10]" };
-    let sc = scene("ensemble", &[format!("integrator.dt={dt:e}"), format!("lattice.0.count={count}"), format!("integrator.seed={seed}")]);
+    let sc = scene(
+        "ensemble",
+        &[format!("integrator.dt={dt:e}"), format!("lattice.0.count={count}"), format!("integrator.seed={seed}")],
+    );
     let sim = simulation(&sc);
     let n = sim.system.len();
     let m = 4.0 / 3.0 * PI * A.powi(3) * RHO;
@@ -133,8 +136,22 @@ pub fn ou_process(effort: Effort, out: Option<&Path>) -> Report {
         let per = |v: &[f64], c: usize| v.iter().map(|x| x / c as f64).collect::<Vec<_>>();
         let (mt, set) = mean_se(&per(&et, steps));
         let (mr, ser) = mean_se(&per(&er, steps));
-        rep.checks.push(Check::within_se(format!("dt/tau = {ratio}: T_trans / T (discrete 1/(1 + dt/2tau))"), variance_ratio(ratio), mt, set, k, &label));
-        rep.checks.push(Check::within_se(format!("dt/tau = {ratio}: T_rot / T (discrete 1/(1 + dt/2tau_r))"), variance_ratio(ratio_r), mr, ser, k, &label));
+        rep.checks.push(Check::within_se(
+            format!("dt/tau = {ratio}: T_trans / T (discrete 1/(1 + dt/2tau))"),
+            variance_ratio(ratio),
+            mt,
+            set,
+            k,
+            &label,
+        ));
+        rep.checks.push(Check::within_se(
+            format!("dt/tau = {ratio}: T_rot / T (discrete 1/(1 + dt/2tau_r))"),
+            variance_ratio(ratio_r),
+            mr,
+            ser,
+            k,
+            &label,
+        ));
         equi.0.push((ratio, mt));
         equi.1.push((ratio, mr));
         let (mv, sev) = mean_se(&per(&vacf.0, vacf.1));
@@ -170,8 +187,16 @@ pub fn ou_process(effort: Effort, out: Option<&Path>) -> Report {
         let series = vec![
             Series::new("T_trans/T, drag-implicit", equi.0.clone(), Style::Points),
             Series::new("T_rot/T, drag-implicit", equi.1.clone(), Style::Points),
-            Series::new("discrete exact 1/(1 + dt/2tau)", xs.iter().map(|&x| (x, variance_ratio(x))).collect(), Style::Line),
-            Series::new("discrete exact, rotation (tau_r = 0.3 tau)", xs.iter().map(|&x| (x, variance_ratio(x / 0.3))).collect(), Style::Dashed),
+            Series::new(
+                "discrete exact 1/(1 + dt/2tau)",
+                xs.iter().map(|&x| (x, variance_ratio(x))).collect(),
+                Style::Line,
+            ),
+            Series::new(
+                "discrete exact, rotation (tau_r = 0.3 tau)",
+                xs.iter().map(|&x| (x, variance_ratio(x / 0.3))).collect(),
+                Style::Dashed,
+            ),
             Series::new("continuous: 1", xs.iter().map(|&x| (x, 1.0)).collect(), Style::Dashed),
         ];
         let axes = Axes {
@@ -184,8 +209,16 @@ pub fn ou_process(effort: Effort, out: Option<&Path>) -> Report {
         plot(&mut rep, dir, "ou_equipartition.png", &axes, &series);
         let ts: Vec<f64> = (0..=80).map(|i| 10f64.powf(-2.0 + i as f64 * 0.08)).collect();
         let mut series = vec![
-            Series::new("continuous OU: 2 [t - tau (1 - exp(-t/tau))]", ts.iter().map(|&s| (s, msd_continuous(s))).collect(), Style::Line),
-            Series::new("ballistic (kT/m) t^2", ts.iter().filter(|&&s| s < 3.0).map(|&s| (s, s * s)).collect(), Style::Dashed),
+            Series::new(
+                "continuous OU: 2 [t - tau (1 - exp(-t/tau))]",
+                ts.iter().map(|&s| (s, msd_continuous(s))).collect(),
+                Style::Line,
+            ),
+            Series::new(
+                "ballistic (kT/m) t^2",
+                ts.iter().filter(|&&s| s < 3.0).map(|&s| (s, s * s)).collect(),
+                Style::Dashed,
+            ),
         ];
         series.extend(msd_series);
         let axes = Axes {
@@ -336,7 +369,14 @@ pub fn schemes(effort: Effort, _out: Option<&Path>) -> Report {
             let label = format!("{n} spheres x {window} steps");
             if let Some(want) = temperature_ratio(scheme, ratio) {
                 let (m, se) = mean_se(&temp.iter().map(|t| t / window as f64).collect::<Vec<_>>());
-                rep.checks.push(Check::within_se(format!("{scheme}, dt/tau = {ratio}: T_trans / T"), want, m, se, k, &label));
+                rep.checks.push(Check::within_se(
+                    format!("{scheme}, dt/tau = {ratio}: T_trans / T"),
+                    want,
+                    m,
+                    se,
+                    k,
+                    &label,
+                ));
             }
             // MSD over a lag of >= 20 tau: 2 D (t - tau) for inertial schemes (offset from the OU formula,
             // exact discrete offsets differ by O(dt)); overdamped: 2 D t.
@@ -360,7 +400,13 @@ pub fn schemes(effort: Effort, _out: Option<&Path>) -> Report {
     e.sim.integrator = crate::integrate::by_name("explicit").expect("scheme");
     e.sim.integrator.setup(&e.sim.system, &mut e.sim.hydro);
     let refused = matches!(e.sim.step(), Err(f) if matches!(f.kind, crate::simulation::FailureKind::Unstable { .. }));
-    rep.checks.push(Check::new("explicit at dt = 3 tau: refused with the stability error (1 = yes)", 1.0, f64::from(u8::from(refused)), 0.0, "dt lambda_max = 3 > 2"));
+    rep.checks.push(Check::new(
+        "explicit at dt = 3 tau: refused with the stability error (1 = yes)",
+        1.0,
+        f64::from(u8::from(refused)),
+        0.0,
+        "dt lambda_max = 3 > 2",
+    ));
     // overdamped misses the ballistic regime: MSD over one step of 0.1 tau is 2 D t instead of 2 D (t - tau (1 - e^-t/tau))
     let mut e = ensemble(Effort::Quick, 0.1 * tau, 11);
     e.sim.integrator = crate::integrate::by_name("overdamped").expect("scheme");
@@ -415,12 +461,32 @@ pub fn deterministic_limit(effort: Effort, _out: Option<&Path>) -> Report {
     let us = 2.0 * (rho - 1000.0) * 9.81 * a * a / (9.0 * MU);
     let tau = 2.0 * rho * a * a / (9.0 * MU);
     let travelled = 0.36 * us * DOUBLET_TAUS * tau;
-    let schemes: &[&str] = if effort == Effort::Quick { &["drag-implicit", "explicit"] } else { &["drag-implicit", "explicit", "exponential"] };
+    let schemes: &[&str] = if effort == Effort::Quick {
+        &["drag-implicit", "explicit"]
+    } else {
+        &["drag-implicit", "explicit", "exponential"]
+    };
     for &scheme in schemes {
-        let errs: Vec<f64> = [8.0, 16.0, 32.0, 64.0].iter().map(|&p| (doublet_end(scheme, p) - reference).norm() / travelled).collect();
+        let errs: Vec<f64> =
+            [8.0, 16.0, 32.0, 64.0].iter().map(|&p| (doublet_end(scheme, p) - reference).norm() / travelled).collect();
         let order = (errs[2] / errs[3]).log2();
-        rep.checks.push(Check::new(format!("{scheme}: position error at dt = tau/64, over the distance settled"), 0.0, errs[3], 0.01, "converging: below 1 % at tau/64"));
-        rep.checks.push(Check::new(format!("{scheme}: observed order between dt = tau/32 and tau/64 (errors {:.2e} ... {:.2e})", errs[0], errs[3]), 1.0, order, 0.25, "first-order schemes"));
+        rep.checks.push(Check::new(
+            format!("{scheme}: position error at dt = tau/64, over the distance settled"),
+            0.0,
+            errs[3],
+            0.01,
+            "converging: below 1 % at tau/64",
+        ));
+        rep.checks.push(Check::new(
+            format!(
+                "{scheme}: observed order between dt = tau/32 and tau/64 (errors {:.2e} ... {:.2e})",
+                errs[0], errs[3]
+            ),
+            1.0,
+            order,
+            0.25,
+            "first-order schemes",
+        ));
     }
     let od = doublet_end("overdamped", 8.0);
     rep.notes.push(format!(

@@ -6,8 +6,8 @@
 //! so with `dt = 1e10 tau` the velocities equal `M Q` to ~1e-9 relative.
 
 use super::{scene, simulation, Check, Effort, Report};
-use crate::hydro::mobility::assemble_rpy_lower;
 use crate::dense::symmetrized;
+use crate::hydro::mobility::assemble_rpy_lower;
 use faer::Mat;
 use nalgebra::{DMatrix, Vector3};
 use rand::{Rng, SeedableRng};
@@ -23,7 +23,8 @@ pub fn rpy_far(ai: f64, aj: f64, rij: Vector3<f64>, f: Vector3<f64>, t: Vector3<
     let r = rij.norm();
     let e = rij / r;
     let s = (ai * ai + aj * aj) / (r * r);
-    let u = ((1.0 + s / 3.0) * f + (1.0 - s) * e.dot(&f) * e) / (8.0 * PI * MU * r) + t.cross(&e) / (8.0 * PI * MU * r * r);
+    let u =
+        ((1.0 + s / 3.0) * f + (1.0 - s) * e.dot(&f) * e) / (8.0 * PI * MU * r) + t.cross(&e) / (8.0 * PI * MU * r * r);
     let w = f.cross(&e) / (8.0 * PI * MU * r * r) + (3.0 * e.dot(&t) * e - t) / (16.0 * PI * MU * r.powi(3));
     (u, w)
 }
@@ -65,18 +66,60 @@ pub fn rpy_pair(_effort: Effort, _out: Option<&Path>) -> Report {
         let got = one_step(x1, f, Vector3::zeros());
         let (u1, w1) = rpy_far(a1, a0, x1, f, Vector3::zeros());
         let u0 = f / (6.0 * PI * MU * a0);
-        rep.checks.push(Check::new(format!("r = {ratio} (a0+a1), F on 0: |U_0 - F/(6 pi mu a0)| / |U_0|"), 0.0, rel(got[0], u0), tol, basis));
-        rep.checks.push(Check::new(format!("r = {ratio} (a0+a1), F on 0: rel. error of U_1"), 0.0, rel(got[2], u1), tol, basis));
-        rep.checks.push(Check::new(format!("r = {ratio} (a0+a1), F on 0: rel. error of W_1"), 0.0, rel(got[3], w1), tol, basis));
-        rep.checks.push(Check::new(format!("r = {ratio} (a0+a1), F on 0: |W_0|, rad/s"), 0.0, got[1].norm(), 1e-9 * w1.norm(), basis));
+        rep.checks.push(Check::new(
+            format!("r = {ratio} (a0+a1), F on 0: |U_0 - F/(6 pi mu a0)| / |U_0|"),
+            0.0,
+            rel(got[0], u0),
+            tol,
+            basis,
+        ));
+        rep.checks.push(Check::new(
+            format!("r = {ratio} (a0+a1), F on 0: rel. error of U_1"),
+            0.0,
+            rel(got[2], u1),
+            tol,
+            basis,
+        ));
+        rep.checks.push(Check::new(
+            format!("r = {ratio} (a0+a1), F on 0: rel. error of W_1"),
+            0.0,
+            rel(got[3], w1),
+            tol,
+            basis,
+        ));
+        rep.checks.push(Check::new(
+            format!("r = {ratio} (a0+a1), F on 0: |W_0|, rad/s"),
+            0.0,
+            got[1].norm(),
+            1e-9 * w1.norm(),
+            basis,
+        ));
         // sphere 1 twisted
         let t = Vector3::new(1.0, 0.2, -0.7) * 1e-18;
         let got = one_step(x1, Vector3::zeros(), t);
         let (u0, w0) = rpy_far(a0, a1, -x1, Vector3::zeros(), t);
         let w1 = t / (8.0 * PI * MU * a1.powi(3));
-        rep.checks.push(Check::new(format!("r = {ratio} (a0+a1), T on 1: rel. error of U_0"), 0.0, rel(got[0], u0), tol, basis));
-        rep.checks.push(Check::new(format!("r = {ratio} (a0+a1), T on 1: rel. error of W_0"), 0.0, rel(got[1], w0), tol, basis));
-        rep.checks.push(Check::new(format!("r = {ratio} (a0+a1), T on 1: rel. error of W_1"), 0.0, rel(got[3], w1), tol, basis));
+        rep.checks.push(Check::new(
+            format!("r = {ratio} (a0+a1), T on 1: rel. error of U_0"),
+            0.0,
+            rel(got[0], u0),
+            tol,
+            basis,
+        ));
+        rep.checks.push(Check::new(
+            format!("r = {ratio} (a0+a1), T on 1: rel. error of W_0"),
+            0.0,
+            rel(got[1], w0),
+            tol,
+            basis,
+        ));
+        rep.checks.push(Check::new(
+            format!("r = {ratio} (a0+a1), T on 1: rel. error of W_1"),
+            0.0,
+            rel(got[3], w1),
+            tol,
+            basis,
+        ));
     }
     // PHYSICS.md §2 sign check: sphere j at the origin pushed down makes sphere i at +x spin with W_y < 0.
     let r = 6e-6;
@@ -134,8 +177,11 @@ pub fn positive_definite(effort: Effort, _out: Option<&Path>) -> Report {
         let n = rng.random_range(2..=8usize);
         let a: Vec<f64> = (0..n).map(|_| rng.random_range(0.5e-6..2.0e-6)).collect();
         let side = 2e-6 * (n as f64).cbrt();
-        let x: Vec<Vector3<f64>> =
-            (0..n).map(|_| Vector3::new(rng.random_range(0.0..side), rng.random_range(0.0..side), rng.random_range(0.0..side))).collect();
+        let x: Vec<Vector3<f64>> = (0..n)
+            .map(|_| {
+                Vector3::new(rng.random_range(0.0..side), rng.random_range(0.0..side), rng.random_range(0.0..side))
+            })
+            .collect();
         for i in 0..n {
             for j in 0..i {
                 overlapping_pairs += usize::from((x[i] - x[j]).norm() < a[i] + a[j]);
@@ -173,12 +219,21 @@ pub fn positive_definite(effort: Effort, _out: Option<&Path>) -> Report {
         ];
         let ev = eigenvalues(&naive_mobility(&x, &[a; 4]));
         let (lo, hi) = ev.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &v| (l.min(v), h.max(v)));
-        rep.notes.push(format!("far-field RPY inside overlap, tetrahedron edge {e} a: lambda_min / lambda_max = {:.3}", lo / hi));
+        rep.notes.push(format!(
+            "far-field RPY inside overlap, tetrahedron edge {e} a: lambda_min / lambda_max = {:.3}",
+            lo / hi
+        ));
         neg += usize::from(lo < 0.0);
         let mut m = Mat::zeros(24, 24);
         assemble_rpy_lower(m.as_mut(), &x, &[a; 4], MU);
         let lo = eigenvalues(&m).iter().cloned().fold(f64::INFINITY, f64::min);
-        rep.checks.push(Check::new(format!("regularised RPY, tetrahedron of edge {e} a: lambda_min > 0 (1 = yes)"), 1.0, f64::from(u8::from(lo > 0.0)), 0.0, "exact"));
+        rep.checks.push(Check::new(
+            format!("regularised RPY, tetrahedron of edge {e} a: lambda_min > 0 (1 = yes)"),
+            1.0,
+            f64::from(u8::from(lo > 0.0)),
+            0.0,
+            "exact",
+        ));
     }
     rep.checks.push(Check::new(
         "negative control: far-field RPY inside overlap, tetrahedra of edge 0.3-0.46 a, indefinite count",

@@ -32,7 +32,18 @@ impl Scalars {
         [self.xa11, self.xa12, self.ya11, self.ya12, self.yb11, self.yb12, self.xc11, self.xc12, self.yc11, self.yc12]
     }
     pub fn from_array(a: [f64; 10]) -> Self {
-        Scalars { xa11: a[0], xa12: a[1], ya11: a[2], ya12: a[3], yb11: a[4], yb12: a[5], xc11: a[6], xc12: a[7], yc11: a[8], yc12: a[9] }
+        Scalars {
+            xa11: a[0],
+            xa12: a[1],
+            ya11: a[2],
+            ya12: a[3],
+            yb11: a[4],
+            yb12: a[5],
+            xc11: a[6],
+            xc12: a[7],
+            yc11: a[8],
+            yc12: a[9],
+        }
     }
 }
 
@@ -99,10 +110,26 @@ fn sigma(j: usize, p: usize, k: usize) -> f64 {
     let kf = k as f64;
     match (j, p) {
         (0, _) => 1.0,
-        (1, 0) => if k == 0 { 0.0 } else { 2.0 / kf },
+        (1, 0) => {
+            if k == 0 {
+                0.0
+            } else {
+                2.0 / kf
+            }
+        }
         (1, 1) => 2.0 / kf,
-        (2, 0) => match k { 0 => 0.0, 2 => 1.0, _ => -4.0 / (kf * (kf - 2.0)) },
-        (2, 1) => if k == 1 { 4.0 } else { -4.0 / (kf * (kf - 2.0)) },
+        (2, 0) => match k {
+            0 => 0.0,
+            2 => 1.0,
+            _ => -4.0 / (kf * (kf - 2.0)),
+        },
+        (2, 1) => {
+            if k == 1 {
+                4.0
+            } else {
+                -4.0 / (kf * (kf - 2.0))
+            }
+        }
         _ => unreachable!(),
     }
 }
@@ -153,12 +180,19 @@ impl AtRatio {
             yc,
         ];
         let sing = singular(lambda);
-        let rem = std::array::from_fn(|f| {
-            let p = PARITY[f];
-            (0..=ORDER)
-                .map(|k| if k % 2 != p { 0.0 } else { e[f][k] - (0..3).map(|j| sing[f][j] * sigma(j, p, k)).sum::<f64>() })
-                .collect()
-        });
+        let rem =
+            std::array::from_fn(|f| {
+                let p = PARITY[f];
+                (0..=ORDER)
+                    .map(|k| {
+                        if k % 2 != p {
+                            0.0
+                        } else {
+                            e[f][k] - (0..3).map(|j| sing[f][j] * sigma(j, p, k)).sum::<f64>()
+                        }
+                    })
+                    .collect()
+            });
         AtRatio { lambda, sing, rem }
     }
 

@@ -250,11 +250,17 @@ mod tests {
             assert!(close(f(&xa, 2, l), 9.0 * l));
             assert!(close(f(&xa, 3, l), -4.0 * l + 27.0 * l * l - 4.0 * l.powi(3)));
             assert!(close(f(&xa, 4, l), -24.0 * l + 81.0 * l * l + 36.0 * l.powi(3)));
-            assert!(close(f(&xa, 6, l), 16.0 * l + 108.0 * l * l + 281.0 * l.powi(3) + 648.0 * l.powi(4) + 144.0 * l.powi(5)));
+            assert!(close(
+                f(&xa, 6, l),
+                16.0 * l + 108.0 * l * l + 281.0 * l.powi(3) + 648.0 * l.powi(4) + 144.0 * l.powi(5)
+            ));
             assert!(close(f(&ya, 1, l), 1.5 * l));
             assert!(close(f(&ya, 3, l), 2.0 * l + 3.375 * l * l + 2.0 * l.powi(3)));
             assert!(close(f(&ya, 4, l), 6.0 * l + 5.0625 * l * l + 18.0 * l.powi(3)));
-            assert!(close(f(&ya, 8, l), l * l * (279.0 + l * (532.625 + l * (493.62890625 + l * (-14.625 + l * (648.0 + l * 288.0)))))));
+            assert!(close(
+                f(&ya, 8, l),
+                l * l * (279.0 + l * (532.625 + l * (493.62890625 + l * (-14.625 + l * (648.0 + l * 288.0)))))
+            ));
             assert!(close(f(&xc11, 6, l), 64.0 * l.powi(3)));
             assert!(close(f(&xc11, 8, l), 768.0 * l.powi(5)));
             assert!(close(f(&xc11, 12, l), 4096.0 * l.powi(6) + 40960.0 * l.powi(9)));
