@@ -205,8 +205,11 @@ pub fn exponent(points: &[(f64, f64)], from: f64) -> Option<f64> {
     (sxx > 0.0).then(|| sxy / sxx)
 }
 
-/// The kernel series of a study, for the table and the chart: (name, flops as a function of n = 6N, times).
-pub fn series(rows: &[Kernels]) -> Vec<(&'static str, Option<fn(f64) -> f64>, Vec<(f64, f64)>)> {
+/// One kernel's series: name, flops as a function of n = 6N, and (n, seconds) points.
+pub type Series = (&'static str, Option<fn(f64) -> f64>, Vec<(f64, f64)>);
+
+/// The kernel series of a study, for the table and the chart.
+pub fn series(rows: &[Kernels]) -> Vec<Series> {
     let pick =
         |f: fn(&Kernels) -> Option<f64>| rows.iter().filter_map(|r| f(r).map(|t| (r.n as f64, t))).collect::<Vec<_>>();
     vec![

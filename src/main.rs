@@ -172,7 +172,7 @@ fn cmd_chart(out: &Path, quick: bool) -> Result<(), String> {
 }
 
 fn cmd_bench(sizes: &[usize], out: &Path) -> Result<(), String> {
-    if sizes.iter().any(|&n| n == 0) {
+    if sizes.contains(&0) {
         return Err("bench --sizes: particle numbers must be positive".into());
     }
     // the step of Brownian rpy+lubrication with its midpoint holds seven 6N x 6N matrices

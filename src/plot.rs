@@ -212,14 +212,12 @@ pub fn xy_chart(path: &Path, axes: &Axes, series: &[Series]) -> Result<(), Strin
     root.present().map_err(|e| e.to_string())
 }
 
+/// A segment of a force network: end points in data units and the force.
+pub type Segment = ((f64, f64), (f64, f64), f64);
+
 /// A force network: discs `(x, z, radius)` in data units and segments `((x1, z1), (x2, z2), force)`, drawn
 /// with widths proportional to the force.
-pub fn force_network(
-    path: &Path,
-    title: &str,
-    discs: &[(f64, f64, f64)],
-    segments: &[((f64, f64), (f64, f64), f64)],
-) -> Result<(), String> {
+pub fn force_network(path: &Path, title: &str, discs: &[(f64, f64, f64)], segments: &[Segment]) -> Result<(), String> {
     register_font();
     let x0 = discs.iter().map(|d| d.0 - d.2).fold(f64::INFINITY, f64::min);
     let x1 = discs.iter().map(|d| d.0 + d.2).fold(f64::NEG_INFINITY, f64::max);

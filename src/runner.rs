@@ -340,7 +340,6 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
         save(&sim, frames, "checkpoint-failed.json")?;
     }
     bar.finish_and_clear();
-    drop(write);
     if let (Some((_, system, records)), Some(c)) = (strongest, &sim.contact) {
         let fmax = records.iter().map(|r| r.normal).fold(0.0, f64::max);
         let segments: Vec<_> = records

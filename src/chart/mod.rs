@@ -93,7 +93,7 @@ fn free_spheres(scheme: &'static str, ratio: f64, out: &mut Vec<Point>) {
             }
             nv += 1;
         }
-        if (step - burn) % lag_x == 0 {
+        if (step - burn).is_multiple_of(lag_x) {
             if let Some(old) = &last_x {
                 for i in 0..n {
                     msd[i] += (s.positions[i] - old[i]).norm_squared() / 3.0;

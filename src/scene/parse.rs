@@ -258,7 +258,7 @@ fn read_walls(root: &Tab) -> Result<Vec<WallSpec>, SceneError> {
         let point = w.vec3_req("point", "a point of the plane, m")?;
         let n = w.vec3_req("normal", "normal pointing into the particles' region")?;
         let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
-        if !(len > 0.0) {
+        if len.is_nan() || len <= 0.0 {
             return Err(w.error("normal", "must be a non-zero vector"));
         }
         let material =
@@ -276,7 +276,7 @@ fn read_quaternion(p: &Tab) -> Result<[f64; 4], SceneError> {
         return Err(p.error(key, format!("expected 4 numbers [x, y, z, w], found {}", v.len())));
     }
     let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
-    if !(norm > 0.0) {
+    if norm.is_nan() || norm <= 0.0 {
         return Err(p.error(key, "a zero quaternion is not an orientation; use [0, 0, 0, 1] for none"));
     }
     Ok([v[0] / norm, v[1] / norm, v[2] / norm, v[3] / norm])

@@ -176,7 +176,7 @@ pub fn two_spheres(effort: Effort, out: Option<&Path>) -> Report {
     }
     // broadside translation and rotation through the solver, equal and unequal spheres
     for (a1, ro) in [(A, 2.01), (A, 3.0), (2.0 * A, 3.5 * A / A)] {
-        let r = ro * A.max(a1) * if a1 == A { 1.0 } else { 1.0 };
+        let r = ro * A.max(a1);
         let x1 = Vector3::new(r, 0.0, 0.0);
         let q = [
             Vector3::new(0.0, f, 0.0),
@@ -330,7 +330,8 @@ pub fn three_spheres(_effort: Effort, _out: Option<&Path>) -> Report {
         Vector3::new(-0.5 * d, -d / (2.0 * 3f64.sqrt()), 0.0),
         Vector3::new(0.5 * d, -d / (2.0 * 3f64.sqrt()), 0.0),
     ];
-    let configs: [(&str, [Vector3<f64>; 3], Vector3<f64>); 3] = [
+    type Config<'a> = (&'a str, [Vector3<f64>; 3], Vector3<f64>);
+    let configs: [Config; 3] = [
         ("line, broadside", line, Vector3::new(0.0, 0.0, -1.0)),
         ("line, axial", line, Vector3::new(-1.0, 0.0, 0.0)),
         ("triangle, normal to its plane", tri, Vector3::new(0.0, 0.0, -1.0)),

@@ -8,6 +8,7 @@
 //! - velocity autocorrelation `<u_n u_0> = Var a^n` (continuous: `(kT/m) exp(-t/tau)`);
 //! - with `x_n - x_0 = dt sum_{k=1..n} u_k`, `MSD_n = dt^2 Var [n + 2 a (n (1 - a) - (1 - a^n)) / (1 - a)^2]`,
 //!   whose slope is `2 dt^2 Var (1 + a) / (2 (1 - a)) = 2 (kT / zeta) dt`: long-time diffusion is exact.
+//!
 //! Every sphere of the free-draining ensemble is an independent sample: standard errors come from the
 //! spread of per-sphere time averages.
 

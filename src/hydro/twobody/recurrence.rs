@@ -77,7 +77,7 @@ impl Binomial {
         for i in 0..=n {
             t[i][0] = 1.0;
             for j in 1..=i {
-                t[i][j] = t[i - 1][j - 1] + if j <= i - 1 { t[i - 1][j] } else { 0.0 };
+                t[i][j] = t[i - 1][j - 1] + if j < i { t[i - 1][j] } else { 0.0 };
             }
         }
         Binomial(t)
