@@ -5,6 +5,7 @@ use crate::dense;
 use crate::forces;
 use crate::hydro::{mobility, Model};
 use crate::integrate::DragImplicit;
+use crate::integrate::Scheme;
 use crate::simulation::Simulation;
 use crate::system::{Fluid, Particle, State, System};
 use faer::linalg::matmul::matmul;
@@ -21,7 +22,8 @@ pub fn lattice_system(n: usize, temperature: f64) -> System {
         .collect();
     let particles = vec![Particle { radius: a, density: 1050.0, force: Vector3::zeros(), torque: Vector3::zeros() }; n];
     System {
-        fluid: Fluid { viscosity: 1e-3, density: 1000.0, temperature, velocity: Vector3::zeros() },
+        fluid: Fluid { viscosity: 1e-3, density: 1000.0, temperature },
+        flow: crate::flow::still(),
         gravity: Vector3::new(0.0, 0.0, -9.81),
         particles,
         state: State {
@@ -152,12 +154,12 @@ pub struct StepCost {
 }
 
 /// The steps measured at each size: (label, scheme, model).
-pub const STEPS: [(&str, &str, Model); 5] = [
-    ("drag-implicit rpy", "drag-implicit", Model::Rpy),
-    ("drag-implicit rpy+lubrication", "drag-implicit", Model::RpyLubrication),
-    ("explicit rpy", "explicit", Model::Rpy),
-    ("overdamped rpy", "overdamped", Model::Rpy),
-    ("exponential rpy", "exponential", Model::Rpy),
+pub const STEPS: [(&str, Scheme, Model); 5] = [
+    ("drag-implicit rpy", Scheme::DragImplicit, Model::Rpy),
+    ("drag-implicit rpy+lubrication", Scheme::DragImplicit, Model::RpyLubrication),
+    ("explicit rpy", Scheme::Explicit, Model::Rpy),
+    ("overdamped rpy", Scheme::Overdamped, Model::Rpy),
+    ("exponential rpy", Scheme::Exponential, Model::Rpy),
 ];
 
 /// Times one step of each entry of [`STEPS`] at `n` particles (the second step: the first sizes buffers).
@@ -165,25 +167,25 @@ pub fn steps(k: &Kernels) -> Vec<StepCost> {
     let n = k.n;
     let mut out = Vec::new();
     for (label, scheme, model) in STEPS {
-        if scheme == "exponential" && n > EXPONENTIAL_MAX_N {
+        if scheme == Scheme::Exponential && n > EXPONENTIAL_MAX_N {
             continue;
         }
         let sys = lattice_system(n, 298.15);
         let forces = forces::for_system(&sys);
-        let integ = crate::integrate::by_name(scheme).expect("scheme");
+        let integ = scheme.build();
         // explicit needs dt below its bound; the cost does not depend on dt
-        let dt = if scheme == "explicit" { 1e-8 } else { 1e-6 };
+        let dt = if scheme == Scheme::Explicit { 1e-8 } else { 1e-6 };
         let mut sim = Simulation::new(sys, model, Default::default(), forces, integ, dt, 1);
         sim.step().expect("benchmark step");
         let seconds = best(reps(n).min(3), || sim.step().expect("benchmark step"));
         let base = k.assembly + k.cholesky;
         let kernels = match (scheme, model) {
             // factor M, form S, factor S
-            ("drag-implicit", Model::Rpy) => base + k.gram + k.cholesky,
+            (Scheme::DragImplicit, Model::Rpy) => base + k.gram + k.cholesky,
             // factor M, invert, corrections, factor R, factor M_m + dt R; the midpoint: assemble, factor M,
             // invert, corrections, factor M_m + dt R again
-            ("drag-implicit", _) => 2.0 * (base + k.inverse + k.lubrication) + 3.0 * k.cholesky,
-            ("exponential", _) => base + k.inverse,
+            (Scheme::DragImplicit, _) => 2.0 * (base + k.inverse + k.lubrication) + 3.0 * k.cholesky,
+            (Scheme::Exponential, _) => base + k.inverse,
             _ => base,
         };
         out.push(StepCost { n, label, seconds, kernels });

@@ -8,6 +8,7 @@ pub mod bench;
 pub mod chart;
 pub mod contact;
 pub mod dense;
+pub mod flow;
 pub mod forces;
 pub mod hydro;
 pub mod integrate;

@@ -1,5 +1,7 @@
 //! Running a scene to its output folder: the glue between a [`Scene`] and the writers in `io`.
 
+use crate::hydro::stokes;
+use crate::hydro::{Hydrodynamics, Model};
 use crate::io::checkpoint::{self, Checkpoint};
 use crate::io::{self, contacts::ContactsWriter, observables::ObservablesWriter, xyz::XyzWriter};
 use crate::scene::Scene;
@@ -75,74 +77,70 @@ pub fn plan(scene: &Scene) -> Vec<String> {
             scene.hydrodynamics.lubrication_cutoff, scene.hydrodynamics.roughness
         ));
     }
-    if model == crate::hydro::Model::Lubrication {
+    if model == Model::Lubrication {
         p.push("lubrication: pairwise-additive resistance, no many-body far field (an approximation)".into());
     }
-    match scene.hydrodynamics.model.as_str() {
-        "free-draining" => p.push("free-draining: diagonal resistance, no dense linear algebra".into()),
-        "lubrication" => p.push(format!("dense {0} x {0} resistance, no mobility inversion", 6 * n)),
-        "rpy" => p.push(format!(
-            "rpy: dense {0} x {0} mobility, Cholesky of M each step, no inverse and no factor of R ({1:.1} MB of matrices)",
-            6 * n,
-            matrix_bytes(scene) as f64 / 1e6
+    let mb = matrix_bytes(scene) as f64 / 1e6;
+    match model {
+        Model::None => p.push("no fluid: dry granular matter, no drag".into()),
+        Model::FreeDraining => p.push("free-draining: diagonal resistance, no dense linear algebra".into()),
+        Model::Lubrication => {
+            p.push(format!("dense {0} x {0} resistance, no mobility inversion ({mb:.1} MB of matrices)", 6 * n))
+        }
+        Model::Rpy => p.push(format!(
+            "rpy: dense {0} x {0} mobility, Cholesky of M each step, no inverse and no factor of R ({mb:.1} MB of matrices)",
+            6 * n
         )),
-        _ => p.push(format!(
-            "rpy+lubrication: dense {0} x {0} mobility, Cholesky + SPD inverse + near field each step ({1:.1} MB of matrices)",
-            6 * n,
-            matrix_bytes(scene) as f64 / 1e6
+        Model::RpyLubrication => p.push(format!(
+            "rpy+lubrication: dense {0} x {0} mobility, Cholesky + SPD inverse + near field each step ({mb:.1} MB of matrices)",
+            6 * n
         )),
     }
+    let scheme = scene.integrator.scheme.build();
     if scene.fluid.temperature == 0.0 {
         p.push("temperature = 0: no Brownian force, no factor of R".into());
     } else if model.near_field() {
-        let how = match scene.integrator.scheme.as_str() {
-            "drag-implicit" => "Fixman midpoint: one more hydrodynamic update (no noise factor) and Cholesky per step",
-            "exponential" => "random finite differences, weighted per mode: two more updates per step",
-            "overdamped" => "random finite differences: two more updates per step",
-            _ => "none needed (explicit resolves tau)",
-        };
-        if scene.integrator.drift_correction || scene.integrator.scheme == "explicit" {
-            p.push(format!("drift kT div M (PHYSICS.md §5.5): {how}"));
-        } else {
-            p.push(
+        match scheme.drift_method() {
+            None => p.push("drift kT div M (docs/physics.md §5.5): none needed (the scheme resolves tau)".into()),
+            Some(m) if scene.integrator.drift_correction => {
+                p.push(format!("drift kT div M (docs/physics.md §5.5): {}", m.description))
+            }
+            Some(_) => p.push(
                 "drift correction OFF (integrator.drift_correction = false): the equilibrium is wrong once dt > tau"
                     .into(),
-            );
+            ),
         }
     }
     let sys = scene.system();
-    let tau = sys
-        .particles
-        .iter()
-        .map(|q| q.mass() / (6.0 * std::f64::consts::PI * scene.fluid.viscosity * q.radius))
-        .fold(f64::INFINITY, f64::min);
-    p.push(format!("dt / tau_min = {:.3e} (tau_min = {:e} s)", scene.integrator.dt / tau, tau));
+    let (tau, tau_min) = (stokes::tau(&sys), stokes::tau_min(&sys));
+    let dt = scene.integrator.dt;
+    p.push(format!(
+        "dt / tau = {:.3e} (tau = {tau:e} s, translational relaxation of the fastest sphere); dt / tau_min = {:.3e} \
+         (tau_min = {tau_min:e} s, its rotational relaxation)",
+        dt / tau,
+        dt / tau_min
+    ));
     p
 }
 
-/// Bytes of the dense matrices a scene's hydrodynamics allocates (four 6N x 6N f64 matrices for `rpy`).
-/// `rpy`: M's factor, S and a scratch; `rpy+lubrication`: M, R, L_R, the shifted factor; `lubrication`: no
-/// M. Brownian near-field scenes add a second set of buffers for the midpoint (drag-implicit, without
-/// L_R) or for random finite differences (exponential, overdamped).
+/// Bytes of the dense matrices a scene allocates, before allocating them: the hydrodynamics' own
+/// ([`Hydrodynamics::dense_matrices`]), the copies a drift correction keeps ([`crate::integrate::DriftMethod`]) and the
+/// scheme's own (the exponential scheme's eigenvectors).
 pub fn matrix_bytes(scene: &Scene) -> u64 {
-    use crate::hydro::Model;
     let model = scene.model();
-    let base = match model {
-        Model::None | Model::FreeDraining => return 0,
-        Model::Rpy => 3,
-        Model::RpyLubrication => 4,
-        Model::Lubrication => 3,
-    };
-    let drift = if model.near_field() && scene.fluid.temperature > 0.0 && scene.integrator.drift_correction {
-        match scene.integrator.scheme.as_str() {
-            "drag-implicit" => base - 1,
-            "explicit" => 0,
-            _ => base,
+    let n = 6 * scene.particles.len() as u64;
+    let scheme = scene.integrator.scheme.build();
+    let brownian = scene.fluid.temperature > 0.0;
+    let mut count = Hydrodynamics::dense_matrices(model, brownian || scheme.solves_with_resistance());
+    if model.near_field() && brownian && scene.integrator.drift_correction {
+        if let Some(m) = scheme.drift_method() {
+            count += m.copies as u64 * Hydrodynamics::dense_matrices(model, m.copies_factor_r);
         }
-    } else {
-        0
-    };
-    (base + drift) * 8 * (6 * scene.particles.len() as u64).pow(2)
+    }
+    if Hydrodynamics::dense_matrices(model, false) > 0 {
+        count += scheme.own_matrices() as u64;
+    }
+    count * 8 * n * n
 }
 
 /// Memory available to this process, bytes (Linux `MemAvailable`), if known.

@@ -82,6 +82,8 @@ pub struct Simulation {
     /// Hydrodynamic updates at the start of steps so far (fewer than the steps when `reuse > 0`).
     pub updates: u64,
     qp: Vec<f64>,
+    /// The background flow at the current positions (6N), refilled every sub-step.
+    u_inf: Vec<f64>,
     saved: State,
     /// Positions at the last hydrodynamic update (within a step, and across steps for `reuse`).
     anchor: Vec<nalgebra::Vector3<f64>>,
@@ -99,10 +101,11 @@ impl Simulation {
         dt: f64,
         seed: u64,
     ) -> Self {
-        let brownian = system.fluid.kt() > 0.0;
-        let mut hydro = Hydrodynamics::new(model, &system, brownian, lubrication);
+        let factor_r = system.fluid.kt() > 0.0 || integrator.solves_with_resistance();
+        let mut hydro = Hydrodynamics::new(model, &system, factor_r, lubrication);
         integrator.setup(&system, &mut hydro);
         let qp = vec![0.0; 6 * system.len()];
+        let u_inf = vec![0.0; 6 * system.len()];
         let saved = system.state.clone();
         Simulation {
             system,
@@ -120,6 +123,7 @@ impl Simulation {
             refreshes: 0,
             updates: 0,
             qp,
+            u_inf,
             saved,
         }
     }
@@ -184,7 +188,8 @@ impl Simulation {
             }
             first = false;
             self.forces_now();
-            self.integrator.integrate(&mut self.system, &mut self.hydro, &self.qp, h, &mut self.noise).map_err(
+            crate::flow::fill(&*self.system.flow, &self.system.state.positions, &mut self.u_inf);
+            self.integrator.integrate(&mut self.system, &mut self.hydro, &self.qp, &self.u_inf, h, &mut self.noise).map_err(
                 |e| {
                     fail(match e {
                         SchemeError::NotPositiveDefinite(e) => FailureKind::NotPositiveDefinite(e),

@@ -4,7 +4,9 @@
 //! `u = (U_1, W_1, U_2, W_2, ...)` and components `6 i .. 6 i + 3` are translation, `6 i + 3 .. 6 i + 6`
 //! rotation. Every matrix in `hydro` uses the same order.
 
+use crate::flow::Flow;
 use nalgebra::{UnitQuaternion, Vector3};
+use std::sync::Arc;
 use std::f64::consts::PI;
 
 /// Boltzmann constant, J/K (exact, SI 2019).
@@ -19,8 +21,6 @@ pub struct Fluid {
     pub density: f64,
     /// Temperature, K. Zero means non-Brownian.
     pub temperature: f64,
-    /// Uniform background velocity `u_inf`, m/s.
-    pub velocity: Vector3<f64>,
 }
 
 impl Fluid {
@@ -101,6 +101,8 @@ impl State {
 #[derive(Clone, Debug)]
 pub struct System {
     pub fluid: Fluid,
+    /// The fluid's undisturbed flow `u_inf(x)` (zero: a [`Uniform`](crate::flow::Uniform) of velocity 0).
+    pub flow: Arc<dyn Flow>,
     /// Gravitational acceleration, m/s^2.
     pub gravity: Vector3<f64>,
     pub particles: Vec<Particle>,
@@ -126,13 +128,22 @@ impl System {
         }
         d
     }
-    /// Translational and rotational kinetic energy, J.
+    /// Translational and rotational kinetic energy of the motion relative to the background flow
+    /// (`u - u_inf(x)`, `w - Omega_inf(x)`: the peculiar motion, whose mean is `kT / 2` per degree of
+    /// freedom at equilibrium), J.
     pub fn kinetic_energy(&self) -> (f64, f64) {
         let mut et = 0.0;
         let mut er = 0.0;
+        let still = self.flow.is_zero();
         for (i, p) in self.particles.iter().enumerate() {
-            et += 0.5 * p.mass() * self.state.translational(i).norm_squared();
-            er += 0.5 * p.inertia() * self.state.angular(i).norm_squared();
+            let (mut u, mut w) = (self.state.translational(i), self.state.angular(i));
+            if !still {
+                let x = &self.state.positions[i];
+                u -= self.flow.velocity(x);
+                w -= self.flow.angular_velocity(x);
+            }
+            et += 0.5 * p.mass() * u.norm_squared();
+            er += 0.5 * p.inertia() * w.norm_squared();
         }
         (et, er)
     }

@@ -41,7 +41,7 @@ fn count(model: Model, scheme: &str, n: usize, temperature: f64, steps: usize) -
     let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
     let sys = lattice_system(n, temperature);
     let forces = forces::for_system(&sys);
-    let integ = dhd::integrate::by_name(scheme).expect("scheme");
+    let integ = dhd::integrate::Scheme::parse(scheme).expect("scheme").build();
     let mut sim = Simulation::new(sys, model, Default::default(), forces, integ, 1e-6, 1);
     sim.step().expect("warm-up");
     sim.step().expect("warm-up");

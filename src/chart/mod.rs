@@ -12,10 +12,10 @@
 pub mod models;
 pub mod pair;
 
+use crate::hydro::stokes;
 use crate::plot::{xy_chart, Axes, Series, Style};
 use crate::scene::Scene;
 use crate::system::K_B;
-use std::f64::consts::PI;
 use std::path::Path;
 use std::time::Instant;
 
@@ -106,7 +106,7 @@ fn free_spheres(scheme: &'static str, ratio: f64, out: &mut Vec<Point>) {
     let cost = t0.elapsed().as_secs_f64() / ((burn + steps) as f64 * dt);
     let stats =
         |v: &[f64], c: usize| crate::validation::mean_se(&v.iter().map(|x| x / c.max(1) as f64).collect::<Vec<_>>());
-    let d = kt / (6.0 * PI * MU * A);
+    let d = kt / stokes::drag(MU, A);
     let t = lag_x as f64 * dt;
     let mut push = |quantity, value: f64, se: f64, exact: f64| {
         let (error, se) =

@@ -6,6 +6,7 @@ pub mod lubrication;
 pub mod mobility;
 pub mod neighbors;
 pub mod rpy;
+pub mod stokes;
 pub mod twobody;
 
 use crate::dense;
@@ -13,7 +14,6 @@ use crate::system::System;
 use faer::dyn_stack::MemBuffer;
 use faer::Mat;
 use nalgebra::Vector3;
-use std::f64::consts::PI;
 
 /// Which hydrodynamic model a scene uses (`hydrodynamics.model`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -40,6 +40,10 @@ impl Model {
     pub fn name(self) -> &'static str {
         Model::NAMES[Model::ALL.iter().position(|m| *m == self).expect("listed")]
     }
+    /// The names, for error messages.
+    pub fn names() -> String {
+        Model::NAMES.join(", ")
+    }
     /// Whether the model assembles and inverts the far-field grand mobility.
     pub fn far_field(self) -> bool {
         matches!(self, Model::Rpy | Model::RpyLubrication)
@@ -47,6 +51,18 @@ impl Model {
     /// Whether the model adds near-field pair corrections.
     pub fn near_field(self) -> bool {
         matches!(self, Model::RpyLubrication | Model::Lubrication)
+    }
+}
+
+impl std::fmt::Display for Model {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl serde::Serialize for Model {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
     }
 }
 
@@ -177,10 +193,27 @@ impl Hydrodynamics {
         Hydrodynamics::new(self.model, system, factor_r, self.lub)
     }
 
-    /// Makes [`update`](Self::update) factor `R` even without noise (schemes that solve with `R`).
-    pub fn require_resistance_factor(&mut self, system: &System) {
-        if !self.brownian {
-            *self = Hydrodynamics::new(self.model, system, true, self.lub);
+    /// How many dense `6N x 6N` matrices [`new`](Self::new) allocates for `model` (`factor_r` as its
+    /// `brownian`): the one place the memory of a scene's hydrodynamics is known before allocating it.
+    pub fn dense_matrices(model: Model, factor_r: bool) -> u64 {
+        match model {
+            Model::None | Model::FreeDraining => 0,
+            // L_M, the shifted factor and a scratch that holds R when it is asked for
+            Model::Rpy => 3,
+            // M_inf (far field only), R, L_R (noise or solves), the shifted factor
+            Model::RpyLubrication => 3 + factor_r as u64,
+            Model::Lubrication => 2 + factor_r as u64,
+        }
+    }
+
+    /// Bytes of the dense matrices this instance holds.
+    pub fn dense_bytes(&self) -> u64 {
+        match &self.storage {
+            Storage::Diagonal { .. } => 0,
+            Storage::Dense(b) => [&b.mobility, &b.resistance, &b.noise, &b.shifted]
+                .iter()
+                .map(|m| 8 * (m.nrows() * m.ncols()) as u64)
+                .sum(),
         }
     }
 
@@ -300,8 +333,8 @@ impl Hydrodynamics {
             Storage::Diagonal { r } if self.model == Model::None => r.fill(0.0),
             Storage::Diagonal { r } => {
                 for (i, p) in system.particles.iter().enumerate() {
-                    let ft = 6.0 * PI * mu * p.radius;
-                    let fr = 8.0 * PI * mu * p.radius.powi(3);
+                    let ft = stokes::drag(mu, p.radius);
+                    let fr = stokes::rotational_drag(mu, p.radius);
                     r[6 * i..6 * i + 6].copy_from_slice(&[ft, ft, ft, fr, fr, fr]);
                 }
             }
@@ -323,8 +356,8 @@ impl Hydrodynamics {
                     b.resistance.fill(0.0);
                     for (i, a) in radii.iter().enumerate() {
                         for k in 0..3 {
-                            b.resistance[(6 * i + k, 6 * i + k)] = 6.0 * PI * mu * a;
-                            b.resistance[(6 * i + 3 + k, 6 * i + 3 + k)] = 8.0 * PI * mu * a.powi(3);
+                            b.resistance[(6 * i + k, 6 * i + k)] = stokes::drag(mu, *a);
+                            b.resistance[(6 * i + 3 + k, 6 * i + 3 + k)] = stokes::rotational_drag(mu, *a);
                         }
                     }
                 }
@@ -463,6 +496,36 @@ pub fn add_corrections(corrections: &[Box<dyn PairCorrection>], r: &mut Mat<f64>
                         r[(gi, gj)] += scale * v;
                     }
                 }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The memory estimate made before allocating is what `new` allocates, for every model.
+    #[test]
+    fn dense_matrices_counts_what_new_allocates() {
+        let scene = crate::scene::Scene::parse(
+            "[fluid]\nviscosity = 1e-3\n[integrator]\ndt = 1e-6\nsteps = 1\n\
+             [[lattice]]\ncount = [2, 1, 1]\nspacing = 3e-6\nradius = 1e-6\ndensity = 1000\n",
+            "test",
+            &[],
+        )
+        .expect("scene");
+        let system = scene.system();
+        let n = 6 * system.len() as u64;
+        for name in Model::NAMES {
+            let model = Model::parse(name).expect("model");
+            for factor_r in [false, true] {
+                let h = Hydrodynamics::new(model, &system, factor_r, Default::default());
+                assert_eq!(
+                    h.dense_bytes(),
+                    8 * n * n * Hydrodynamics::dense_matrices(model, factor_r),
+                    "{name} {factor_r}"
+                );
             }
         }
     }

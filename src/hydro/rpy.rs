@@ -30,7 +30,7 @@ pub fn cross_matrix(v: &Vector3<f64>) -> Matrix3<f64> {
 
 /// Self mobilities of an isolated sphere: `1/(6 pi mu a)` and `1/(8 pi mu a^3)` (§2).
 pub fn self_mobility(a: f64, mu: f64) -> (f64, f64) {
-    (1.0 / (6.0 * PI * mu * a), 1.0 / (8.0 * PI * mu * a.powi(3)))
+    (1.0 / super::stokes::drag(mu, a), 1.0 / super::stokes::rotational_drag(mu, a))
 }
 
 /// Translation-rotation coupling scalar `c_ij(r)` of §2.1: `U_i = c_ij (T_j x e)`.

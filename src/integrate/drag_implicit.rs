@@ -1,11 +1,13 @@
 //! Drag-implicit (semi-implicit) Euler, PHYSICS.md §5.2.
 
 use super::drift::{self, Midpoint};
-use super::{advance_configuration, background_velocity, Integrator, Noise, SchemeError};
+use super::{advance_configuration, DriftMethod, Integrator, Noise, Scheme, SchemeError};
 use crate::hydro::Hydrodynamics;
 use crate::system::System;
 
-/// `(M_m + dt R) u' = M_m u + dt (Q_p + R u_inf) + sqrt(2 kT dt) L xi`, then `x' = x + U' dt`.
+/// `(M_m + dt R) v' = M_m v + dt Q_p + sqrt(2 kT dt) L xi` for the velocity relative to the flow
+/// `v = u - u_inf(x)`, `u' = v' + u_inf(x)`, then `x' = x + U' dt` (the same as
+/// `(M_m + dt R) u' = M_m u + dt (Q_p + R u_inf) + ...`, without the product `R u_inf`).
 ///
 /// Properties, for a free sphere at fixed `R` (derivations in `validation::ou`):
 /// - unconditionally stable: the velocity map `u' = m/(m + dt zeta) u + ...` contracts for every `dt > 0`;
@@ -24,8 +26,6 @@ use crate::system::System;
 #[derive(Default)]
 pub struct DragImplicit {
     mass: Vec<f64>,
-    u_inf: Vec<f64>,
-    has_flow: bool,
     rhs: Vec<f64>,
     xi: Vec<f64>,
     work: Vec<f64>,
@@ -36,8 +36,16 @@ pub struct DragImplicit {
 }
 
 impl Integrator for DragImplicit {
-    fn name(&self) -> &'static str {
-        "drag-implicit"
+    fn scheme(&self) -> Scheme {
+        Scheme::DragImplicit
+    }
+
+    fn drift_method(&self) -> Option<DriftMethod> {
+        Some(DriftMethod {
+            description: "Fixman midpoint: one more hydrodynamic update (no noise factor) and Cholesky per step",
+            copies: 1,
+            copies_factor_r: false,
+        })
     }
 
     fn set_drift_correction(&mut self, on: bool) {
@@ -47,8 +55,6 @@ impl Integrator for DragImplicit {
     fn setup(&mut self, system: &System, hydro: &mut Hydrodynamics) {
         let n = 6 * system.len();
         self.mass = system.mass_diagonal();
-        self.u_inf = background_velocity(system);
-        self.has_flow = system.fluid.velocity.norm() > 0.0;
         self.rhs = vec![0.0; n];
         self.xi = vec![0.0; n];
         self.work = vec![0.0; n];
@@ -61,18 +67,15 @@ impl Integrator for DragImplicit {
         system: &mut System,
         hydro: &mut Hydrodynamics,
         qp: &[f64],
+        u_inf: &[f64],
         dt: f64,
         noise: &mut Noise,
     ) -> Result<(), SchemeError> {
         let u = &system.state.velocity;
+        let flow = !system.flow.is_zero();
         for k in 0..u.len() {
-            self.rhs[k] = self.mass[k] * u[k] + dt * qp[k];
-        }
-        if self.has_flow {
-            hydro.resistance_mul(&self.u_inf, &mut self.work);
-            for k in 0..u.len() {
-                self.rhs[k] += dt * self.work[k];
-            }
+            let v = if flow { u[k] - u_inf[k] } else { u[k] };
+            self.rhs[k] = self.mass[k] * v + dt * qp[k];
         }
         let kt = system.fluid.kt();
         if kt > 0.0 {
@@ -87,10 +90,17 @@ impl Integrator for DragImplicit {
             self.force.copy_from_slice(&self.rhs);
             hydro.solve_shifted(&self.mass, dt, &mut self.rhs)?;
             self.work.copy_from_slice(&self.rhs);
+            if flow {
+                self.work.iter_mut().zip(u_inf).for_each(|(w, f)| *w += f);
+            }
             self.rhs.copy_from_slice(&self.force);
-            mid.solve(system, &self.work, &self.mass, dt, &mut self.rhs)?;
+            // relative to the flow at the midpoint; adds it back
+            mid.solve(system, &self.work, &self.mass, dt, &mut self.rhs, flow.then_some(u_inf))?;
         } else {
             hydro.solve_shifted(&self.mass, dt, &mut self.rhs)?;
+            if flow {
+                self.rhs.iter_mut().zip(u_inf).for_each(|(v, f)| *v += f);
+            }
         }
         system.state.velocity.copy_from_slice(&self.rhs);
         advance_configuration(system, dt);

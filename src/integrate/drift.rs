@@ -79,14 +79,19 @@ impl Displaced {
 /// where the far field's gradient is not negligible (measured with `pair_equilibrium`).
 pub struct Midpoint {
     at: Displaced,
+    /// The background flow at the midpoint (6N; only with a flow).
+    u_mid: Vec<f64>,
 }
 
 impl Midpoint {
     pub fn new(system: &System, hydro: &Hydrodynamics) -> Self {
-        Midpoint { at: Displaced::new(system, hydro, false) }
+        Midpoint { at: Displaced::new(system, hydro, false), u_mid: Vec::new() }
     }
 
-    /// Solves `(M_m + dt R(x + u* dt / 2)) x = rhs` in place, `u*` the predicted velocity (6N).
+    /// Solves `(M_m + dt R(x_mid)) v = rhs` in place, `x_mid = x + u* dt / 2`, `u*` the predicted velocity
+    /// (6N). With a flow, `rhs = M_m (u - u_inf(x)) + ...` and `u_inf = u_inf(x)`: the velocity is taken
+    /// relative to the flow at the midpoint, `rhs - M_m (u_inf(x_mid) - u_inf(x))`, and `rhs` returns
+    /// `v + u_inf(x_mid)`, so a uniform flow only shifts the velocities.
     pub fn solve(
         &mut self,
         system: &System,
@@ -94,8 +99,20 @@ impl Midpoint {
         m: &[f64],
         dt: f64,
         rhs: &mut [f64],
+        u_inf: Option<&[f64]>,
     ) -> Result<(), SchemeError> {
-        self.at.update_at(system, predicted, 0.5 * dt)?.solve_shifted(m, dt, rhs)?;
+        self.at.update_at(system, predicted, 0.5 * dt)?;
+        let Some(u_inf) = u_inf else {
+            self.at.hydro.solve_shifted(m, dt, rhs)?;
+            return Ok(());
+        };
+        self.u_mid.resize(rhs.len(), 0.0);
+        crate::flow::fill(&*system.flow, &self.at.system.state.positions, &mut self.u_mid);
+        for k in 0..rhs.len() {
+            rhs[k] -= m[k] * (self.u_mid[k] - u_inf[k]);
+        }
+        self.at.hydro.solve_shifted(m, dt, rhs)?;
+        rhs.iter_mut().zip(&self.u_mid).for_each(|(v, f)| *v += f);
         Ok(())
     }
 }

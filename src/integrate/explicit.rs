@@ -1,6 +1,6 @@
 //! Explicit Euler-Maruyama on the inertial equation, PHYSICS.md §5.1.
 
-use super::{advance_configuration, background_velocity, Integrator, Noise, SchemeError};
+use super::{advance_configuration, Integrator, Noise, Range, Scheme, SchemeError};
 use crate::hydro::Hydrodynamics;
 use crate::system::System;
 
@@ -13,7 +13,6 @@ use crate::system::System;
 #[derive(Default)]
 pub struct Explicit {
     mass: Vec<f64>,
-    u_inf: Vec<f64>,
     rel: Vec<f64>,
     xi: Vec<f64>,
     work: Vec<f64>,
@@ -21,14 +20,17 @@ pub struct Explicit {
 }
 
 impl Integrator for Explicit {
-    fn name(&self) -> &'static str {
-        "explicit"
+    fn scheme(&self) -> Scheme {
+        Scheme::Explicit
+    }
+
+    fn range(&self) -> Range {
+        Range { stable_below: Some(2.0), valid_above: None }
     }
 
     fn setup(&mut self, system: &System, _hydro: &mut Hydrodynamics) {
         let n = 6 * system.len();
         self.mass = system.mass_diagonal();
-        self.u_inf = background_velocity(system);
         self.rel = vec![0.0; n];
         self.xi = vec![0.0; n];
         self.work = vec![0.0; n];
@@ -40,6 +42,7 @@ impl Integrator for Explicit {
         system: &mut System,
         hydro: &mut Hydrodynamics,
         qp: &[f64],
+        u_inf: &[f64],
         dt: f64,
         noise: &mut Noise,
     ) -> Result<(), SchemeError> {
@@ -55,7 +58,7 @@ impl Integrator for Explicit {
         }
         let u = &system.state.velocity;
         for k in 0..u.len() {
-            self.rel[k] = u[k] - self.u_inf[k];
+            self.rel[k] = u[k] - u_inf[k];
         }
         hydro.resistance_mul(&self.rel, &mut self.work);
         for k in 0..u.len() {

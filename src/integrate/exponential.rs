@@ -2,12 +2,14 @@
 //! Ermak & Buckholz 1980).
 
 use super::drift::{self, RandomFiniteDifference};
-use super::{background_velocity, displace, Integrator, Noise, SchemeError};
+use super::{displace, DriftMethod, Integrator, Noise, Scheme, SchemeError};
 use crate::hydro::Hydrodynamics;
 use crate::system::System;
 
 /// With `S = M_m^-1/2 R M_m^-1/2 = V diag(lambda) V^T` and modal velocities `y = V^T M_m^1/2 u`, each mode is
-/// an independent OU process `dy = (-lambda y + g) dt + sqrt(2 kT lambda) dW`, `g = V^T M_m^-1/2 (Q_p + R u_inf)`.
+/// an independent OU process `dy = (-lambda y + g) dt + sqrt(2 kT lambda) dW`, `g = V^T M_m^-1/2 Q_p`, for the
+/// velocity relative to the flow `u - u_inf(x)` (the flow held at the start of the step, which adds
+/// `u_inf h` to the displacement).
 /// The new velocity and the displacement `int y dt` are drawn from their exact joint Gaussian:
 /// `Var y' = kT (1 - e^2)`, `Var Y = (2 kT / lambda^2) [lambda h - 2 (1 - e) + (1 - e^2)/2]`,
 /// `Cov = kT (1 - e)^2 / lambda`, `e = exp(-lambda h)`.
@@ -25,7 +27,6 @@ use crate::system::System;
 #[derive(Default)]
 pub struct Exponential {
     mass: Vec<f64>,
-    u_inf: Vec<f64>,
     buf: [Vec<f64>; 8],
     rfd: Option<RandomFiniteDifference>,
     no_drift: bool,
@@ -48,8 +49,21 @@ fn phi1(x: f64) -> f64 {
 }
 
 impl Integrator for Exponential {
-    fn name(&self) -> &'static str {
-        "exponential"
+    fn scheme(&self) -> Scheme {
+        Scheme::Exponential
+    }
+
+    fn drift_method(&self) -> Option<DriftMethod> {
+        Some(DriftMethod {
+            description: "random finite differences, weighted per mode: two more updates per step",
+            copies: 1,
+            copies_factor_r: true,
+        })
+    }
+
+    /// The eigenvectors, the matrix they are computed from, and the eigensolver's workspace.
+    fn own_matrices(&self) -> usize {
+        3
     }
 
     fn set_drift_correction(&mut self, on: bool) {
@@ -66,7 +80,6 @@ impl Integrator for Exponential {
         let n = 6 * system.len();
         self.rfd = drift::build(!self.no_drift, system, hydro, || RandomFiniteDifference::new(system, hydro));
         self.mass = system.mass_diagonal();
-        self.u_inf = background_velocity(system);
         self.buf = std::array::from_fn(|_| vec![0.0; n]);
     }
 
@@ -75,16 +88,19 @@ impl Integrator for Exponential {
         system: &mut System,
         hydro: &mut Hydrodynamics,
         qp: &[f64],
+        u_inf: &[f64],
         h: f64,
         noise: &mut Noise,
     ) -> Result<(), SchemeError> {
         let n = self.mass.len();
         let (lambda, v) = hydro.modes(&self.mass).map_err(SchemeError::Other)?;
         let [force, y, g, xi, gd, ym, xi2, disp] = &mut self.buf;
-        hydro.resistance_mul(&self.u_inf, force);
+        // velocity relative to the flow, held over the step
+        let flow = !system.flow.is_zero();
         for k in 0..n {
-            force[k] = (force[k] + qp[k]) / self.mass[k].sqrt();
-            y[k] = system.state.velocity[k] * self.mass[k].sqrt();
+            force[k] = qp[k] / self.mass[k].sqrt();
+            let v = if flow { system.state.velocity[k] - u_inf[k] } else { system.state.velocity[k] };
+            y[k] = v * self.mass[k].sqrt();
         }
         // to modal coordinates and back: y = V^T x, x = V y
         let to_modes = |x: &[f64], out: &mut [f64]| match &v {
@@ -173,6 +189,10 @@ impl Integrator for Exponential {
             let s = 1.0 / self.mass[k].sqrt();
             system.state.velocity[k] = y[k] * s;
             xi[k] *= s;
+            if flow {
+                system.state.velocity[k] += u_inf[k];
+                xi[k] += u_inf[k] * h;
+            }
         }
         displace(system, xi);
         Ok(())

@@ -45,18 +45,79 @@ impl Noise {
     }
 }
 
-/// Names accepted by `integrator.scheme`.
-pub const SCHEMES: [&str; 4] = ["drag-implicit", "explicit", "exponential", "overdamped"];
+/// The time-integration schemes a scene can name (`integrator.scheme`): the one place their names live.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Scheme {
+    DragImplicit,
+    Explicit,
+    Exponential,
+    Overdamped,
+}
 
-/// Builds the scheme named in a scene (names from [`SCHEMES`]).
-pub fn by_name(name: &str) -> Option<Box<dyn Integrator>> {
-    match name {
-        "drag-implicit" => Some(Box::new(DragImplicit::default())),
-        "explicit" => Some(Box::new(Explicit::default())),
-        "exponential" => Some(Box::new(Exponential::default())),
-        "overdamped" => Some(Box::new(Overdamped::default())),
-        _ => None,
+impl Scheme {
+    pub const ALL: [Scheme; 4] = [Scheme::DragImplicit, Scheme::Explicit, Scheme::Exponential, Scheme::Overdamped];
+
+    /// The name used in scenes and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scheme::DragImplicit => "drag-implicit",
+            Scheme::Explicit => "explicit",
+            Scheme::Exponential => "exponential",
+            Scheme::Overdamped => "overdamped",
+        }
     }
+
+    pub fn parse(name: &str) -> Option<Scheme> {
+        Scheme::ALL.into_iter().find(|s| s.name() == name)
+    }
+
+    /// The names, for error messages.
+    pub fn names() -> String {
+        Scheme::ALL.map(Scheme::name).join(", ")
+    }
+
+    /// A fresh integrator of this scheme.
+    pub fn build(self) -> Box<dyn Integrator> {
+        match self {
+            Scheme::DragImplicit => Box::new(DragImplicit::default()),
+            Scheme::Explicit => Box::new(Explicit::default()),
+            Scheme::Exponential => Box::new(Exponential::default()),
+            Scheme::Overdamped => Box::new(Overdamped::default()),
+        }
+    }
+}
+
+impl std::fmt::Display for Scheme {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl serde::Serialize for Scheme {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+/// Where a scheme works, in `dt / tau_min` ([`crate::hydro::stokes::tau_min`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Range {
+    /// Unstable beyond this `dt / tau_min` (the step is refused).
+    pub stable_below: Option<f64>,
+    /// Below this `dt / tau_min` the scheme's physics is wrong (inertia missed).
+    pub valid_above: Option<f64>,
+}
+
+/// How a scheme keeps `kT div M` when it steps over `tau` with a configuration-dependent mobility
+/// ([`drift`]), and what that costs in hydrodynamic copies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DriftMethod {
+    /// What the scheme does, for `dhd check`.
+    pub description: &'static str,
+    /// Second sets of hydrodynamic buffers it keeps (at displaced configurations).
+    pub copies: usize,
+    /// Whether those copies factor `R` (random finite differences solve with it; the midpoint does not).
+    pub copies_factor_r: bool,
 }
 
 /// Why a scheme could not take a step.
@@ -82,7 +143,27 @@ impl From<NotPositiveDefinite> for SchemeError {
 
 /// One time-integration scheme for `M_m du = [Q_p - R (u - u_inf)] dt + B dW` (§1).
 pub trait Integrator: Send {
-    fn name(&self) -> &'static str;
+    fn scheme(&self) -> Scheme;
+    fn name(&self) -> &'static str {
+        self.scheme().name()
+    }
+    /// Where the scheme is stable and valid, in `dt / tau_min`.
+    fn range(&self) -> Range {
+        Range::default()
+    }
+    /// How the scheme keeps `kT div M` when the system needs it; `None` if it needs no correction
+    /// (`explicit` resolves `tau`, so the drift emerges from the inertial dynamics).
+    fn drift_method(&self) -> Option<DriftMethod> {
+        None
+    }
+    /// Whether the scheme solves with `R` (so `R` is factored even without noise).
+    fn solves_with_resistance(&self) -> bool {
+        false
+    }
+    /// Dense `n x n` matrices the scheme keeps of its own (beyond the hydrodynamics and drift copies).
+    fn own_matrices(&self) -> usize {
+        0
+    }
     /// Turns off (`false`) the correction that keeps `kT div M` when `dt >> tau` ([`drift`]); it is on by
     /// default in the schemes that need one (`drag-implicit`, `exponential`, `overdamped`). Call before
     /// [`setup`](Self::setup). Off only to show what the correction does.
@@ -95,12 +176,15 @@ pub trait Integrator: Send {
     /// Sizes buffers for `system` and tells `hydro` what it must provide; called once before the first step.
     fn setup(&mut self, system: &System, hydro: &mut Hydrodynamics);
     /// Advances positions, orientations and velocities by `dt` (the simulation keeps step and time),
-    /// with `hydro` already updated and `qp` the non-hydrodynamic forces and torques at the start.
+    /// with `hydro` already updated, `qp` the non-hydrodynamic forces and torques and `u_inf` the
+    /// background flow ([`crate::flow::fill`]) at the start. Schemes step the velocity relative to the flow,
+    /// `u - u_inf`, and skip every flow term when `system.flow` is zero.
     fn integrate(
         &mut self,
         system: &mut System,
         hydro: &mut Hydrodynamics,
         qp: &[f64],
+        u_inf: &[f64],
         dt: f64,
         noise: &mut Noise,
     ) -> Result<(), SchemeError>;
@@ -127,15 +211,4 @@ pub fn displace(system: &mut System, d: &[f64]) {
         let th = Vector3::from_column_slice(&d[6 * i + 3..6 * i + 6]);
         s.orientations[i] = UnitQuaternion::from_scaled_axis(th) * s.orientations[i];
     }
-}
-
-/// The background velocity as a 6N generalised vector, `u_inf = (U_f, 0, U_f, 0, ...)`.
-pub fn background_velocity(system: &System) -> Vec<f64> {
-    let mut v = vec![0.0; 6 * system.len()];
-    for i in 0..system.len() {
-        for k in 0..3 {
-            v[6 * i + k] = system.fluid.velocity[k];
-        }
-    }
-    v
 }

@@ -1,7 +1,7 @@
 //! Overdamped Brownian / Stokesian dynamics, PHYSICS.md §5.4-5.5 (Ermak & McCammon 1978).
 
 use super::drift::{self, RandomFiniteDifference};
-use super::{background_velocity, displace, Integrator, Noise, SchemeError};
+use super::{displace, DriftMethod, Integrator, Noise, Range, Scheme, SchemeError};
 use crate::hydro::Hydrodynamics;
 use crate::system::System;
 
@@ -15,15 +15,30 @@ use crate::system::System;
 /// at `t < tau` is missed; long-time diffusion and drift are right; stable for any `dt` at fixed `R`.
 #[derive(Default)]
 pub struct Overdamped {
-    u_inf: Vec<f64>,
     buf: [Vec<f64>; 3],
     rfd: Option<RandomFiniteDifference>,
     no_drift: bool,
 }
 
 impl Integrator for Overdamped {
-    fn name(&self) -> &'static str {
-        "overdamped"
+    fn scheme(&self) -> Scheme {
+        Scheme::Overdamped
+    }
+
+    fn range(&self) -> Range {
+        Range { stable_below: None, valid_above: Some(10.0) }
+    }
+
+    fn solves_with_resistance(&self) -> bool {
+        true
+    }
+
+    fn drift_method(&self) -> Option<DriftMethod> {
+        Some(DriftMethod {
+            description: "random finite differences: two more updates per step",
+            copies: 1,
+            copies_factor_r: true,
+        })
     }
 
     fn set_drift_correction(&mut self, on: bool) {
@@ -38,8 +53,6 @@ impl Integrator for Overdamped {
 
     fn setup(&mut self, system: &System, hydro: &mut Hydrodynamics) {
         let n = 6 * system.len();
-        hydro.require_resistance_factor(system);
-        self.u_inf = background_velocity(system);
         self.buf = std::array::from_fn(|_| vec![0.0; n]);
         self.rfd = drift::build(!self.no_drift, system, hydro, || RandomFiniteDifference::new(system, hydro));
     }
@@ -49,6 +62,7 @@ impl Integrator for Overdamped {
         system: &mut System,
         hydro: &mut Hydrodynamics,
         qp: &[f64],
+        u_inf: &[f64],
         h: f64,
         noise: &mut Noise,
     ) -> Result<(), SchemeError> {
@@ -57,7 +71,7 @@ impl Integrator for Overdamped {
         dx.copy_from_slice(qp);
         hydro.solve_resistance(dx);
         for k in 0..n {
-            dx[k] = (dx[k] + self.u_inf[k]) * h;
+            dx[k] = (dx[k] + u_inf[k]) * h;
         }
         let kt = system.fluid.kt();
         if kt > 0.0 {

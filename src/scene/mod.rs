@@ -12,9 +12,11 @@ mod reader;
 pub use error::SceneError;
 
 use crate::hydro::lubrication::LubricationParams;
+use crate::hydro::stokes;
 use crate::hydro::twobody::table::XI_MAX;
 use crate::hydro::Model;
-use crate::integrate;
+use crate::flow::{Shear, Uniform};
+use crate::integrate::Scheme;
 use crate::system::{Fluid, Particle, State, System};
 use nalgebra::{UnitQuaternion, Vector3};
 use reader::{Origin, Tab};
@@ -34,6 +36,16 @@ pub struct FluidSpec {
     pub velocity: [f64; 3],
 }
 
+/// `[flow]`: the undisturbed flow (`fluid.velocity` is the short form of a uniform one).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum FlowSpec {
+    /// `u_inf = velocity` (m/s).
+    Uniform { velocity: [f64; 3] },
+    /// `u_inf = rate ((x - origin) . gradient_direction) velocity_direction` (1/s, unit vectors, m).
+    Shear { rate: f64, velocity_direction: [f64; 3], gradient_direction: [f64; 3], origin: [f64; 3] },
+}
+
 /// `[gravity]`.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct GravitySpec {
@@ -44,8 +56,8 @@ pub struct GravitySpec {
 /// `[hydrodynamics]`.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct HydroSpec {
-    /// "free-draining" | "rpy" | "rpy+lubrication" | "lubrication"; default "rpy".
-    pub model: String,
+    /// Default [`Model::Rpy`].
+    pub model: Model,
     /// Smallest relative gap `2 h / (a_i + a_j)` seen by lubrication (surface roughness), default 1e-3.
     pub roughness: f64,
     /// Largest relative gap at which pairs get near-field corrections, default 4.
@@ -59,8 +71,8 @@ pub struct HydroSpec {
 /// `[integrator]`.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct IntegratorSpec {
-    /// default "drag-implicit".
-    pub scheme: String,
+    /// Default [`Scheme::DragImplicit`].
+    pub scheme: Scheme,
     /// s, required.
     pub dt: f64,
     /// required.
@@ -135,6 +147,8 @@ pub struct ParticleSpec {
 pub struct Scene {
     pub fluid: FluidSpec,
     pub gravity: GravitySpec,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flow: Option<FlowSpec>,
     pub hydrodynamics: HydroSpec,
     pub integrator: IntegratorSpec,
     pub output: OutputSpec,
@@ -182,7 +196,7 @@ impl Scene {
     }
 
     pub fn model(&self) -> Model {
-        Model::parse(&self.hydrodynamics.model).expect("model checked at parse time")
+        self.hydrodynamics.model
     }
 
     pub fn lubrication(&self) -> LubricationParams {
@@ -223,7 +237,7 @@ impl Scene {
         if let Some(c) = &contact {
             forces.push(Box::new(c.clone()));
         }
-        let mut scheme = crate::integrate::by_name(&self.integrator.scheme).expect("scheme checked at parse time");
+        let mut scheme = self.integrator.scheme.build();
         scheme.set_drift_correction(self.integrator.drift_correction);
         let mut sim = crate::simulation::Simulation::new(
             system,
@@ -249,8 +263,19 @@ impl Scene {
     pub fn system(&self) -> System {
         let v3 = |a: [f64; 3]| Vector3::new(a[0], a[1], a[2]);
         let f = &self.fluid;
-        let fluid =
-            Fluid { viscosity: f.viscosity, density: f.density, temperature: f.temperature, velocity: v3(f.velocity) };
+        let fluid = Fluid { viscosity: f.viscosity, density: f.density, temperature: f.temperature };
+        let flow: std::sync::Arc<dyn crate::flow::Flow> = match &self.flow {
+            None => std::sync::Arc::new(Uniform { velocity: v3(f.velocity) }),
+            Some(FlowSpec::Uniform { velocity }) => std::sync::Arc::new(Uniform { velocity: v3(*velocity) }),
+            Some(FlowSpec::Shear { rate, velocity_direction, gradient_direction, origin }) => {
+                std::sync::Arc::new(Shear {
+                    rate: *rate,
+                    velocity_direction: v3(*velocity_direction),
+                    gradient_direction: v3(*gradient_direction),
+                    origin: v3(*origin),
+                })
+            }
+        };
         let particles = self
             .particles
             .iter()
@@ -275,7 +300,7 @@ impl Scene {
             step: 0,
             time: 0.0,
         };
-        System { fluid, gravity: v3(self.gravity.acceleration), particles, state }
+        System { fluid, flow, gravity: v3(self.gravity.acceleration), particles, state }
     }
 
     /// Two particles that start overlapped by more than [`MAX_INITIAL_OVERLAP`] are an error.
@@ -369,7 +394,7 @@ impl Scene {
         let mu = self.fluid.viscosity;
         let mut re_max: (f64, usize) = (0.0, 0);
         for (i, p) in sys.particles.iter().enumerate() {
-            let zeta = 6.0 * std::f64::consts::PI * mu * p.radius;
+            let zeta = stokes::drag(mu, p.radius);
             let fg = sys.gravity * (p.mass() - self.fluid.density * p.volume());
             let u = ((fg + p.force) / zeta).norm().max(sys.state.translational(i).norm());
             let re = self.fluid.density * u * p.radius / mu;
@@ -377,16 +402,8 @@ impl Scene {
                 re_max = (re, i);
             }
         }
-        // relaxation times of the fastest particle (free-sphere estimates; near-field hydrodynamics is stiffer)
-        let tau_min = sys
-            .particles
-            .iter()
-            .map(|p| {
-                let zeta = 6.0 * std::f64::consts::PI * mu * p.radius;
-                let zeta_r = 8.0 * std::f64::consts::PI * mu * p.radius.powi(3);
-                (p.mass() / zeta).min(p.inertia() / zeta_r)
-            })
-            .fold(f64::INFINITY, f64::min);
+        // free-sphere estimate; near-field hydrodynamics is stiffer (schemes measure lambda_max themselves)
+        let tau_min = stokes::tau_min(&sys);
         let dt = self.integrator.dt;
         if self.model().near_field() && self.fluid.temperature > 0.0 {
             if self.hydrodynamics.reuse_distance > 0.0 {
@@ -395,22 +412,25 @@ impl Scene {
                     self.hydrodynamics.reuse_distance
                 ));
             }
-            if !self.integrator.drift_correction && self.integrator.scheme != "explicit" {
+            if !self.integrator.drift_correction && self.integrator.scheme.build().drift_method().is_some() {
                 w.push("integrator.drift_correction = false: with lubrication and dt > tau the pair distribution is wrong (8x too much time at contact in pair_equilibrium)".into());
             }
         }
+        let range = self.integrator.scheme.build().range();
+        let scheme = self.integrator.scheme;
         if self.model() != Model::None && mu > 0.0 {
-            match self.integrator.scheme.as_str() {
-                "explicit" if dt > 2.0 * tau_min => w.push(format!(
-                    "scheme \"explicit\" is unstable for dt > 2 tau_min = {:e} s (dt / tau_min = {:.3}): the run will be refused; use \"drag-implicit\" or \"exponential\"",
-                    2.0 * tau_min,
+            if let Some(bound) = range.stable_below.filter(|b| dt > b * tau_min) {
+                w.push(format!(
+                    "scheme \"{scheme}\" is unstable for dt > {bound} tau_min = {:e} s (dt / tau_min = {:.3}): the run will be refused; use \"drag-implicit\" or \"exponential\"",
+                    bound * tau_min,
                     dt / tau_min
-                )),
-                "overdamped" if dt < 10.0 * tau_min => w.push(format!(
-                    "scheme \"overdamped\" assumes dt >> tau, but dt / tau_min = {:.3}: inertia (the ballistic regime) is missed; use an inertial scheme",
+                ));
+            }
+            if range.valid_above.is_some_and(|v| dt < v * tau_min) {
+                w.push(format!(
+                    "scheme \"{scheme}\" assumes dt >> tau, but dt / tau_min = {:.3}: inertia (the ballistic regime) is missed; use an inertial scheme",
                     dt / tau_min
-                )),
-                _ => {}
+                ));
             }
         }
         if re_max.0 > 0.1 {

@@ -26,7 +26,7 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
         SceneError::new(&root.error(name, "").source, name, None, format!("missing table [{name}]; {hint}"))
     };
     let hydrodynamics = read_hydro(root)?;
-    let dry = hydrodynamics.model == "none";
+    let dry = hydrodynamics.model == Model::None;
     let fluid = match root.table("fluid")? {
         Some(f) => {
             let viscosity = if dry {
@@ -58,6 +58,7 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
         }
     };
 
+    let flow = read_flow(root, &fluid)?;
     let gravity = match root.table("gravity")? {
         Some(g) => {
             let a = g.vec3_or("acceleration", [0.0; 3])?;
@@ -68,10 +69,8 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     };
 
     let it = root.table("integrator")?.ok_or_else(|| missing("integrator", "add [integrator] with dt and steps"))?;
-    let scheme = it.str_or("scheme", "drag-implicit")?;
-    if integrate::by_name(&scheme).is_none() {
-        return Err(it.error("scheme", format!("unknown scheme; use one of {}", integrate::SCHEMES.join(", "))));
-    }
+    let scheme = Scheme::parse(&it.str_or("scheme", "drag-implicit")?)
+        .ok_or_else(|| it.error("scheme", format!("unknown scheme; use one of {}", Scheme::names())))?;
     let dt = positive(&it, "dt", it.f64_req("dt", "time step in s, e.g. 1.0e-7")?, "time step in s")?;
     let steps = it.u64_or("steps", 0)?;
     if steps == 0 {
@@ -133,17 +132,15 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
         ));
     }
     root.finish()?;
-    Ok(Scene { fluid, gravity, hydrodynamics, integrator, output, materials, walls, particles })
+    Ok(Scene { fluid, gravity, flow, hydrodynamics, integrator, output, materials, walls, particles })
 }
 
 fn read_hydro(root: &Tab) -> Result<HydroSpec, SceneError> {
     let lub = LubricationParams::default();
     let hydrodynamics = match root.table("hydrodynamics")? {
         Some(h) => {
-            let model = h.str_or("model", "rpy")?;
-            if Model::parse(&model).is_none() {
-                return Err(h.error("model", format!("unknown model; use one of {}", Model::NAMES.join(", "))));
-            }
+            let model = Model::parse(&h.str_or("model", "rpy")?)
+                .ok_or_else(|| h.error("model", format!("unknown model; use one of {}", Model::names())))?;
             let roughness = positive(
                 &h,
                 "roughness",
@@ -167,7 +164,7 @@ fn read_hydro(root: &Tab) -> Result<HydroSpec, SceneError> {
             HydroSpec { model, roughness, lubrication_cutoff: cutoff, reuse_distance }
         }
         None => HydroSpec {
-            model: "rpy".into(),
+            model: Model::Rpy,
             roughness: lub.roughness,
             lubrication_cutoff: lub.cutoff,
             reuse_distance: 0.0,
@@ -250,6 +247,48 @@ fn read_materials(root: &Tab) -> Result<std::collections::BTreeMap<String, Mater
         out.insert(name, spec);
     }
     Ok(out)
+}
+
+/// A unit vector from `key` (default `default`), normalised; zero or non-finite vectors are errors.
+fn unit_vector(t: &Tab, key: &'static str, default: [f64; 3]) -> Result<[f64; 3], SceneError> {
+    let v = t.vec3_or(key, default)?;
+    let len = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+    if !len.is_finite() || len <= 0.0 {
+        return Err(t.error(key, "must be a non-zero direction vector"));
+    }
+    Ok(v.map(|c| c / len))
+}
+
+fn read_flow(root: &Tab, fluid: &FluidSpec) -> Result<Option<FlowSpec>, SceneError> {
+    let Some(f) = root.table("flow")? else { return Ok(None) };
+    if fluid.velocity != [0.0; 3] {
+        return Err(f.error(
+            "kind",
+            "the scene has both fluid.velocity and a [flow] table; give the flow once (kind = \"uniform\" takes velocity)",
+        ));
+    }
+    let spec = match f.str_or("kind", "")?.as_str() {
+        "uniform" => FlowSpec::Uniform { velocity: f.vec3_req("velocity", "fluid velocity in m/s")? },
+        "shear" => {
+            let rate = f.f64_req("rate", "shear rate in 1/s, e.g. rate = 10.0")?;
+            if !rate.is_finite() {
+                return Err(f.error("rate", "must be a finite shear rate in 1/s"));
+            }
+            let v = unit_vector(&f, "velocity_direction", [1.0, 0.0, 0.0])?;
+            let g = unit_vector(&f, "gradient_direction", [0.0, 1.0, 0.0])?;
+            if (v[0] * g[0] + v[1] * g[1] + v[2] * g[2]).abs() > 1e-9 {
+                return Err(f.error(
+                    "gradient_direction",
+                    "must be orthogonal to velocity_direction (simple shear), e.g. [1, 0, 0] and [0, 1, 0]",
+                ));
+            }
+            FlowSpec::Shear { rate, velocity_direction: v, gradient_direction: g, origin: f.vec3_or("origin", [0.0; 3])? }
+        }
+        "" => return Err(f.error("kind", "missing; use kind = \"uniform\" or \"shear\"")),
+        _ => return Err(f.error("kind", "unknown flow; use \"uniform\" or \"shear\"")),
+    };
+    f.finish()?;
+    Ok(Some(spec))
 }
 
 fn read_walls(root: &Tab) -> Result<Vec<WallSpec>, SceneError> {

@@ -5,6 +5,7 @@
 
 use super::stats::mean_se;
 use super::{scene, simulation, Check, Effort, Report};
+use crate::hydro::stokes;
 use crate::system::K_B;
 use std::f64::consts::PI;
 use std::path::Path;
@@ -41,8 +42,8 @@ pub fn coupled_diffusion(effort: Effort, _out: Option<&Path>) -> Report {
     for (name, data, m) in [
         ("<dx_0 dx_1> along the line of centres, m^2", &xx, m_par),
         ("<dy_0 dy_1> across it (y and z averaged), m^2", &yy, m_perp),
-        ("<dx_0^2> per axis, m^2", &s0, 1.0 / (6.0 * PI * mu * a0)),
-        ("<dx_1^2> per axis, m^2", &s1, 1.0 / (6.0 * PI * mu * a1)),
+        ("<dx_0^2> per axis, m^2", &s0, 1.0 / stokes::drag(mu, a0)),
+        ("<dx_1^2> per axis, m^2", &s1, 1.0 / stokes::drag(mu, a1)),
     ] {
         let (mean, se) = mean_se(data);
         rep.checks.push(Check::within_se(name, 2.0 * kt * m * t, mean, se, 3.0, &label));

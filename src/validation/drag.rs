@@ -6,6 +6,7 @@
 //! `T / (8 pi mu a^3)` and the buoyant settling speed `2 (rho_p - rho_f) g a^2 / (9 mu)`.
 
 use super::{scene, simulation, Check, Effort, Report};
+use crate::hydro::stokes;
 use crate::plot::{xy_chart, Axes, Series, Style};
 use std::f64::consts::PI;
 use std::path::Path;
@@ -49,7 +50,7 @@ pub fn stokes_drag(_effort: Effort, out: Option<&Path>) -> Report {
     let mut rep = Report::new("stokes_drag");
     let m = 4.0 / 3.0 * PI * A.powi(3) * RHO;
     let j = 0.4 * m * A * A;
-    let (zeta, zeta_r) = (6.0 * PI * MU * A, 8.0 * PI * MU * A.powi(3));
+    let (zeta, zeta_r) = (stokes::drag(MU, A), stokes::rotational_drag(MU, A));
     let (tau, tau_r) = (m / zeta, j / zeta_r);
     let (u_inf, w_inf) = (F / zeta, T / zeta_r);
     for model in ["free-draining", "rpy"] {

@@ -7,6 +7,7 @@
 
 use super::{Check, Effort, Report};
 use crate::hydro::lubrication::{exact_pair, rpy_pair_mobility, Mat12, ScalarCache};
+use crate::hydro::stokes;
 use crate::hydro::twobody::{AtRatio, Scalars};
 use crate::plot::{xy_chart, Axes, Series, Style};
 use crate::scene::Scene;
@@ -87,7 +88,7 @@ fn bispherical(r_over_a: f64, g: impl Fn(f64, f64, f64, f64) -> f64) -> f64 {
 
 /// The scalars of a 12x12 pair resistance with the line of centres along +x from sphere 0 to 1... read back.
 fn scalars_of(m: &Mat12, a0: f64) -> Scalars {
-    let (ka, kb, kc) = (6.0 * PI * MU * a0, 4.0 * PI * MU * a0 * a0, 8.0 * PI * MU * a0.powi(3));
+    let (ka, kb, kc) = (stokes::drag(MU, a0), 4.0 * PI * MU * a0 * a0, stokes::rotational_drag(MU, a0));
     // d = +x: (eps . d) has (y, z) entry eps_yzx = +1, so B_yz = kb Y^B
     Scalars {
         xa11: m[(0, 0)] / ka,
@@ -121,7 +122,7 @@ pub fn two_spheres(effort: Effort, out: Option<&Path>) -> Report {
         rep.checks.push(Check::new(
             format!("Stimson-Jeffery drag factor F/(6 pi mu a U), r/a = {ro}"),
             stimson_jeffery(ro),
-            f / (6.0 * PI * MU * A * u[0].x),
+            f / (stokes::drag(MU, A) * u[0].x),
             trunc,
             basis,
         ));
@@ -130,7 +131,7 @@ pub fn two_spheres(effort: Effort, out: Option<&Path>) -> Report {
         rep.checks.push(Check::new(
             format!("Brenner approach drag factor, r/a = {ro}"),
             brenner(ro),
-            f / (6.0 * PI * MU * A * rel),
+            f / (stokes::drag(MU, A) * rel),
             trunc,
             basis,
         ));
@@ -258,7 +259,7 @@ pub fn batchelor(_effort: Effort, _out: Option<&Path>) -> Report {
     let mut rep = Report::new("batchelor_mobility");
     let f = 1e-12;
     let z = Vector3::zeros();
-    let unit = f / (6.0 * PI * MU * A);
+    let unit = f / stokes::drag(MU, A);
     for rho in [6.0, 8.0, 11.0] {
         let x1 = Vector3::new(rho * A, 0.0, 0.0);
         let u = velocities("rpy+lubrication", A, A, x1, [Vector3::new(f, 0.0, 0.0), z, z, z]);

@@ -14,6 +14,7 @@
 
 use super::stats::{mean_se, Ring};
 use super::{scene, simulation, Check, Effort, Report};
+use crate::hydro::stokes;
 use crate::plot::{xy_chart, Axes, Series, Style};
 use crate::simulation::Simulation;
 use crate::system::K_B;
@@ -63,7 +64,7 @@ fn ensemble(effort: Effort, dt: f64, seed: u64) -> Ensemble {
     let n = sim.system.len();
     let m = 4.0 / 3.0 * PI * A.powi(3) * RHO;
     let j = 0.4 * m * A * A;
-    Ensemble { sim, n, m, j, kt: K_B * TEMP, tau: m / (6.0 * PI * MU * A), tau_r: j / (8.0 * PI * MU * A.powi(3)) }
+    Ensemble { sim, n, m, j, kt: K_B * TEMP, tau: m / stokes::drag(MU, A), tau_r: j / stokes::rotational_drag(MU, A) }
 }
 
 impl Ensemble {
@@ -293,7 +294,7 @@ pub fn stokes_einstein(effort: Effort, _out: Option<&Path>) -> Report {
     let (t1, t2, tr) = (l1 as f64 * dt, l2 as f64 * dt, lr as f64 * dt);
     let dest: Vec<f64> = (0..n).map(|i| (d.1[i] / d.3 as f64 - d.0[i] / d.2 as f64) / (2.0 * (t2 - t1))).collect();
     let (dm, dse) = mean_se(&dest);
-    let zeta = 6.0 * PI * MU * A;
+    let zeta = stokes::drag(MU, A);
     rep.checks.push(Check::within_se(
         format!("D = [MSD({t2} s) - MSD({t1} s)] / (2 dt) vs kT/(6 pi mu a), m^2/s"),
         e.kt / zeta,
@@ -304,7 +305,7 @@ pub fn stokes_einstein(effort: Effort, _out: Option<&Path>) -> Report {
     ));
     let cs: Vec<f64> = c.0.iter().map(|v| v / c.1 as f64).collect();
     let (cm, cse) = mean_se(&cs);
-    let dr_ref = e.kt / (8.0 * PI * MU * A.powi(3));
+    let dr_ref = e.kt / stokes::rotational_drag(MU, A);
     // <n(t).n(0)> = exp(-2 D_r (t - tau_r)) for t >> tau_r (§1); D_r by the delta method
     let t_eff = tr - e.tau_r;
     rep.checks.push(Check::within_se(
@@ -342,7 +343,7 @@ pub fn schemes(effort: Effort, _out: Option<&Path>) -> Report {
         let ratios: &[f64] = if scheme == "explicit" { &[0.1, 0.5] } else { &[0.1, 1.0, 10.0] };
         for (ri, &ratio) in ratios.iter().enumerate() {
             let mut e = ensemble(effort, ratio * tau, 300 + (10 * si + ri) as u64);
-            e.sim.integrator = crate::integrate::by_name(scheme).expect("scheme");
+            e.sim.integrator = crate::integrate::Scheme::parse(scheme).expect("scheme").build();
             e.sim.integrator.setup(&e.sim.system, &mut e.sim.hydro);
             let n = e.n;
             for _ in 0..((30.0 / ratio) as usize).max(30) {
@@ -382,7 +383,7 @@ pub fn schemes(effort: Effort, _out: Option<&Path>) -> Report {
             // MSD over a lag of >= 20 tau: 2 D (t - tau) for inertial schemes (offset from the OU formula,
             // exact discrete offsets differ by O(dt)); overdamped: 2 D t.
             let t = lag as f64 * ratio * tau;
-            let d = e.kt / (6.0 * PI * MU * A);
+            let d = e.kt / stokes::drag(MU, A);
             let offset = if scheme == "overdamped" { 0.0 } else { tau };
             let (m, se) = mean_se(&msd.iter().map(|v| v / count as f64).collect::<Vec<_>>());
             let want = 2.0 * d * (t - offset);
@@ -398,7 +399,7 @@ pub fn schemes(effort: Effort, _out: Option<&Path>) -> Report {
     }
     // explicit beyond its bound: the run is refused with the stability error
     let mut e = ensemble(Effort::Quick, 3.0 * tau, 9);
-    e.sim.integrator = crate::integrate::by_name("explicit").expect("scheme");
+    e.sim.integrator = crate::integrate::Scheme::Explicit.build();
     e.sim.integrator.setup(&e.sim.system, &mut e.sim.hydro);
     let refused = matches!(e.sim.step(), Err(f) if matches!(f.kind, crate::simulation::FailureKind::Unstable { .. }));
     rep.checks.push(Check::new(
@@ -410,14 +411,14 @@ pub fn schemes(effort: Effort, _out: Option<&Path>) -> Report {
     ));
     // overdamped misses the ballistic regime: MSD over one step of 0.1 tau is 2 D t instead of 2 D (t - tau (1 - e^-t/tau))
     let mut e = ensemble(Effort::Quick, 0.1 * tau, 11);
-    e.sim.integrator = crate::integrate::by_name("overdamped").expect("scheme");
+    e.sim.integrator = crate::integrate::Scheme::Overdamped.build();
     e.sim.integrator.setup(&e.sim.system, &mut e.sim.hydro);
     let x0 = e.sim.system.state.positions.clone();
     e.step();
     let n = e.n;
     let msd: Vec<f64> = (0..n).map(|i| (e.sim.system.state.positions[i] - x0[i]).norm_squared() / 3.0).collect();
     let (m, se) = mean_se(&msd);
-    let d = e.kt / (6.0 * PI * MU * A);
+    let d = e.kt / stokes::drag(MU, A);
     let t = 0.1 * tau;
     let exact = 2.0 * d * (t - tau * (1.0 - (-t / tau).exp()));
     rep.checks.push(Check::within_se(

@@ -8,6 +8,7 @@
 use super::{scene, simulation, Check, Effort, Report};
 use crate::dense::symmetrized;
 use crate::hydro::mobility::assemble_rpy_lower;
+use crate::hydro::stokes;
 use faer::Mat;
 use nalgebra::{DMatrix, Vector3};
 use rand::{Rng, SeedableRng};
@@ -65,7 +66,7 @@ pub fn rpy_pair(_effort: Effort, _out: Option<&Path>) -> Report {
         let f = Vector3::new(0.3, -1.0, 0.5) * 1e-12;
         let got = one_step(x1, f, Vector3::zeros());
         let (u1, w1) = rpy_far(a1, a0, x1, f, Vector3::zeros());
-        let u0 = f / (6.0 * PI * MU * a0);
+        let u0 = f / stokes::drag(MU, a0);
         rep.checks.push(Check::new(
             format!("r = {ratio} (a0+a1), F on 0: |U_0 - F/(6 pi mu a0)| / |U_0|"),
             0.0,
@@ -98,7 +99,7 @@ pub fn rpy_pair(_effort: Effort, _out: Option<&Path>) -> Report {
         let t = Vector3::new(1.0, 0.2, -0.7) * 1e-18;
         let got = one_step(x1, Vector3::zeros(), t);
         let (u0, w0) = rpy_far(a0, a1, -x1, Vector3::zeros(), t);
-        let w1 = t / (8.0 * PI * MU * a1.powi(3));
+        let w1 = t / stokes::rotational_drag(MU, a1);
         rep.checks.push(Check::new(
             format!("r = {ratio} (a0+a1), T on 1: rel. error of U_0"),
             0.0,
@@ -152,7 +153,7 @@ fn naive_mobility(x: &[Vector3<f64>], a: &[f64]) -> Mat<f64> {
             q[c / 3][c % 3] = 1.0;
             for i in 0..n {
                 let (u, w) = if i == j {
-                    (q[0] / (6.0 * PI * MU * a[i]), q[1] / (8.0 * PI * MU * a[i].powi(3)))
+                    (q[0] / stokes::drag(MU, a[i]), q[1] / stokes::rotational_drag(MU, a[i]))
                 } else {
                     rpy_far(a[i], a[j], x[i] - x[j], q[0], q[1])
                 };
