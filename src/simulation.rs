@@ -189,8 +189,9 @@ impl Simulation {
             first = false;
             self.forces_now();
             crate::flow::fill(&*self.system.flow, &self.system.state.positions, &mut self.u_inf);
-            self.integrator.integrate(&mut self.system, &mut self.hydro, &self.qp, &self.u_inf, h, &mut self.noise).map_err(
-                |e| {
+            self.integrator
+                .integrate(&mut self.system, &mut self.hydro, &self.qp, &self.u_inf, h, &mut self.noise)
+                .map_err(|e| {
                     fail(match e {
                         SchemeError::NotPositiveDefinite(e) => FailureKind::NotPositiveDefinite(e),
                         SchemeError::Unstable { scheme, quantity, value, limit, advice } => {
@@ -198,8 +199,7 @@ impl Simulation {
                         }
                         SchemeError::Other(m) => FailureKind::Other(m),
                     })
-                },
-            )?;
+                })?;
             if let Some(kind) = non_finite(&self.system) {
                 return Err(fail(kind));
             }

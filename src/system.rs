@@ -6,8 +6,8 @@
 
 use crate::flow::Flow;
 use nalgebra::{UnitQuaternion, Vector3};
-use std::sync::Arc;
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// Boltzmann constant, J/K (exact, SI 2019).
 pub const K_B: f64 = 1.380649e-23;

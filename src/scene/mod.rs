@@ -11,11 +11,11 @@ mod reader;
 
 pub use error::SceneError;
 
+use crate::flow::{Shear, Uniform};
 use crate::hydro::lubrication::LubricationParams;
 use crate::hydro::stokes;
 use crate::hydro::twobody::table::XI_MAX;
 use crate::hydro::Model;
-use crate::flow::{Shear, Uniform};
 use crate::integrate::Scheme;
 use crate::system::{Fluid, Particle, State, System};
 use nalgebra::{UnitQuaternion, Vector3};
@@ -432,6 +432,15 @@ impl Scene {
                     dt / tau_min
                 ));
             }
+        }
+        if matches!(self.flow, Some(FlowSpec::Shear { .. })) && self.particles.len() > 1 && self.model().far_field() {
+            w.push(
+                "a shear flow with the force-torque-level models: the resistance has no strain coupling (no \
+                 stresslet), so u = u_inf(x) is an exact solution and spheres follow the streamlines without \
+                 disturbing each other (a pair in shear passes through itself); only Brownian and external \
+                 forces make them interact (docs/physics.md §1)"
+                    .into(),
+            );
         }
         if re_max.0 > 0.1 {
             w.push(format!(

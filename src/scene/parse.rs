@@ -282,7 +282,12 @@ fn read_flow(root: &Tab, fluid: &FluidSpec) -> Result<Option<FlowSpec>, SceneErr
                     "must be orthogonal to velocity_direction (simple shear), e.g. [1, 0, 0] and [0, 1, 0]",
                 ));
             }
-            FlowSpec::Shear { rate, velocity_direction: v, gradient_direction: g, origin: f.vec3_or("origin", [0.0; 3])? }
+            FlowSpec::Shear {
+                rate,
+                velocity_direction: v,
+                gradient_direction: g,
+                origin: f.vec3_or("origin", [0.0; 3])?,
+            }
         }
         "" => return Err(f.error("kind", "missing; use kind = \"uniform\" or \"shear\"")),
         _ => return Err(f.error("kind", "unknown flow; use \"uniform\" or \"shear\"")),
