@@ -243,3 +243,24 @@ fn bad_contact_input_gives_one_line_errors() {
         }
     }
 }
+
+#[test]
+fn forces_table_is_read_and_checked() {
+    let trap = format!("{BASE}\n[[forces]]\nkind = \"harmonic_trap\"\nstiffness = 1e-6\n");
+    let scene = Scene::parse(&trap, "scene.toml", &[]).expect("trap scene");
+    assert!(scene.simulation().forces.iter().any(|f| f.name() == "harmonic trap"));
+    assert_eq!(Scene::parse(&scene.to_toml(), "resolved", &[]).expect("resolved"), scene);
+    for (text, want) in [
+        ("[[forces]]\nstiffness = 1e-6", vec!["forces.0.kind", "missing", "harmonic_trap"]),
+        ("[[forces]]\nkind = \"coulomb\"", vec!["forces.0.kind", "unknown force"]),
+        ("[[forces]]\nkind = \"harmonic_trap\"", vec!["forces.0.stiffness", "missing", "N/m"]),
+        ("[[forces]]\nkind = \"harmonic_trap\"\nstiffness = -1", vec!["forces.0.stiffness", "positive"]),
+        ("[[forces]]\nkind = \"harmonic_trap\"\nstiffness = 1\nstifness = 2", vec!["forces.0.stifness", "unknown"]),
+    ] {
+        let e = err(&format!("{BASE}\n{text}\n"), &[]);
+        assert!(!e.contains('\n'), "{e}");
+        for w in want {
+            assert!(e.contains(w), "`{text}`: `{e}` lacks `{w}`");
+        }
+    }
+}

@@ -247,6 +247,30 @@ impl Force for Contact {
         }
     }
 
+    /// Hertz elastic energy `8/15 E* sqrt(R) xi^5/2` summed over the active contacts (§6); the
+    /// viscoelastic damping and friction are dissipative and have none.
+    fn energy(&self, sys: &System) -> f64 {
+        let s = &sys.state;
+        let hertz = |p: &Pair, xi: f64| 8.0 / 15.0 * p.e_star * p.r_eff.sqrt() * xi.powf(2.5);
+        let mut e = 0.0;
+        for (i, j) in self.candidates(sys, 0.0) {
+            let xi = sys.particles[i].radius + sys.particles[j].radius - (s.positions[i] - s.positions[j]).norm();
+            if xi > 0.0 {
+                e += hertz(&self.pair(sys, i, j).expect("candidates have materials"), xi);
+            }
+        }
+        for w in &self.walls {
+            for i in 0..sys.len() {
+                let Some(pair) = self.wall_pair(sys, i, w) else { continue };
+                let xi = sys.particles[i].radius - (s.positions[i] - w.point).dot(&w.normal);
+                if xi > 0.0 {
+                    e += hertz(&pair, xi);
+                }
+            }
+        }
+        e
+    }
+
     fn step_limit(&self, sys: &System, dt: f64) -> Option<f64> {
         Contact::step_limit(self, sys, dt)
     }

@@ -8,6 +8,10 @@ pub trait Force: Send + Sync {
     fn name(&self) -> &'static str;
     /// Adds this force's contribution to `q` (length 6N, `(F_1, T_1, F_2, T_2, ...)`).
     fn add(&self, system: &System, q: &mut [f64]);
+    /// Potential energy of the conservative part at the current configuration, J (zero of energy as
+    /// each force documents; dissipative parts such as contact damping have none). Forces are
+    /// `-grad energy` plus their dissipative part, which the tests check by finite differences.
+    fn energy(&self, system: &System) -> f64;
     /// The largest step that resolves this force over the next `dt` (stiff forces such as contact);
     /// `None` if any step will do. The simulation sub-steps to honour it.
     fn step_limit(&self, _system: &System, _dt: f64) -> Option<f64> {
@@ -21,6 +25,9 @@ impl<T: Force> Force for std::sync::Arc<T> {
     }
     fn add(&self, system: &System, q: &mut [f64]) {
         (**self).add(system, q)
+    }
+    fn energy(&self, system: &System) -> f64 {
+        (**self).energy(system)
     }
     fn step_limit(&self, system: &System, dt: f64) -> Option<f64> {
         (**self).step_limit(system, dt)
@@ -43,6 +50,14 @@ impl Force for Gravity {
             }
         }
     }
+    /// `-sum_i (m_i - rho_f V_i) g . x_i` (zero at the origin).
+    fn energy(&self, system: &System) -> f64 {
+        let g = system.gravity;
+        let w = |(i, p): (usize, &crate::system::Particle)| {
+            -(p.mass() - system.fluid.density * p.volume()) * g.dot(&system.state.positions[i])
+        };
+        system.particles.iter().enumerate().map(w).sum()
+    }
 }
 
 /// Constant external force and torque per particle (`particles.force`, `particles.torque`).
@@ -60,6 +75,10 @@ impl Force for External {
             }
         }
     }
+    /// `-sum_i F_i . x_i` (a constant torque has no potential in the positions; it is left out).
+    fn energy(&self, system: &System) -> f64 {
+        system.particles.iter().zip(&system.state.positions).map(|(p, x)| -p.force.dot(x)).sum()
+    }
 }
 
 /// The forces a scene needs: gravity only if it is non-zero, external only if any particle has one.
@@ -76,7 +95,9 @@ pub fn for_system(system: &System) -> Vec<Box<dyn Force>> {
 
 /// A harmonic trap (an optical tweezer) holding every particle near `centre`: `F_i = -k (x_i - centre)`,
 /// potential `k |x_i - centre|^2 / 2`. Used by the equilibrium validation, where it confines a pair without
-/// walls, so that the Boltzmann distribution of the separation is known in closed form.
+/// walls, so that the Boltzmann distribution of the separation is known in closed form; in scenes,
+/// `[[forces]] kind = "harmonic_trap"`.
+#[derive(Clone, Debug, PartialEq)]
 pub struct HarmonicTrap {
     pub centre: nalgebra::Vector3<f64>,
     /// N/m.
@@ -92,6 +113,56 @@ impl Force for HarmonicTrap {
             let f = -(x - self.centre) * self.stiffness;
             for k in 0..3 {
                 q[6 * i + k] += f[k];
+            }
+        }
+    }
+    fn energy(&self, system: &System) -> f64 {
+        system.state.positions.iter().map(|x| 0.5 * self.stiffness * (x - self.centre).norm_squared()).sum()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scene::Scene;
+
+    /// Every force is minus the gradient of its energy (at rest, where contact damping and friction
+    /// vanish): central differences of `energy` against `add`, relative error of O(h^2).
+    #[test]
+    fn forces_are_minus_the_gradient_of_their_energy() {
+        let text = "[fluid]\nviscosity = 1e-3\ndensity = 1000\n[gravity]\nacceleration = [0.3, 0, -9.81]\n\
+                    [materials.m]\nyoung = 1e7\npoisson = 0.3\ndamping = 1e-6\n\
+                    [[walls]]\npoint = [0, 0, -1.05e-6]\nnormal = [0, 0, 1]\nmaterial = \"m\"\n\
+                    [[forces]]\nkind = \"harmonic_trap\"\ncentre = [1e-7, 0, 2e-7]\nstiffness = 1e-6\n\
+                    [integrator]\ndt = 1e-6\nsteps = 1\n\
+                    [[particles]]\nposition = [0, 0, 0]\nradius = 1e-6\ndensity = 2000\nmaterial = \"m\"\nforce = [1e-13, 0, 2e-13]\n\
+                    [[particles]]\nposition = [3.0e-6, 0.3e-6, 0.2e-6]\nradius = 1.2e-6\ndensity = 1500\nmaterial = \"m\"\n";
+        let scene = Scene::parse(text, "test", &[]).expect("scene");
+        let mut sim = scene.simulation();
+        // press the spheres into each other and into the wall (the scene refuses such a start)
+        sim.system.state.positions[1] = nalgebra::Vector3::new(2.1e-6, 0.3e-6, -0.1e-6);
+        sim.system.state.positions[0].z = -0.1e-6;
+        assert!(sim.forces.len() >= 4, "gravity, external, trap and contact");
+        for f in &sim.forces {
+            let mut q = vec![0.0; 12];
+            f.add(&sim.system, &mut q);
+            let h = 1e-11;
+            for i in 0..2 {
+                for c in 0..3 {
+                    let mut s = sim.system.clone();
+                    s.state.positions[i][c] += h;
+                    let up = f.energy(&s);
+                    s.state.positions[i][c] -= 2.0 * h;
+                    let down = f.energy(&s);
+                    let grad = (up - down) / (2.0 * h);
+                    let scale = q.iter().fold(1e-30f64, |m, v| m.max(v.abs()));
+                    assert!(
+                        (q[6 * i + c] + grad).abs() < 1e-5 * scale,
+                        "{}: particle {i} axis {c}: force {:e}, -dE/dx {:e}",
+                        f.name(),
+                        q[6 * i + c],
+                        -grad
+                    );
+                }
             }
         }
     }

@@ -46,6 +46,14 @@ pub enum FlowSpec {
     Shear { rate: f64, velocity_direction: [f64; 3], gradient_direction: [f64; 3], origin: [f64; 3] },
 }
 
+/// One `[[forces]]` entry: a force field acting on every particle.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum ForceSpec {
+    /// `F_i = -stiffness (x_i - centre)` (N/m, m): an optical trap.
+    HarmonicTrap { centre: [f64; 3], stiffness: f64 },
+}
+
 /// `[gravity]`.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct GravitySpec {
@@ -154,6 +162,8 @@ pub struct Scene {
     pub output: OutputSpec,
     pub materials: std::collections::BTreeMap<String, MaterialSpec>,
     pub walls: Vec<WallSpec>,
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub forces: Vec<ForceSpec>,
     pub particles: Vec<ParticleSpec>,
 }
 
@@ -233,6 +243,14 @@ impl Scene {
     pub fn simulation(&self) -> crate::simulation::Simulation {
         let system = self.system();
         let mut forces = crate::forces::for_system(&system);
+        for f in &self.forces {
+            match f {
+                ForceSpec::HarmonicTrap { centre, stiffness } => forces.push(Box::new(crate::forces::HarmonicTrap {
+                    centre: Vector3::from(*centre),
+                    stiffness: *stiffness,
+                })),
+            }
+        }
         let contact = self.contact().map(std::sync::Arc::new);
         if let Some(c) = &contact {
             forces.push(Box::new(c.clone()));

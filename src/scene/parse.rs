@@ -123,6 +123,7 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     particles.extend(generate::random(&root.tables("random")?)?);
     let materials = read_materials(root)?;
     let walls = read_walls(root)?;
+    let forces = read_forces(root)?;
     if particles.is_empty() {
         return Err(SceneError::new(
             &root.error("particles", "").source,
@@ -132,7 +133,7 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
         ));
     }
     root.finish()?;
-    Ok(Scene { fluid, gravity, flow, hydrodynamics, integrator, output, materials, walls, particles })
+    Ok(Scene { fluid, gravity, flow, forces, hydrodynamics, integrator, output, materials, walls, particles })
 }
 
 fn read_hydro(root: &Tab) -> Result<HydroSpec, SceneError> {
@@ -294,6 +295,28 @@ fn read_flow(root: &Tab, fluid: &FluidSpec) -> Result<Option<FlowSpec>, SceneErr
     };
     f.finish()?;
     Ok(Some(spec))
+}
+
+fn read_forces(root: &Tab) -> Result<Vec<ForceSpec>, SceneError> {
+    let mut out = Vec::new();
+    for f in root.tables("forces")? {
+        let spec = match f.str_or("kind", "")?.as_str() {
+            "harmonic_trap" => ForceSpec::HarmonicTrap {
+                centre: f.vec3_or("centre", [0.0; 3])?,
+                stiffness: positive(
+                    &f,
+                    "stiffness",
+                    f.f64_req("stiffness", "trap stiffness in N/m, e.g. 1e-6")?,
+                    "N/m",
+                )?,
+            },
+            "" => return Err(f.error("kind", "missing; use kind = \"harmonic_trap\"")),
+            _ => return Err(f.error("kind", "unknown force; use \"harmonic_trap\"")),
+        };
+        f.finish()?;
+        out.push(spec);
+    }
+    Ok(out)
 }
 
 fn read_walls(root: &Tab) -> Result<Vec<WallSpec>, SceneError> {

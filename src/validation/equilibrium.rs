@@ -8,7 +8,6 @@
 //! runs).
 
 use super::{mean_se, scene, Check, Effort, Report};
-use crate::forces::HarmonicTrap;
 use crate::simulation::{FailureKind, Simulation};
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
@@ -98,12 +97,12 @@ fn pair(setup: &Setup, seed: u64) -> Simulation {
         format!("integrator.drift_correction={drift}"),
         format!("particles.0.density={rho:e}"),
         format!("particles.1.density={rho:e}"),
+        format!("forces.0.stiffness={:e}", 2.0 * (crate::system::K_B * base.fluid.temperature) / (A * A)),
     ];
     let sets: Vec<String> = sets.into_iter().chain(setup.extra.iter().cloned()).collect();
     let sc = scene("pair_trap", &sets);
     let mut sim = sc.simulation();
     let kt = sim.system.fluid.kt();
-    sim.forces.push(Box::new(HarmonicTrap { centre: Vector3::zeros(), stiffness: 2.0 * kt / (A * A) }));
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_0fb0_17a4);
     let mut normal3 = |s: f64| Vector3::from_fn(|_, _| s * rng.sample::<f64, _>(StandardNormal));
     // relative coordinate: variance 2kT/k = a^2 per axis; centre of mass: kT/(2k) = a^2/4
