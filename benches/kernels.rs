@@ -52,13 +52,13 @@ fn steps(c: &mut Criterion) {
         for (label, scheme, model) in dhd::bench::STEPS {
             let sys = lattice_system(n, 298.15);
             let forces = dhd::forces::for_system(&sys);
-            let dt = if scheme == "explicit" { 1e-8 } else { 1e-6 };
+            let dt = if scheme == dhd::integrate::Scheme::Explicit { 1e-8 } else { 1e-6 };
             let mut sim = Simulation::new(
                 sys,
                 model,
                 Default::default(),
                 forces,
-                dhd::integrate::by_name(scheme).expect("scheme"),
+                scheme.build(),
                 dt,
                 1,
             );
