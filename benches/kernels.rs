@@ -53,15 +53,7 @@ fn steps(c: &mut Criterion) {
             let sys = lattice_system(n, 298.15);
             let forces = dhd::forces::for_system(&sys);
             let dt = if scheme == dhd::integrate::Scheme::Explicit { 1e-8 } else { 1e-6 };
-            let mut sim = Simulation::new(
-                sys,
-                model,
-                Default::default(),
-                forces,
-                scheme.build(),
-                dt,
-                1,
-            );
+            let mut sim = Simulation::new(sys, model, Default::default(), forces, scheme.build(), dt, 1);
             g.bench_with_input(BenchmarkId::new(label.replace(' ', "_"), n), &n, |b, _| {
                 b.iter(|| sim.step().expect("step"))
             });

@@ -14,6 +14,7 @@ use crate::system::System;
 use faer::dyn_stack::MemBuffer;
 use faer::Mat;
 use nalgebra::Vector3;
+use std::sync::Arc;
 
 /// Which hydrodynamic model a scene uses (`hydrodynamics.model`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -74,6 +75,34 @@ pub trait PairCorrection: Send + Sync {
     /// The 12x12 correction for the pair, rows and columns ordered `(F_i, T_i, F_j, T_j)`,
     /// with `rij = x_i - x_j`; `None` where it is negligible.
     fn correction(&self, ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> Option<[[f64; 12]; 12]>;
+}
+
+/// A one-body correction (PHYSICS.md §10: a sphere near a wall), added into the sphere's own 6x6 block of
+/// `R` after the inversion of `M_inf`.
+pub trait OneBodyCorrection: Send + Sync {
+    /// The 6x6 correction of sphere `i` (radius `a`, centre `x`), rows and columns `(F, T)`; `None` where
+    /// it is negligible.
+    fn correction(&self, i: usize, a: f64, x: &Vector3<f64>, mu: f64) -> Option<[[f64; 6]; 6]>;
+}
+
+/// What the hydrodynamics adds to `R = M_inf^-1` (§3): pair terms, one-body terms, and the pairs that get
+/// no pair term (members of one rigid body, whose relative motion is zero). Shared by every copy of the
+/// hydrodynamics ([`Hydrodynamics::fresh`]: the midpoint, random finite differences), so none loses a term.
+#[derive(Clone, Default)]
+pub struct Corrections {
+    pub pairs: Vec<Arc<dyn PairCorrection>>,
+    pub one_body: Vec<Arc<dyn OneBodyCorrection>>,
+    /// Sorted `(i, j)` with `i < j`.
+    pub excluded: Vec<(usize, usize)>,
+}
+
+impl Corrections {
+    pub fn is_empty(&self) -> bool {
+        self.pairs.is_empty() && self.one_body.is_empty()
+    }
+    fn excludes(&self, i: usize, j: usize) -> bool {
+        !self.excluded.is_empty() && self.excluded.binary_search(&(i.min(j), i.max(j))).is_ok()
+    }
 }
 
 /// Why the hydrodynamic matrices could not be formed.
@@ -143,7 +172,7 @@ pub struct Hydrodynamics {
     lub: lubrication::LubricationParams,
     /// Whether `R` is factored (for the noise, or for schemes that solve with `R`).
     brownian: bool,
-    corrections: Vec<Box<dyn PairCorrection>>,
+    corrections: Corrections,
     storage: Storage,
 }
 
@@ -151,11 +180,31 @@ impl Hydrodynamics {
     /// Buffers for `system`. `brownian = false` (kT = 0) skips every factor that only the noise needs.
     /// Near-field models register their [`lubrication::Lubrication`] correction with `lub`.
     pub fn new(model: Model, system: &System, brownian: bool, lub: lubrication::LubricationParams) -> Self {
+        let mut corrections = Corrections::default();
+        match model {
+            Model::RpyLubrication => {
+                corrections.pairs.push(Arc::new(lubrication::Lubrication::new(lub, lubrication::Baseline::RpyPair)))
+            }
+            Model::Lubrication => {
+                corrections.pairs.push(Arc::new(lubrication::Lubrication::new(lub, lubrication::Baseline::SelfOnly)))
+            }
+            _ => {}
+        }
+        Hydrodynamics::with_corrections(model, system, brownian, lub, corrections)
+    }
+
+    fn with_corrections(
+        model: Model,
+        system: &System,
+        brownian: bool,
+        lub: lubrication::LubricationParams,
+        corrections: Corrections,
+    ) -> Self {
         let n = 6 * system.len();
         let storage = match model {
             Model::None | Model::FreeDraining => Storage::Diagonal { r: vec![0.0; n] },
             _ => {
-                let factor_only = model == Model::Rpy;
+                let factor_only = model == Model::Rpy && corrections.is_empty();
                 Storage::Dense(Box::new(DenseBuffers {
                     mobility: if model.far_field() { Mat::zeros(n, n) } else { Mat::zeros(0, 0) },
                     resistance: Mat::zeros(n, n),
@@ -170,17 +219,7 @@ impl Hydrodynamics {
                 }))
             }
         };
-        let mut h = Hydrodynamics { model, lub, brownian, corrections: Vec::new(), storage };
-        match model {
-            Model::RpyLubrication => {
-                h.add_correction(Box::new(lubrication::Lubrication::new(lub, lubrication::Baseline::RpyPair)))
-            }
-            Model::Lubrication => {
-                h.add_correction(Box::new(lubrication::Lubrication::new(lub, lubrication::Baseline::SelfOnly)))
-            }
-            _ => {}
-        }
-        h
+        Hydrodynamics { model, lub, brownian, corrections, storage }
     }
 
     pub fn model(&self) -> Model {
@@ -189,8 +228,16 @@ impl Hydrodynamics {
 
     /// A second, independent set of buffers for the same model (for evaluations at displaced
     /// configurations); `factor_r` as in [`new`](Self::new)'s `brownian`.
+    /// It keeps every registered correction and exclusion.
     pub fn fresh(&self, system: &System, factor_r: bool) -> Hydrodynamics {
-        Hydrodynamics::new(self.model, system, factor_r, self.lub)
+        Hydrodynamics::with_corrections(self.model, system, factor_r, self.lub, self.corrections.clone())
+    }
+
+    /// Whether `kT div M` is non-zero, so that schemes stepping over `tau` need a drift correction
+    /// ([`crate::integrate::drift`]): free-space RPY is divergence-free (§2), and the diagonal models have
+    /// no configuration dependence; any correction makes `M` depend on the configuration.
+    pub fn has_divergence(&self) -> bool {
+        !self.corrections.is_empty()
     }
 
     /// How many dense `6N x 6N` matrices [`new`](Self::new) allocates for `model` (`factor_r` as its
@@ -313,7 +360,25 @@ impl Hydrodynamics {
 
     /// Registers a near-field pair correction (§3); applies from the next [`update`](Self::update).
     pub fn add_correction(&mut self, c: Box<dyn PairCorrection>) {
-        self.corrections.push(c);
+        self.corrections.pairs.push(Arc::from(c));
+        self.resistance_needed();
+    }
+
+    /// Registers a one-body correction (a wall); applies from the next [`update`](Self::update).
+    pub fn add_one_body(&mut self, c: Arc<dyn OneBodyCorrection>) {
+        self.corrections.one_body.push(c);
+        self.resistance_needed();
+    }
+
+    /// Pairs that get no pair correction (members of one rigid body).
+    pub fn exclude_pairs(&mut self, pairs: impl IntoIterator<Item = (usize, usize)>) {
+        self.corrections.excluded.extend(pairs.into_iter().map(|(i, j)| (i.min(j), i.max(j))));
+        self.corrections.excluded.sort_unstable();
+        self.corrections.excluded.dedup();
+    }
+
+    /// `R` is now more than `M_inf^-1`: it must be formed (and factored for the noise).
+    fn resistance_needed(&mut self) {
         if let Storage::Dense(b) = &mut self.storage {
             if b.factor_only {
                 // R is now more than M_inf^-1: form it and factor it for the noise
@@ -361,7 +426,7 @@ impl Hydrodynamics {
                         }
                     }
                 }
-                add_corrections(&self.corrections, &mut b.resistance, system, 1.0);
+                apply_corrections(&self.corrections, &mut b.resistance, system);
                 b.resistance_formed = true;
                 b.shifted_dt = None;
                 if self.brownian {
@@ -474,9 +539,40 @@ impl Hydrodynamics {
     }
 }
 
-/// Adds `scale` times the registered pair corrections into the lower triangle of `r` (§3); pairs from a
-/// cell list.
-pub fn add_corrections(corrections: &[Box<dyn PairCorrection>], r: &mut Mat<f64>, system: &System, scale: f64) {
+/// Adds the pair corrections (except excluded pairs) and the one-body corrections into the lower
+/// triangle of `r`.
+fn apply_corrections(c: &Corrections, r: &mut Mat<f64>, system: &System) {
+    pair_corrections(&c.pairs, |i, j| c.excludes(i, j), r, system, 1.0);
+    let mu = system.fluid.viscosity;
+    for one in &c.one_body {
+        for (i, (p, x)) in system.particles.iter().zip(&system.state.positions).enumerate() {
+            let Some(d) = one.correction(i, p.radius, x, mu) else { continue };
+            for (k, row) in d.iter().enumerate() {
+                for (l, v) in row.iter().enumerate().take(k + 1) {
+                    r[(6 * i + k, 6 * i + l)] += v;
+                }
+            }
+        }
+    }
+}
+
+/// Adds `scale` times pair corrections into the lower triangle of `r` (§3); pairs from a cell list.
+pub fn add_corrections<C: std::ops::Deref<Target = dyn PairCorrection>>(
+    corrections: &[C],
+    r: &mut Mat<f64>,
+    system: &System,
+    scale: f64,
+) {
+    pair_corrections(corrections, |_, _| false, r, system, scale)
+}
+
+fn pair_corrections<C: std::ops::Deref<Target = dyn PairCorrection>>(
+    corrections: &[C],
+    excluded: impl Fn(usize, usize) -> bool,
+    r: &mut Mat<f64>,
+    system: &System,
+    scale: f64,
+) {
     if corrections.is_empty() {
         return;
     }
@@ -487,6 +583,9 @@ pub fn add_corrections(corrections: &[Box<dyn PairCorrection>], r: &mut Mat<f64>
     for c in corrections {
         let pairs = neighbors::pairs_within(x, &radii, c.cutoff(amax, amax), |ai, aj| c.cutoff(ai, aj));
         for (i, j) in pairs {
+            if excluded(i, j) {
+                continue;
+            }
             let Some(d) = c.correction(radii[i], radii[j], &(x[i] - x[j]), mu) else { continue };
             let idx = |k: usize| if k < 6 { 6 * i + k } else { 6 * j + k - 6 };
             for (k, row) in d.iter().enumerate() {
@@ -527,6 +626,65 @@ mod tests {
                     "{name} {factor_r}"
                 );
             }
+        }
+    }
+
+    /// A made-up one-body term: a constant friction on sphere 0's translation.
+    struct Extra;
+    impl OneBodyCorrection for Extra {
+        fn correction(&self, i: usize, _a: f64, _x: &Vector3<f64>, _mu: f64) -> Option<[[f64; 6]; 6]> {
+            let mut d = [[0.0; 6]; 6];
+            d[0][0] = 1e-9;
+            (i == 0).then_some(d)
+        }
+    }
+
+    fn lower(h: &mut Hydrodynamics) -> Mat<f64> {
+        h.dense_resistance().expect("dense").to_owned()
+    }
+
+    /// One-body terms, pair terms and exclusions reach `R`, and every copy made by `fresh` (midpoint,
+    /// random finite differences) keeps them, so the drift it estimates is that of the same `R`.
+    #[test]
+    fn corrections_and_exclusions_reach_r_and_survive_fresh() {
+        let scene = crate::scene::Scene::parse(
+            "[fluid]\nviscosity = 1e-3\ntemperature = 300\n[integrator]\ndt = 1e-6\nsteps = 1\n\
+             [[lattice]]\ncount = [3, 1, 1]\nspacing = 2.1e-6\nradius = 1e-6\ndensity = 1000\n",
+            "test",
+            &[],
+        )
+        .expect("scene");
+        let system = scene.system();
+        let build = |model| {
+            let mut h = Hydrodynamics::new(model, &system, true, Default::default());
+            h.update(&system).expect("update");
+            h
+        };
+        let mut rpy = build(Model::Rpy);
+        assert!(!rpy.has_divergence(), "free-space RPY is divergence-free");
+        let r_rpy = lower(&mut rpy);
+        // the one-body term adds to sphere 0's block only, in the original and in a copy
+        rpy.add_one_body(Arc::new(Extra));
+        assert!(rpy.has_divergence());
+        rpy.update(&system).expect("update");
+        let mut copy = rpy.fresh(&system, true);
+        copy.update(&system).expect("update");
+        let (r1, r2) = (lower(&mut rpy), lower(&mut copy));
+        assert_eq!(r1, r2, "fresh keeps the one-body term");
+        assert!((r1[(0, 0)] - r_rpy[(0, 0)] - 1e-9).abs() < 1e-12 * r_rpy[(0, 0)]);
+        assert_eq!(r1[(6, 6)], r_rpy[(6, 6)]);
+        // excluding every pair from lubrication leaves the far field alone
+        let mut lub = build(Model::RpyLubrication);
+        let r_lub = lower(&mut lub);
+        assert!((r_lub[(6, 0)] - r_rpy[(6, 0)]).abs() > 1e-3 * r_rpy[(0, 0)], "near field changes R");
+        lub.exclude_pairs([(1, 0), (1, 2), (0, 2)]);
+        lub.update(&system).expect("update");
+        let mut copy = lub.fresh(&system, false);
+        copy.update(&system).expect("update");
+        for h in [&mut lub, &mut copy] {
+            let r = lower(h);
+            let off = (0..18).flat_map(|i| (0..=i).map(move |j| (i, j))).map(|ij| (r[ij] - r_rpy[ij]).abs());
+            assert!(off.fold(0.0, f64::max) < 1e-12 * r_rpy[(0, 0)], "excluded pairs get no correction");
         }
     }
 }

@@ -40,7 +40,7 @@ use crate::system::System;
 
 /// Whether a scheme stepping over `tau` misses a drift in this system.
 pub fn needed(system: &System, hydro: &Hydrodynamics) -> bool {
-    hydro.model().near_field() && system.fluid.kt() > 0.0
+    hydro.has_divergence() && system.fluid.kt() > 0.0
 }
 
 /// The correction `make` builds, if the system needs one and the scene has not turned it off.
