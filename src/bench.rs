@@ -1,5 +1,5 @@
 //! `dhd bench`: cost of the dense kernels of an `rpy` step, in seconds and GFLOP/s against a measured
-//! matrix-multiply peak (PHYSICS.md §4; ENGINEERING.md for this machine's numbers).
+//! matrix-multiply peak (docs/physics.md §4; ENGINEERING.md for this machine's numbers).
 
 use crate::dense;
 use crate::forces;
@@ -24,6 +24,7 @@ pub fn lattice_system(n: usize, temperature: f64) -> System {
     System {
         fluid: Fluid { viscosity: 1e-3, density: 1000.0, temperature },
         flow: crate::flow::still(),
+        kinematics: std::sync::Arc::new(crate::kinematics::Kinematics::free(n)),
         gravity: Vector3::new(0.0, 0.0, -9.81),
         particles,
         state: State {

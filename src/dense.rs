@@ -26,7 +26,7 @@ pub fn scratch(n: usize) -> MemBuffer {
 }
 
 /// In-place Cholesky `A = L L^T` of the lower triangle. On failure returns the index of the first
-/// non-positive pivot (PHYSICS.md §4: the matrix is not positive definite).
+/// non-positive pivot (docs/physics.md §4: the matrix is not positive definite).
 pub fn cholesky(a: MatMut<'_, f64>, buf: &mut MemBuffer) -> Result<(), usize> {
     let par = par_for(a.nrows());
     llt::factor::cholesky_in_place(a, Default::default(), par, MemStack::new(buf), Default::default())
@@ -131,4 +131,39 @@ pub fn copy_lower(mut dst: MatMut<'_, f64>, src: MatRef<'_, f64>) {
 pub fn symmetrized(a: MatRef<'_, f64>) -> Mat<f64> {
     let n = a.nrows();
     Mat::from_fn(n, n, |i, j| if i >= j { a[(i, j)] } else { a[(j, i)] })
+}
+
+/// Eigendecomposition of a symmetric matrix into buffers it owns: after [`new`](Self::new), computing one
+/// allocates nothing (faer's `self_adjoint_evd` with a caller-owned scratch).
+pub struct SymmetricEigen {
+    /// Eigenvalues, non-decreasing.
+    pub values: faer::Col<f64>,
+    /// Eigenvectors as columns, in the order of `values`.
+    pub vectors: Mat<f64>,
+    stack: MemBuffer,
+}
+
+impl SymmetricEigen {
+    pub fn new(n: usize) -> Self {
+        let req = faer::linalg::evd::self_adjoint_evd_scratch::<f64>(
+            n,
+            faer::linalg::evd::ComputeEigenvectors::Yes,
+            par_for(n),
+            Default::default(),
+        );
+        SymmetricEigen { values: faer::Col::zeros(n), vectors: Mat::zeros(n, n), stack: MemBuffer::new(req) }
+    }
+
+    /// Decomposes the symmetric `a` (both triangles filled).
+    pub fn compute(&mut self, a: MatRef<'_, f64>) -> Result<(), String> {
+        faer::linalg::evd::self_adjoint_evd(
+            a,
+            self.values.as_diagonal_mut(),
+            Some(self.vectors.as_mut()),
+            par_for(a.nrows()),
+            MemStack::new(&mut self.stack),
+            Default::default(),
+        )
+        .map_err(|e| format!("eigendecomposition failed: {e:?}"))
+    }
 }

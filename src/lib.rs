@@ -1,4 +1,4 @@
-//! `dhd`: dissipative hydrodynamics of spheres in a viscous fluid (see README.md and PHYSICS.md).
+//! `dhd`: dissipative hydrodynamics of spheres in a viscous fluid (see README.md and docs/physics.md).
 //!
 //! Layers, from inputs to outputs: [`scene`] (TOML, defaults, errors) -> [`system`] (state only) ->
 //! [`hydro`] and [`forces`] (physics, unaware of each other) -> [`integrate`] (schemes) -> composed by
@@ -13,6 +13,7 @@ pub mod forces;
 pub mod hydro;
 pub mod integrate;
 pub mod io;
+pub mod kinematics;
 pub mod plot;
 pub mod runner;
 pub mod scene;

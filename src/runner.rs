@@ -131,13 +131,14 @@ pub fn matrix_bytes(scene: &Scene) -> u64 {
     let n = 6 * scene.particles.len() as u64;
     let scheme = scene.integrator.scheme.build();
     let brownian = scene.fluid.temperature > 0.0;
-    let mut count = Hydrodynamics::dense_matrices(model, brownian || scheme.solves_with_resistance());
+    let fixed = scene.particles.iter().any(|p| p.fixed);
+    let mut count = Hydrodynamics::dense_matrices(model, brownian || scheme.solves_with_resistance(), fixed);
     if model.near_field() && brownian && scene.integrator.drift_correction {
         if let Some(m) = scheme.drift_method() {
-            count += m.copies as u64 * Hydrodynamics::dense_matrices(model, m.copies_factor_r);
+            count += m.copies as u64 * Hydrodynamics::dense_matrices(model, m.copies_factor_r, fixed);
         }
     }
-    if Hydrodynamics::dense_matrices(model, false) > 0 {
+    if Hydrodynamics::dense_matrices(model, false, false) > 0 {
         count += scheme.own_matrices() as u64;
     }
     count * 8 * n * n

@@ -1,4 +1,4 @@
-//! One DHD step in one place (PHYSICS.md §1): hydrodynamics at the current configuration, then the
+//! One DHD step in one place (docs/physics.md §1): hydrodynamics at the current configuration, then the
 //! non-hydrodynamic forces, then the integrator, then a check that the new state is finite.
 
 use crate::forces::Force;
@@ -82,8 +82,13 @@ pub struct Simulation {
     /// Hydrodynamic updates at the start of steps so far (fewer than the steps when `reuse > 0`).
     pub updates: u64,
     qp: Vec<f64>,
+    /// `Q_p` of the degrees of freedom, `K^T Q_p`.
+    qp_dof: Vec<f64>,
     /// The background flow at the current positions (6N), refilled every sub-step.
     u_inf: Vec<f64>,
+    /// The flow the degrees of freedom see (`u_inf` itself when every sphere is free; with fixed spheres,
+    /// the velocity the free ones would have without forces: [`Hydrodynamics::flow_velocity`]).
+    u_inf_dof: Vec<f64>,
     saved: State,
     /// Positions at the last hydrodynamic update (within a step, and across steps for `reuse`).
     anchor: Vec<nalgebra::Vector3<f64>>,
@@ -106,6 +111,8 @@ impl Simulation {
         integrator.setup(&system, &mut hydro);
         let qp = vec![0.0; 6 * system.len()];
         let u_inf = vec![0.0; 6 * system.len()];
+        let dofs = system.kinematics.dofs();
+        let (qp_dof, u_inf_dof) = (vec![0.0; dofs], vec![0.0; dofs]);
         let saved = system.state.clone();
         Simulation {
             system,
@@ -123,7 +130,9 @@ impl Simulation {
             refreshes: 0,
             updates: 0,
             qp,
+            qp_dof,
             u_inf,
+            u_inf_dof,
             saved,
         }
     }
@@ -137,7 +146,7 @@ impl Simulation {
         &self.qp
     }
 
-    /// Advances one step of `dt` (PHYSICS.md §5.6): hydrodynamics once at the start, then as many
+    /// Advances one step of `dt` (docs/physics.md §5.6): hydrodynamics once at the start, then as many
     /// sub-steps as the stiffest force asks for (contact: `t_c / 50`), with the hydrodynamic matrices held
     /// and refreshed only when a particle has moved more than `refresh` of its radius. On failure the
     /// state is restored to the start of the step.
@@ -188,10 +197,16 @@ impl Simulation {
             }
             first = false;
             self.forces_now();
-            crate::flow::fill(&*self.system.flow, &self.system.state.positions, &mut self.u_inf);
-            self.integrator
-                .integrate(&mut self.system, &mut self.hydro, &self.qp, &self.u_inf, h, &mut self.noise)
-                .map_err(|e| {
+            self.system.kinematics.gather(&self.qp, &mut self.qp_dof);
+            if self.system.flow.is_zero() {
+                self.u_inf_dof.fill(0.0);
+            } else {
+                crate::flow::fill(&*self.system.flow, &self.system.state.positions, &mut self.u_inf);
+                self.hydro.flow_velocity(&self.u_inf, &mut self.u_inf_dof);
+            }
+            let (qp, u_inf) = (&self.qp_dof, &self.u_inf_dof);
+            self.integrator.integrate(&mut self.system, &mut self.hydro, qp, u_inf, h, &mut self.noise).map_err(
+                |e| {
                     fail(match e {
                         SchemeError::NotPositiveDefinite(e) => FailureKind::NotPositiveDefinite(e),
                         SchemeError::Unstable { scheme, quantity, value, limit, advice } => {
@@ -199,7 +214,8 @@ impl Simulation {
                         }
                         SchemeError::Other(m) => FailureKind::Other(m),
                     })
-                })?;
+                },
+            )?;
             if let Some(kind) = non_finite(&self.system) {
                 return Err(fail(kind));
             }

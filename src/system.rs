@@ -1,10 +1,11 @@
 //! The simulated system: particles, fluid and their state. State only; no physics here.
 //!
-//! Ordering of generalised vectors (PHYSICS.md §0): per particle `(U_i, W_i)`, so the 6N velocity vector is
+//! Ordering of generalised vectors (docs/physics.md §0): per particle `(U_i, W_i)`, so the 6N velocity vector is
 //! `u = (U_1, W_1, U_2, W_2, ...)` and components `6 i .. 6 i + 3` are translation, `6 i + 3 .. 6 i + 6`
 //! rotation. Every matrix in `hydro` uses the same order.
 
 use crate::flow::Flow;
+use crate::kinematics::Kinematics;
 use nalgebra::{UnitQuaternion, Vector3};
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -12,7 +13,7 @@ use std::sync::Arc;
 /// Boltzmann constant, J/K (exact, SI 2019).
 pub const K_B: f64 = 1.380649e-23;
 
-/// The suspending fluid (PHYSICS.md §0, §7).
+/// The suspending fluid (docs/physics.md §0, §7).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Fluid {
     /// Dynamic viscosity `mu`, Pa s.
@@ -101,6 +102,8 @@ impl State {
 #[derive(Clone, Debug)]
 pub struct System {
     pub fluid: Fluid,
+    /// Which spheres move, and how: the degrees of freedom the integrators step.
+    pub kinematics: Arc<Kinematics>,
     /// The fluid's undisturbed flow `u_inf(x)` (zero: a [`Uniform`](crate::flow::Uniform) of velocity 0).
     pub flow: Arc<dyn Flow>,
     /// Gravitational acceleration, m/s^2.
@@ -119,23 +122,31 @@ impl System {
     pub fn radii(&self) -> Vec<f64> {
         self.particles.iter().map(|p| p.radius).collect()
     }
-    /// Diagonal of the mass matrix `M_m` (§1), length 6N: `m_i` three times, then `J_i` three times.
+    /// Diagonal of the mass matrix `M_m` of the degrees of freedom (§1): for each free sphere `m_i` three
+    /// times, then `J_i` three times (fixed spheres have none).
     pub fn mass_diagonal(&self) -> Vec<f64> {
-        let mut d = Vec::with_capacity(6 * self.len());
-        for p in &self.particles {
+        let mut d = Vec::with_capacity(self.kinematics.dofs());
+        for (i, _) in self.kinematics.free_spheres() {
+            let p = &self.particles[i];
             let (m, j) = (p.mass(), p.inertia());
             d.extend_from_slice(&[m, m, m, j, j, j]);
         }
         d
     }
+
+    /// Number of spheres that move (the rest are fixed).
+    pub fn free_count(&self) -> usize {
+        self.kinematics.free_spheres().count()
+    }
     /// Translational and rotational kinetic energy of the motion relative to the background flow
     /// (`u - u_inf(x)`, `w - Omega_inf(x)`: the peculiar motion, whose mean is `kT / 2` per degree of
-    /// freedom at equilibrium), J.
+    /// freedom at equilibrium), J. Fixed spheres do not count.
     pub fn kinetic_energy(&self) -> (f64, f64) {
         let mut et = 0.0;
         let mut er = 0.0;
         let still = self.flow.is_zero();
-        for (i, p) in self.particles.iter().enumerate() {
+        for (i, _) in self.kinematics.free_spheres() {
+            let p = &self.particles[i];
             let (mut u, mut w) = (self.state.translational(i), self.state.angular(i));
             if !still {
                 let x = &self.state.positions[i];

@@ -1,5 +1,6 @@
 //! No allocation inside the step loop: a counting global allocator around steps of dense scenes.
-//! The dense path (rpy, Brownian or not; free-draining) allocates nothing after the first step. Near-field
+//! The dense path (rpy, Brownian or not; free-draining) allocates nothing after the first step, in every
+//! scheme (the exponential scheme's eigendecomposition and the explicit scheme's rate estimate included). Near-field
 //! scenes rebuild a cell list per update (O(N) bytes, no matrix): bounded here far below one matrix.
 
 use dhd::bench::lattice_system;
@@ -42,7 +43,9 @@ fn count(model: Model, scheme: &str, n: usize, temperature: f64, steps: usize) -
     let sys = lattice_system(n, temperature);
     let forces = forces::for_system(&sys);
     let integ = dhd::integrate::Scheme::parse(scheme).expect("scheme").build();
-    let mut sim = Simulation::new(sys, model, Default::default(), forces, integ, 1e-6, 1);
+    // explicit is stable only below 2 tau_min = 1.4e-7 s here
+    let dt = if scheme == "explicit" { 1e-8 } else { 1e-6 };
+    let mut sim = Simulation::new(sys, model, Default::default(), forces, integ, dt, 1);
     sim.step().expect("warm-up");
     sim.step().expect("warm-up");
     let mut least = (usize::MAX, usize::MAX);
@@ -66,7 +69,12 @@ fn dense_steps_do_not_allocate() {
         (Model::Rpy, "drag-implicit", 298.15),
         (Model::Rpy, "drag-implicit", 0.0),
         (Model::Rpy, "overdamped", 298.15),
+        (Model::Rpy, "explicit", 298.15),
+        (Model::Rpy, "exponential", 298.15),
         (Model::FreeDraining, "drag-implicit", 298.15),
+        (Model::FreeDraining, "explicit", 298.15),
+        (Model::FreeDraining, "exponential", 298.15),
+        (Model::FreeDraining, "overdamped", 298.15),
     ] {
         let (allocs, bytes) = count(model, scheme, 80, t, 5);
         assert_eq!(allocs, 0, "{model:?} {scheme} kT>0 {}: {allocs} allocations ({bytes} bytes) in 5 steps", t > 0.0);

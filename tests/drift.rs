@@ -1,4 +1,4 @@
-//! The random-finite-difference drift (src/integrate/drift.rs, PHYSICS.md §5.5) against the same
+//! The random-finite-difference drift (src/integrate/drift.rs, docs/physics.md §5.5) against the same
 //! contraction of `d M` computed by deterministic central differences, for an unequal pair near contact
 //! with `rpy+lubrication` (where `div M` is large and not along one axis only).
 

@@ -1,5 +1,5 @@
 //! `dhd chart`: speed against accuracy of every scheme over dt/tau = 1e-3 .. 1e3 on fixed reference
-//! problems (PHYSICS.md §1, §5), as CSV and PNG charts.
+//! problems (docs/physics.md §1, §5), as CSV and PNG charts.
 //!
 //! Reference problems: (1) 64 free Brownian spheres (free-draining): kinetic temperature, velocity
 //! autocorrelation at t = tau and long-time diffusion against the exact OU values; (2) a settling unequal

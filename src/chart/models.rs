@@ -1,5 +1,5 @@
 //! Chart of hydrodynamic models (`free-draining`, `rpy`, `rpy+lubrication`, `lubrication`): error in the
-//! settling velocity of rigid-looking clusters against cost per step (PHYSICS.md §2, §3).
+//! settling velocity of rigid-looking clusters against cost per step (docs/physics.md §2, §3).
 //!
 //! Clusters of equal spheres (radius 10 um, density 2500 kg/m^3 in water, kT = 0) with gaps of 1 % of a
 //! radius: a vertical doublet, a horizontal equilateral triplet, and a 13-sphere cuboctahedron (a centre

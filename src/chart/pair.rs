@@ -1,5 +1,5 @@
 //! Reference problem 3 of `dhd chart`: the equilibrium of a Brownian pair with lubrication and contact
-//! (the `pair_equilibrium` validation's scene, PHYSICS.md §1, §5.5), as error against cost.
+//! (the `pair_equilibrium` validation's scene, docs/physics.md §1, §5.5), as error against cost.
 //!
 //! Quantity: the fraction of the time spent at gaps below 0.05 a (outside contact), where a missing
 //! `kT div M` piles the pair up, against its Boltzmann value. `dt` is held at `1e-3 a^2/D` (the validation's,

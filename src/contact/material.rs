@@ -2,7 +2,7 @@
 
 use nalgebra::Vector3;
 
-/// Elastic and dissipative constants of a material (PHYSICS.md §6).
+/// Elastic and dissipative constants of a material (docs/physics.md §6).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
     /// Young's modulus `Y`, Pa.

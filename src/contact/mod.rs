@@ -1,5 +1,5 @@
 //! Contact between spheres and with planar walls: viscoelastic Hertz normal force and Coulomb-limited
-//! viscous friction (PHYSICS.md §6; seed eqs. 50-52, 57-58, 72, 75; Brilliantov et al. 1996). Knows
+//! viscous friction (docs/physics.md §6; seed eqs. 50-52, 57-58, 72, 75; Brilliantov et al. 1996). Knows
 //! nothing of hydrodynamics; it is a force with a time-step limit that the simulation sub-steps for.
 
 mod material;
@@ -28,7 +28,7 @@ pub struct ContactRecord {
 pub struct Contact {
     pub materials: Vec<Option<Material>>,
     pub walls: Vec<Wall>,
-    /// Sub-steps per Hertz collision time (at least 50, PHYSICS.md §5.6).
+    /// Sub-steps per Hertz collision time (at least 50, docs/physics.md §5.6).
     pub substeps_per_collision: f64,
 }
 

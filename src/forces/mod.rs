@@ -1,4 +1,4 @@
-//! Non-hydrodynamic forces and torques `Q_p` (PHYSICS.md §1, §7). Each force adds into a 6N vector in the
+//! Non-hydrodynamic forces and torques `Q_p` (docs/physics.md §1, §7). Each force adds into a 6N vector in the
 //! order of `system`; none knows about hydrodynamics or integrators.
 
 use crate::system::System;

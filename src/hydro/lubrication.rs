@@ -1,4 +1,4 @@
-//! Near-field pair corrections (PHYSICS.md §3): `R2B_exact - R2B_inf` for `rpy+lubrication` (Stokesian
+//! Near-field pair corrections (docs/physics.md §3): `R2B_exact - R2B_inf` for `rpy+lubrication` (Stokesian
 //! dynamics), and the singular lubrication terms only for the pairwise `lubrication` model.
 
 use super::rpy::{cross_matrix, pair_blocks, self_mobility};
@@ -33,7 +33,7 @@ pub enum Baseline {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LubricationParams {
     /// Smallest gap seen by the resistance functions, in units of the mean radius: `xi_eff = max(xi, roughness)`
-    /// with `xi = 2 h / (a_i + a_j)`; also used for overlapping spheres (PHYSICS.md §3).
+    /// with `xi = 2 h / (a_i + a_j)`; also used for overlapping spheres (docs/physics.md §3).
     pub roughness: f64,
     /// Largest gap `xi` at which a pair is corrected; beyond it the correction is dropped. The dropped
     /// correction decays like `r^-4`: at the default `xi = 4` (`r = 6 a` for equal spheres) it is 3.4e-3 of
@@ -82,7 +82,7 @@ fn put(m: &mut Mat12, r: usize, c: usize, b: &Matrix3<f64>) {
 }
 
 /// The 11 and 12 blocks `(A11, A12, B11, B12, C11, C12)` of sphere 1 (radius `a1`) next to sphere 2,
-/// `d` the unit vector from 1 to 2 (PHYSICS.md §3.1, Kim & Karrila scaling).
+/// `d` the unit vector from 1 to 2 (docs/physics.md §3.1, Kim & Karrila scaling).
 fn blocks(a1: f64, d: &Vector3<f64>, s: &Scalars, mu: f64) -> [Matrix3<f64>; 6] {
     let ddt = d * d.transpose();
     let eps_d = -cross_matrix(d); // (eps . d) w = w x d
@@ -98,7 +98,7 @@ fn blocks(a1: f64, d: &Vector3<f64>, s: &Scalars, mu: f64) -> [Matrix3<f64>; 6] 
 }
 
 /// The exact 12x12 resistance of an isolated pair, rows `(F_i, T_i, F_j, T_j)` (forces on the fluid),
-/// columns `(U_i, W_i, U_j, W_j)`, `rij = x_i - x_j`, at regularised gap `xi` (PHYSICS.md §3).
+/// columns `(U_i, W_i, U_j, W_j)`, `rij = x_i - x_j`, at regularised gap `xi` (docs/physics.md §3).
 pub fn exact_pair(cache: &ScalarCache, ai: f64, aj: f64, rij: &Vector3<f64>, xi: f64, mu: f64) -> Mat12 {
     assemble(ai, aj, rij, &cache.scalars(aj / ai, xi), &cache.scalars(ai / aj, xi), mu)
 }
@@ -153,7 +153,7 @@ pub fn rpy_pair_mobility(ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> Mat12
 }
 
 /// The singular near-contact parts of the scalars for ratio `lambda`, with `p1` in place of `1/xi` and
-/// `p2` in place of `ln(1/xi)` (PHYSICS.md §3.1; the `xi log(1/xi)` and O(1) terms dropped).
+/// `p2` in place of `ln(1/xi)` (docs/physics.md §3.1; the `xi log(1/xi)` and O(1) terms dropped).
 pub fn singular_terms(lambda: f64, p1: f64, p2: f64) -> Scalars {
     let g = crate::hydro::twobody::functions::singular(lambda);
     Scalars {

@@ -1,4 +1,4 @@
-//! Assembly of the 6N x 6N far-field grand mobility `M_inf` (PHYSICS.md §2) into a caller-owned matrix.
+//! Assembly of the 6N x 6N far-field grand mobility `M_inf` (docs/physics.md §2) into a caller-owned matrix.
 
 use super::rpy::{pair_blocks, self_mobility};
 use faer::reborrow::ReborrowMut;

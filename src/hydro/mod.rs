@@ -1,5 +1,5 @@
 //! Hydrodynamic friction: the resistance `R`, its Brownian factor, and the solves integrators need
-//! (PHYSICS.md §2-§4). Integrators see only the [`Hydrodynamics`] operations, never the storage, so a
+//! (docs/physics.md §2-§4). Integrators see only the [`Hydrodynamics`] operations, never the storage, so a
 //! new model (lubrication, walls) changes nothing in `integrate`.
 
 pub mod lubrication;
@@ -67,7 +67,7 @@ impl serde::Serialize for Model {
     }
 }
 
-/// A pairwise near-field correction `R2B_exact - R2B_inf` (PHYSICS.md §3), added into `R` after the
+/// A pairwise near-field correction `R2B_exact - R2B_inf` (docs/physics.md §3), added into `R` after the
 /// inversion of `M_inf`. This is the hook where lubrication enters; `rpy` alone registers none.
 pub trait PairCorrection: Send + Sync {
     /// Largest centre distance at which the correction of spheres of radii `ai`, `aj` is not negligible, m.
@@ -77,7 +77,7 @@ pub trait PairCorrection: Send + Sync {
     fn correction(&self, ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> Option<[[f64; 12]; 12]>;
 }
 
-/// A one-body correction (PHYSICS.md §10: a sphere near a wall), added into the sphere's own 6x6 block of
+/// A one-body correction (docs/physics.md §10: a sphere near a wall), added into the sphere's own 6x6 block of
 /// `R` after the inversion of `M_inf`.
 pub trait OneBodyCorrection: Send + Sync {
     /// The 6x6 correction of sphere `i` (radius `a`, centre `x`), rows and columns `(F, T)`; `None` where
@@ -145,9 +145,12 @@ enum Storage {
 struct DenseBuffers {
     /// `M_inf`, overwritten by its Cholesky factor `L_M`.
     mobility: Mat<f64>,
-    /// `R = M_inf^-1 + corrections`, lower triangle. For `rpy` alone (`factor_only`) it is formed only on
-    /// demand and otherwise serves as scratch.
+    /// `R = M_inf^-1 + corrections` of the degrees of freedom (`K^T R K`), lower triangle. For `rpy` alone
+    /// (`factor_only`) it is formed only on demand and otherwise serves as scratch.
     resistance: Mat<f64>,
+    /// With fixed spheres: `R` of all the spheres (6N, lower triangle), projected into `resistance`; it
+    /// also gives the drag the fixed spheres' flow exerts on the free ones ([`Hydrodynamics::flow_velocity`]).
+    spheres: Option<Box<SphereResistance>>,
     /// Whether `resistance` holds `R` for the current configuration.
     resistance_formed: bool,
     /// `rpy` without near field: every operation goes through `L_M`, `R` is never needed for a step.
@@ -164,6 +167,14 @@ struct DenseBuffers {
     stack: MemBuffer,
 }
 
+/// `R` of every sphere and scratch for the flow the free spheres see, when some spheres are fixed.
+struct SphereResistance {
+    r: Mat<f64>,
+    /// 6N: the flow at the fixed spheres (zero at the free ones), then `R` times it.
+    fixed_flow: Vec<f64>,
+    drag: Vec<f64>,
+}
+
 /// The friction of a configuration: `R(x)`, the Brownian factor `B = sqrt(2 kT) L`, `L L^T = R` (§4).
 ///
 /// Owns every buffer; [`Hydrodynamics::update`] refills them for a new configuration without allocating.
@@ -173,7 +184,21 @@ pub struct Hydrodynamics {
     /// Whether `R` is factored (for the noise, or for schemes that solve with `R`).
     brownian: bool,
     corrections: Corrections,
+    /// The degrees of freedom: every vector the integrators pass is of their length.
+    kinematics: Arc<crate::kinematics::Kinematics>,
     storage: Storage,
+    /// The modes of the last update (exponential scheme), if asked for.
+    modes: Option<Box<Modes>>,
+    /// Scratch vectors for `max_rate`.
+    work: [Vec<f64>; 4],
+}
+
+/// Eigen-decomposition of `M_m^-1/2 R M_m^-1/2` and its buffers, valid until the next update.
+struct Modes {
+    lambda: Vec<f64>,
+    a: Mat<f64>,
+    eigen: Option<crate::dense::SymmetricEigen>,
+    valid: bool,
 }
 
 impl Hydrodynamics {
@@ -200,26 +225,38 @@ impl Hydrodynamics {
         lub: lubrication::LubricationParams,
         corrections: Corrections,
     ) -> Self {
-        let n = 6 * system.len();
+        let kinematics = system.kinematics.clone();
+        let (n, n_spheres) = (kinematics.dofs(), 6 * system.len());
+        let select = !kinematics.is_identity();
+        // with fixed spheres R is formed, projected and factored (the flow the free spheres see needs it)
+        let brownian = brownian || select;
         let storage = match model {
             Model::None | Model::FreeDraining => Storage::Diagonal { r: vec![0.0; n] },
             _ => {
-                let factor_only = model == Model::Rpy && corrections.is_empty();
+                let factor_only = model == Model::Rpy && corrections.is_empty() && !select;
+                let spheres = select.then(|| {
+                    Box::new(SphereResistance {
+                        r: Mat::zeros(n_spheres, n_spheres),
+                        fixed_flow: vec![0.0; n_spheres],
+                        drag: vec![0.0; n_spheres],
+                    })
+                });
                 Storage::Dense(Box::new(DenseBuffers {
-                    mobility: if model.far_field() { Mat::zeros(n, n) } else { Mat::zeros(0, 0) },
+                    mobility: if model.far_field() { Mat::zeros(n_spheres, n_spheres) } else { Mat::zeros(0, 0) },
                     resistance: Mat::zeros(n, n),
+                    spheres,
                     resistance_formed: false,
                     factor_only,
                     noise: if brownian && !factor_only { Mat::zeros(n, n) } else { Mat::zeros(0, 0) },
                     shifted: Mat::zeros(n, n),
                     shifted_dt: None,
                     vec: vec![0.0; n],
-                    radii: Vec::with_capacity(n / 6),
-                    stack: dense::scratch(n),
+                    radii: Vec::with_capacity(n_spheres / 6),
+                    stack: dense::scratch(n_spheres),
                 }))
             }
         };
-        Hydrodynamics { model, lub, brownian, corrections, storage }
+        Hydrodynamics { model, lub, brownian, corrections, kinematics, storage, modes: None, work: Default::default() }
     }
 
     pub fn model(&self) -> Model {
@@ -241,8 +278,14 @@ impl Hydrodynamics {
     }
 
     /// How many dense `6N x 6N` matrices [`new`](Self::new) allocates for `model` (`factor_r` as its
-    /// `brownian`): the one place the memory of a scene's hydrodynamics is known before allocating it.
-    pub fn dense_matrices(model: Model, factor_r: bool) -> u64 {
+    /// `brownian`; `fixed`: some spheres are fixed): the one place the memory of a scene's hydrodynamics
+    /// is known before allocating it (an upper bound with fixed spheres, whose matrices are smaller).
+    pub fn dense_matrices(model: Model, factor_r: bool, fixed: bool) -> u64 {
+        if fixed && model != Model::None && model != Model::FreeDraining {
+            // R of the spheres beside R of the degrees of freedom, which is always factored
+            return Hydrodynamics::dense_matrices(Model::RpyLubrication, true, false) + 1
+                - (model == Model::Lubrication) as u64;
+        }
         match model {
             Model::None | Model::FreeDraining => 0,
             // L_M, the shifted factor and a scratch that holds R when it is asked for
@@ -258,7 +301,8 @@ impl Hydrodynamics {
         match &self.storage {
             Storage::Diagonal { .. } => 0,
             Storage::Dense(b) => [&b.mobility, &b.resistance, &b.noise, &b.shifted]
-                .iter()
+                .into_iter()
+                .chain(b.spheres.as_ref().map(|s| &s.r))
                 .map(|m| 8 * (m.nrows() * m.ncols()) as u64)
                 .sum(),
         }
@@ -301,15 +345,19 @@ impl Hydrodynamics {
     }
 
     /// Largest eigenvalue of `M_m^-1 R` (the fastest relaxation rate, 1/s): exact for diagonal models,
-    /// by 30 power iterations on `M_m^-1/2 R M_m^-1/2` otherwise.
-    pub fn max_rate(&self, m: &[f64]) -> f64 {
+    /// by 30 power iterations on `M_m^-1/2 R M_m^-1/2` otherwise. Allocates only on the first call.
+    pub fn max_rate(&mut self, m: &[f64]) -> f64 {
         if let Storage::Diagonal { r } = &self.storage {
             return r.iter().zip(m).map(|(r, m)| r / m).fold(0.0, f64::max);
         }
         let n = m.len();
-        let s: Vec<f64> = m.iter().map(|v| 1.0 / v.sqrt()).collect();
-        let mut v: Vec<f64> = (0..n).map(|k| 1.0 + (k % 7) as f64 * 0.1).collect();
-        let (mut w, mut tmp) = (vec![0.0; n], vec![0.0; n]);
+        let mut work = std::mem::take(&mut self.work);
+        work.iter_mut().for_each(|w| w.resize(n, 0.0));
+        let [s, v, w, tmp] = &mut work;
+        for k in 0..n {
+            s[k] = 1.0 / m[k].sqrt();
+            v[k] = 1.0 + (k % 7) as f64 * 0.1;
+        }
         let mut lambda = 0.0;
         for _ in 0..30 {
             let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -317,13 +365,14 @@ impl Hydrodynamics {
             for k in 0..n {
                 tmp[k] = s[k] * v[k];
             }
-            self.resistance_mul(&tmp, &mut w);
+            self.resistance_mul(tmp, w);
             for k in 0..n {
                 w[k] *= s[k];
             }
-            lambda = v.iter().zip(&w).map(|(a, b)| a * b).sum();
-            std::mem::swap(&mut v, &mut w);
+            lambda = v.iter().zip(w.iter()).map(|(a, b)| a * b).sum();
+            std::mem::swap(v, w);
         }
+        self.work = work;
         lambda
     }
 
@@ -337,25 +386,56 @@ impl Hydrodynamics {
         }
     }
 
-    /// Eigen-decomposition `M_m^-1/2 R M_m^-1/2 = V diag(lambda) V^T` (§5.3). Diagonal models return no `V`
-    /// (the modes are the components).
-    pub fn modes(&mut self, m: &[f64]) -> Result<(Vec<f64>, Option<Mat<f64>>), String> {
-        self.ensure_resistance();
-        match &self.storage {
-            Storage::Diagonal { r } => Ok((r.iter().zip(m).map(|(r, m)| r / m).collect(), None)),
-            Storage::Dense(b) => {
-                let n = m.len();
-                let s: Vec<f64> = m.iter().map(|v| 1.0 / v.sqrt()).collect();
-                let a = Mat::from_fn(n, n, |i, j| {
-                    let v = if i >= j { b.resistance[(i, j)] } else { b.resistance[(j, i)] };
-                    v * s[i] * s[j]
-                });
-                let e =
-                    a.self_adjoint_eigen(faer::Side::Lower).map_err(|e| format!("eigendecomposition failed: {e:?}"))?;
-                let lambda = (0..n).map(|k| e.S()[k].max(0.0)).collect();
-                Ok((lambda, Some(e.U().to_owned())))
-            }
+    /// Eigen-decomposition `M_m^-1/2 R M_m^-1/2 = V diag(lambda) V^T` (§5.3), computed once per
+    /// [`update`](Self::update) (the mass `m` is the scene's, the same on every call) and read with
+    /// [`mode_rates`](Self::mode_rates) and [`mode_vectors`](Self::mode_vectors). Allocates its buffers on
+    /// the first call only.
+    pub fn modes(&mut self, m: &[f64]) -> Result<(), String> {
+        if self.modes.as_ref().is_some_and(|md| md.valid) {
+            return Ok(());
         }
+        self.ensure_resistance();
+        let n = m.len();
+        let md = self.modes.get_or_insert_with(|| {
+            let dense = matches!(self.storage, Storage::Dense(_));
+            Box::new(Modes {
+                lambda: vec![0.0; n],
+                a: if dense { Mat::zeros(n, n) } else { Mat::zeros(0, 0) },
+                eigen: dense.then(|| crate::dense::SymmetricEigen::new(n)),
+                valid: false,
+            })
+        });
+        match (&self.storage, &mut md.eigen) {
+            (Storage::Diagonal { r }, _) => {
+                md.lambda.iter_mut().zip(r.iter().zip(m)).for_each(|(l, (r, m))| *l = r / m)
+            }
+            (Storage::Dense(b), Some(e)) => {
+                for j in 0..n {
+                    let sj = 1.0 / m[j].sqrt();
+                    for i in j..n {
+                        let v = b.resistance[(i, j)] * sj / m[i].sqrt();
+                        md.a[(i, j)] = v;
+                        md.a[(j, i)] = v;
+                    }
+                }
+                e.compute(md.a.as_ref())?;
+                md.lambda.iter_mut().zip(e.values.iter()).for_each(|(l, v)| *l = v.max(0.0));
+            }
+            (Storage::Dense(_), None) => unreachable!("dense modes own an eigensolver"),
+        }
+        md.valid = true;
+        Ok(())
+    }
+
+    /// The rates `lambda` of the last [`modes`](Self::modes) (empty before the first call).
+    pub fn mode_rates(&self) -> &[f64] {
+        self.modes.as_ref().map_or(&[], |md| &md.lambda)
+    }
+
+    /// The eigenvectors `V` of the last [`modes`](Self::modes); `None` for diagonal models (the modes are
+    /// the components).
+    pub fn mode_vectors(&self) -> Option<faer::MatRef<'_, f64>> {
+        self.modes.as_ref()?.eigen.as_ref().map(|e| e.vectors.as_ref())
     }
 
     /// Registers a near-field pair correction (§3); applies from the next [`update`](Self::update).
@@ -378,6 +458,7 @@ impl Hydrodynamics {
     }
 
     /// `R` is now more than `M_inf^-1`: it must be formed (and factored for the noise).
+    /// (With fixed spheres it already is.)
     fn resistance_needed(&mut self) {
         if let Storage::Dense(b) = &mut self.storage {
             if b.factor_only {
@@ -393,20 +474,29 @@ impl Hydrodynamics {
 
     /// Forms `R` (and `L` if Brownian) for the configuration of `system`.
     pub fn update(&mut self, system: &System) -> Result<(), NotPositiveDefinite> {
+        if let Some(md) = &mut self.modes {
+            md.valid = false;
+        }
         let mu = system.fluid.viscosity;
         match &mut self.storage {
             Storage::Diagonal { r } if self.model == Model::None => r.fill(0.0),
             Storage::Diagonal { r } => {
-                for (i, p) in system.particles.iter().enumerate() {
-                    let ft = stokes::drag(mu, p.radius);
-                    let fr = stokes::rotational_drag(mu, p.radius);
-                    r[6 * i..6 * i + 6].copy_from_slice(&[ft, ft, ft, fr, fr, fr]);
+                for (i, o) in self.kinematics.free_spheres() {
+                    let a = system.particles[i].radius;
+                    let (ft, fr) = (stokes::drag(mu, a), stokes::rotational_drag(mu, a));
+                    r[o..o + 6].copy_from_slice(&[ft, ft, ft, fr, fr, fr]);
                 }
             }
             Storage::Dense(b) => {
+                let b = &mut **b;
                 b.radii.clear();
                 b.radii.extend(system.particles.iter().map(|p| p.radius));
                 let radii = &b.radii;
+                // R of the spheres: straight into `resistance` when every sphere is free
+                let target = match &mut b.spheres {
+                    Some(s) => &mut s.r,
+                    None => &mut b.resistance,
+                };
                 if self.model.far_field() {
                     mobility::assemble_rpy_lower(b.mobility.as_mut(), &system.state.positions, radii, mu);
                     dense::cholesky(b.mobility.as_mut(), &mut b.stack)
@@ -416,27 +506,54 @@ impl Hydrodynamics {
                         b.resistance_formed = false;
                         return Ok(());
                     }
-                    dense::spd_inverse(b.resistance.as_mut(), b.mobility.as_ref(), &mut b.stack);
+                    dense::spd_inverse(target.as_mut(), b.mobility.as_ref(), &mut b.stack);
                 } else {
-                    b.resistance.fill(0.0);
+                    target.fill(0.0);
                     for (i, a) in radii.iter().enumerate() {
                         for k in 0..3 {
-                            b.resistance[(6 * i + k, 6 * i + k)] = stokes::drag(mu, *a);
-                            b.resistance[(6 * i + 3 + k, 6 * i + 3 + k)] = stokes::rotational_drag(mu, *a);
+                            target[(6 * i + k, 6 * i + k)] = stokes::drag(mu, *a);
+                            target[(6 * i + 3 + k, 6 * i + 3 + k)] = stokes::rotational_drag(mu, *a);
                         }
                     }
                 }
-                apply_corrections(&self.corrections, &mut b.resistance, system);
+                apply_corrections(&self.corrections, target, system);
+                if let Some(s) = &b.spheres {
+                    // K^T R K for a selection: the rows and columns of the free spheres
+                    for (si, di) in self.kinematics.rows() {
+                        for (sj, dj) in self.kinematics.rows().take_while(|&(_, dj)| dj <= di) {
+                            b.resistance[(di, dj)] = s.r[(si, sj)];
+                        }
+                    }
+                }
                 b.resistance_formed = true;
                 b.shifted_dt = None;
                 if self.brownian {
                     dense::copy_lower(b.noise.as_mut(), b.resistance.as_ref());
                     dense::cholesky(b.noise.as_mut(), &mut b.stack)
-                        .map_err(|pivot| NotPositiveDefinite { matrix: "R", pivot })?;
+                        .map_err(|pivot| NotPositiveDefinite { matrix: "R", pivot: self.kinematics.sphere_row(pivot) })?;
                 }
             }
         }
         Ok(())
+    }
+
+    /// The background flow as the degrees of freedom see it, from the flow at every sphere `u_inf` (6N):
+    /// the velocity `w` with `K^T R K (U - w) = K^T R (K U - u_inf)` for every `U`, so that the drag is
+    /// `-R_dof (U - w)`. With every sphere free, `w = u_inf`; with fixed spheres (at rest),
+    /// `w = K^T u_inf + R_ff^-1 R_fc u_inf,c`: the fixed spheres hold back the fluid around them, and the
+    /// free ones feel it (a collector in a stream).
+    pub fn flow_velocity(&mut self, u_inf: &[f64], out: &mut [f64]) {
+        self.kinematics.gather(u_inf, out);
+        let Storage::Dense(b) = &mut self.storage else { return };
+        let Some(s) = &mut b.spheres else { return };
+        s.fixed_flow.copy_from_slice(u_inf);
+        for (i, _) in self.kinematics.free_spheres() {
+            s.fixed_flow[6 * i..6 * i + 6].fill(0.0);
+        }
+        dense::symmetric_lower_mul(s.r.as_ref(), &s.fixed_flow, &mut s.drag);
+        self.kinematics.gather(&s.drag, &mut b.vec);
+        dense::cholesky_solve(b.noise.as_ref(), &mut b.vec, &mut b.stack);
+        out.iter_mut().zip(&b.vec).for_each(|(o, v)| *o += v);
     }
 
     /// `out = R x`.
@@ -482,6 +599,7 @@ impl Hydrodynamics {
     /// `x = L_M S^-1 L_M^T rhs`: a triangular product and a Cholesky of `S` (`2 n^3 / 3` flops) replace the
     /// inverse and the Cholesky of `M_m + dt R` (`n^3`), and the noise needs no factor of `R` at all.
     pub fn solve_shifted(&mut self, m: &[f64], dt: f64, rhs: &mut [f64]) -> Result<(), NotPositiveDefinite> {
+        let kin = &self.kinematics;
         match &mut self.storage {
             Storage::Diagonal { r } => {
                 for k in 0..rhs.len() {
@@ -520,7 +638,7 @@ impl Hydrodynamics {
                         b.shifted[(j, j)] += m[j];
                     }
                     dense::cholesky(b.shifted.as_mut(), &mut b.stack)
-                        .map_err(|pivot| NotPositiveDefinite { matrix: "M_m + dt R", pivot })?;
+                        .map_err(|pivot| NotPositiveDefinite { matrix: "M_m + dt R", pivot: kin.sphere_row(pivot) })?;
                     b.shifted_dt = Some(dt);
                 }
                 dense::cholesky_solve(b.shifted.as_ref(), rhs, &mut b.stack);
@@ -622,7 +740,7 @@ mod tests {
                 let h = Hydrodynamics::new(model, &system, factor_r, Default::default());
                 assert_eq!(
                     h.dense_bytes(),
-                    8 * n * n * Hydrodynamics::dense_matrices(model, factor_r),
+                    8 * n * n * Hydrodynamics::dense_matrices(model, factor_r, false),
                     "{name} {factor_r}"
                 );
             }

@@ -1,4 +1,4 @@
-//! Rotne-Prager-Yamakawa mobility blocks for unequal spheres, overlap-regularised (PHYSICS.md §2, §2.1).
+//! Rotne-Prager-Yamakawa mobility blocks for unequal spheres, overlap-regularised (docs/physics.md §2, §2.1).
 //!
 //! All blocks map forces/torques on sphere `j` to velocities of sphere `i`, with `r_ij = x_i - x_j` and
 //! `e = r_ij / r`. The coupling blocks are written `U_i = c_ij (T_j x e)` and `W_i = c_ji (F_j x e)`, i.e.
@@ -173,7 +173,7 @@ mod tests {
         }
     }
 
-    /// PHYSICS.md §2 sign check: sphere j at the origin pushed down spins sphere i at +x with W_y < 0.
+    /// docs/physics.md §2 sign check: sphere j at the origin pushed down spins sphere i at +x with W_y < 0.
     #[test]
     fn coupling_sign() {
         let b = pair_blocks(1.0, 1.0, &Vector3::new(3.0, 0.0, 0.0), MU);

@@ -1,7 +1,7 @@
-//! Drag-implicit (semi-implicit) Euler, PHYSICS.md §5.2.
+//! Drag-implicit (semi-implicit) Euler, docs/physics.md §5.2.
 
 use super::drift::{self, Midpoint};
-use super::{advance_configuration, DriftMethod, Integrator, Noise, Scheme, SchemeError};
+use super::{set_velocity_and_advance, DriftMethod, Integrator, Noise, Scheme, SchemeError};
 use crate::hydro::Hydrodynamics;
 use crate::system::System;
 
@@ -26,6 +26,8 @@ use crate::system::System;
 #[derive(Default)]
 pub struct DragImplicit {
     mass: Vec<f64>,
+    /// The generalised velocity at the start of the step.
+    u: Vec<f64>,
     rhs: Vec<f64>,
     xi: Vec<f64>,
     work: Vec<f64>,
@@ -53,8 +55,9 @@ impl Integrator for DragImplicit {
     }
 
     fn setup(&mut self, system: &System, hydro: &mut Hydrodynamics) {
-        let n = 6 * system.len();
+        let n = system.kinematics.dofs();
         self.mass = system.mass_diagonal();
+        self.u = vec![0.0; n];
         self.rhs = vec![0.0; n];
         self.xi = vec![0.0; n];
         self.work = vec![0.0; n];
@@ -71,7 +74,8 @@ impl Integrator for DragImplicit {
         dt: f64,
         noise: &mut Noise,
     ) -> Result<(), SchemeError> {
-        let u = &system.state.velocity;
+        system.kinematics.velocity_of(&system.state, &mut self.u);
+        let u = &self.u;
         let flow = !system.flow.is_zero();
         for k in 0..u.len() {
             let v = if flow { u[k] - u_inf[k] } else { u[k] };
@@ -102,8 +106,7 @@ impl Integrator for DragImplicit {
                 self.rhs.iter_mut().zip(u_inf).for_each(|(v, f)| *v += f);
             }
         }
-        system.state.velocity.copy_from_slice(&self.rhs);
-        advance_configuration(system, dt);
+        set_velocity_and_advance(system, &self.rhs, dt);
         Ok(())
     }
 }

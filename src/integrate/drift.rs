@@ -1,4 +1,4 @@
-//! Keeping the drift `kT div M` when a step is longer than `tau` (PHYSICS.md §1, §5.5).
+//! Keeping the drift `kT div M` when a step is longer than `tau` (docs/physics.md §1, §5.5).
 //!
 //! The inertial equation needs no drift term: it emerges from the correlation between a particle's
 //! velocity and the change of `R` along its path, built up over `tau`. A scheme that freezes `R` over a
@@ -52,16 +52,25 @@ pub fn build<T>(on: bool, system: &System, hydro: &Hydrodynamics, make: impl FnO
 struct Displaced {
     hydro: Box<Hydrodynamics>,
     system: System,
+    /// The displacement spread to the spheres (6N; fixed spheres only).
+    sphere: Vec<f64>,
 }
 
 impl Displaced {
     fn new(system: &System, hydro: &Hydrodynamics, factor_r: bool) -> Self {
-        Displaced { hydro: Box::new(hydro.fresh(system, factor_r)), system: system.clone() }
+        Displaced { hydro: Box::new(hydro.fresh(system, factor_r)), system: system.clone(), sphere: Vec::new() }
     }
 
-    /// Updates the hydrodynamics at positions `x + scale d` (translational parts of the 6N vector `d`;
-    /// `R` does not depend on orientations).
+    /// Updates the hydrodynamics at positions `x + scale K d` (translational parts of the generalised
+    /// vector `d` spread to the spheres; `R` does not depend on orientations).
     fn update_at(&mut self, system: &System, d: &[f64], scale: f64) -> Result<&mut Hydrodynamics, SchemeError> {
+        let d = if system.kinematics.is_identity() {
+            d
+        } else {
+            self.sphere.resize(6 * system.len(), 0.0);
+            system.kinematics.spread(d, &mut self.sphere);
+            &self.sphere
+        };
         let (x, y) = (&system.state.positions, &mut self.system.state.positions);
         for i in 0..x.len() {
             for c in 0..3 {
@@ -79,13 +88,14 @@ impl Displaced {
 /// where the far field's gradient is not negligible (measured with `pair_equilibrium`).
 pub struct Midpoint {
     at: Displaced,
-    /// The background flow at the midpoint (6N; only with a flow).
+    /// The background flow at the midpoint (6N) and as the degrees of freedom see it (only with a flow).
     u_mid: Vec<f64>,
+    u_mid_dof: Vec<f64>,
 }
 
 impl Midpoint {
     pub fn new(system: &System, hydro: &Hydrodynamics) -> Self {
-        Midpoint { at: Displaced::new(system, hydro, false), u_mid: Vec::new() }
+        Midpoint { at: Displaced::new(system, hydro, false), u_mid: Vec::new(), u_mid_dof: Vec::new() }
     }
 
     /// Solves `(M_m + dt R(x_mid)) v = rhs` in place, `x_mid = x + u* dt / 2`, `u*` the predicted velocity
@@ -106,13 +116,15 @@ impl Midpoint {
             self.at.hydro.solve_shifted(m, dt, rhs)?;
             return Ok(());
         };
-        self.u_mid.resize(rhs.len(), 0.0);
+        self.u_mid.resize(6 * system.len(), 0.0);
+        self.u_mid_dof.resize(rhs.len(), 0.0);
         crate::flow::fill(&*system.flow, &self.at.system.state.positions, &mut self.u_mid);
+        self.at.hydro.flow_velocity(&self.u_mid, &mut self.u_mid_dof);
         for k in 0..rhs.len() {
-            rhs[k] -= m[k] * (self.u_mid[k] - u_inf[k]);
+            rhs[k] -= m[k] * (self.u_mid_dof[k] - u_inf[k]);
         }
         self.at.hydro.solve_shifted(m, dt, rhs)?;
-        rhs.iter_mut().zip(&self.u_mid).for_each(|(v, f)| *v += f);
+        rhs.iter_mut().zip(&self.u_mid_dof).for_each(|(v, f)| *v += f);
         Ok(())
     }
 }
@@ -131,7 +143,7 @@ pub struct RandomFiniteDifference {
 
 impl RandomFiniteDifference {
     pub fn new(system: &System, hydro: &Hydrodynamics) -> Self {
-        let n = 6 * system.len();
+        let n = system.kinematics.dofs();
         let amin = system.particles.iter().map(|p| p.radius).fold(f64::INFINITY, f64::min);
         RandomFiniteDifference {
             at: Displaced::new(system, hydro, true),
@@ -157,9 +169,9 @@ impl RandomFiniteDifference {
         out: &mut [f64],
     ) -> Result<(), SchemeError> {
         noise.fill_normal(&mut self.w);
-        for i in 0..system.len() {
+        for block in self.w.chunks_mut(6) {
             // M does not depend on orientations: rotational components of W would only add variance
-            self.w[6 * i + 3..6 * i + 6].fill(0.0);
+            block[3..].fill(0.0);
         }
         pair(&self.w, &mut self.pw);
         out.fill(0.0);

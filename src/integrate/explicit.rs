@@ -1,6 +1,6 @@
-//! Explicit Euler-Maruyama on the inertial equation, PHYSICS.md §5.1.
+//! Explicit Euler-Maruyama on the inertial equation, docs/physics.md §5.1.
 
-use super::{advance_configuration, Integrator, Noise, Range, Scheme, SchemeError};
+use super::{set_velocity_and_advance, Integrator, Noise, Range, Scheme, SchemeError};
 use crate::hydro::Hydrodynamics;
 use crate::system::System;
 
@@ -13,6 +13,7 @@ use crate::system::System;
 #[derive(Default)]
 pub struct Explicit {
     mass: Vec<f64>,
+    u: Vec<f64>,
     rel: Vec<f64>,
     xi: Vec<f64>,
     work: Vec<f64>,
@@ -29,8 +30,9 @@ impl Integrator for Explicit {
     }
 
     fn setup(&mut self, system: &System, _hydro: &mut Hydrodynamics) {
-        let n = 6 * system.len();
+        let n = system.kinematics.dofs();
         self.mass = system.mass_diagonal();
+        self.u = vec![0.0; n];
         self.rel = vec![0.0; n];
         self.xi = vec![0.0; n];
         self.work = vec![0.0; n];
@@ -56,7 +58,8 @@ impl Integrator for Explicit {
                 advice: "reduce integrator.dt below 2 tau_min, or use scheme \"drag-implicit\" or \"exponential\" (stable for any dt)",
             });
         }
-        let u = &system.state.velocity;
+        system.kinematics.velocity_of(&system.state, &mut self.u);
+        let u = &self.u;
         for k in 0..u.len() {
             self.rel[k] = u[k] - u_inf[k];
         }
@@ -71,11 +74,11 @@ impl Integrator for Explicit {
             let s = (2.0 * kt * dt).sqrt();
             self.du.iter_mut().zip(&self.work).for_each(|(d, w)| *d += s * w);
         }
-        let u = &mut system.state.velocity;
+        let u = &mut self.u;
         for k in 0..u.len() {
             u[k] += self.du[k] / self.mass[k];
         }
-        advance_configuration(system, dt);
+        set_velocity_and_advance(system, &self.u, dt);
         Ok(())
     }
 }

@@ -1,8 +1,8 @@
-//! Exact Ornstein-Uhlenbeck update at frozen `R` and forces, PHYSICS.md §5.3 (Chandrasekhar 1943;
+//! Exact Ornstein-Uhlenbeck update at frozen `R` and forces, docs/physics.md §5.3 (Chandrasekhar 1943;
 //! Ermak & Buckholz 1980).
 
 use super::drift::{self, RandomFiniteDifference};
-use super::{displace, DriftMethod, Integrator, Noise, Scheme, SchemeError};
+use super::{displace_dofs, DriftMethod, Integrator, Noise, Scheme, SchemeError};
 use crate::hydro::Hydrodynamics;
 use crate::system::System;
 
@@ -28,6 +28,8 @@ use crate::system::System;
 pub struct Exponential {
     mass: Vec<f64>,
     buf: [Vec<f64>; 8],
+    /// 6N scratch for spreading the displacement to the spheres (fixed spheres only).
+    sphere: Vec<f64>,
     rfd: Option<RandomFiniteDifference>,
     no_drift: bool,
 }
@@ -77,7 +79,7 @@ impl Integrator for Exponential {
     }
 
     fn setup(&mut self, system: &System, hydro: &mut Hydrodynamics) {
-        let n = 6 * system.len();
+        let n = system.kinematics.dofs();
         self.rfd = drift::build(!self.no_drift, system, hydro, || RandomFiniteDifference::new(system, hydro));
         self.mass = system.mass_diagonal();
         self.buf = std::array::from_fn(|_| vec![0.0; n]);
@@ -93,13 +95,15 @@ impl Integrator for Exponential {
         noise: &mut Noise,
     ) -> Result<(), SchemeError> {
         let n = self.mass.len();
-        let (lambda, v) = hydro.modes(&self.mass).map_err(SchemeError::Other)?;
+        hydro.modes(&self.mass).map_err(SchemeError::Other)?;
+        let (lambda, v) = (hydro.mode_rates(), hydro.mode_vectors());
         let [force, y, g, xi, gd, ym, xi2, disp] = &mut self.buf;
         // velocity relative to the flow, held over the step
         let flow = !system.flow.is_zero();
+        system.kinematics.velocity_of(&system.state, y);
         for k in 0..n {
             force[k] = qp[k] / self.mass[k].sqrt();
-            let v = if flow { system.state.velocity[k] - u_inf[k] } else { system.state.velocity[k] };
+            let v = if flow { y[k] - u_inf[k] } else { y[k] };
             y[k] = v * self.mass[k].sqrt();
         }
         // to modal coordinates and back: y = V^T x, x = V y
@@ -187,14 +191,15 @@ impl Integrator for Exponential {
         from_modes(disp, xi);
         for k in 0..n {
             let s = 1.0 / self.mass[k].sqrt();
-            system.state.velocity[k] = y[k] * s;
+            y[k] *= s;
             xi[k] *= s;
             if flow {
-                system.state.velocity[k] += u_inf[k];
+                y[k] += u_inf[k];
                 xi[k] += u_inf[k] * h;
             }
         }
-        displace(system, xi);
+        system.kinematics.clone().spread(y, &mut system.state.velocity);
+        displace_dofs(system, xi, &mut self.sphere);
         Ok(())
     }
 }

@@ -1,4 +1,4 @@
-//! Time integration schemes for the DHD equation (PHYSICS.md §1, §5). One struct per scheme behind the
+//! Time integration schemes for the DHD equation (docs/physics.md §1, §5). One struct per scheme behind the
 //! [`Integrator`] trait; forces and hydrodynamics arrive already evaluated at the start of the step.
 
 mod drag_implicit;
@@ -188,6 +188,26 @@ pub trait Integrator: Send {
         dt: f64,
         noise: &mut Noise,
     ) -> Result<(), SchemeError>;
+}
+
+/// Sets the sphere velocities from the generalised velocities `u` (`K u`; fixed spheres at rest) and
+/// advances the configuration by `dt` with them ([`advance_configuration`]).
+pub fn set_velocity_and_advance(system: &mut System, u: &[f64], dt: f64) {
+    system.kinematics.clone().spread(u, &mut system.state.velocity);
+    advance_configuration(system, dt);
+}
+
+/// Moves the configuration by the generalised displacement `d` ([`displace`] of `K d`); `sphere` is a
+/// caller-owned 6N buffer, unused when every sphere is free.
+pub fn displace_dofs(system: &mut System, d: &[f64], sphere: &mut Vec<f64>) {
+    let kin = system.kinematics.clone();
+    if kin.is_identity() {
+        displace(system, d);
+    } else {
+        sphere.resize(6 * system.len(), 0.0);
+        kin.spread(d, sphere);
+        displace(system, sphere);
+    }
 }
 
 /// `x' = x + U dt`, `q' = exp(W dt / 2) q` with the new velocities (§1): the orientation update is the

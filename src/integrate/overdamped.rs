@@ -1,7 +1,7 @@
-//! Overdamped Brownian / Stokesian dynamics, PHYSICS.md §5.4-5.5 (Ermak & McCammon 1978).
+//! Overdamped Brownian / Stokesian dynamics, docs/physics.md §5.4-5.5 (Ermak & McCammon 1978).
 
 use super::drift::{self, RandomFiniteDifference};
-use super::{displace, DriftMethod, Integrator, Noise, Range, Scheme, SchemeError};
+use super::{displace_dofs, DriftMethod, Integrator, Noise, Range, Scheme, SchemeError};
 use crate::hydro::Hydrodynamics;
 use crate::system::System;
 
@@ -16,6 +16,8 @@ use crate::system::System;
 #[derive(Default)]
 pub struct Overdamped {
     buf: [Vec<f64>; 3],
+    /// 6N scratch for spreading the displacement to the spheres (fixed spheres only).
+    sphere: Vec<f64>,
     rfd: Option<RandomFiniteDifference>,
     no_drift: bool,
 }
@@ -52,7 +54,7 @@ impl Integrator for Overdamped {
     }
 
     fn setup(&mut self, system: &System, hydro: &mut Hydrodynamics) {
-        let n = 6 * system.len();
+        let n = system.kinematics.dofs();
         self.buf = std::array::from_fn(|_| vec![0.0; n]);
         self.rfd = drift::build(!self.no_drift, system, hydro, || RandomFiniteDifference::new(system, hydro));
     }
@@ -88,10 +90,12 @@ impl Integrator for Overdamped {
                 }
             }
         }
+        // the step's mean velocity dx / h, then the displacement itself
         for k in 0..n {
-            system.state.velocity[k] = dx[k] / h;
+            xi[k] = dx[k] / h;
         }
-        displace(system, dx);
+        system.kinematics.clone().spread(xi, &mut system.state.velocity);
+        displace_dofs(system, dx, &mut self.sphere);
         Ok(())
     }
 }

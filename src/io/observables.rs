@@ -20,7 +20,7 @@ pub struct ObservablesWriter {
 /// The observables of one frame, in the order of [`HEADER`] after step and time.
 pub fn observe(system: &System) -> [f64; 11] {
     let (et, er) = system.kinetic_energy();
-    let n = system.len() as f64;
+    let n = system.free_count().max(1) as f64;
     let t_tr = 2.0 * et / (3.0 * n * K_B);
     let t_rot = 2.0 * er / (3.0 * n * K_B);
     let mut mass = 0.0;

@@ -18,6 +18,7 @@ fn particle(position: [f64; 3], radius: f64, density: f64, material: &Option<Str
         torque: [0.0; 3],
         orientation: [0.0, 0.0, 0.0, 1.0],
         material: material.clone(),
+        fixed: false,
     }
 }
 

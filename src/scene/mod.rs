@@ -91,7 +91,7 @@ pub struct IntegratorSpec {
     pub substeps_per_collision: f64,
     /// Fraction of its radius a particle may move during sub-steps before hydrodynamics is recomputed, default 0.1.
     pub hydro_refresh: f64,
-    /// Keep `kT div M` when `dt >> tau` (PHYSICS.md §5.5; `integrate::drift`), default true. `false` only
+    /// Keep `kT div M` when `dt >> tau` (docs/physics.md §5.5; `integrate::drift`), default true. `false` only
     /// to see the error it prevents.
     pub drift_correction: bool,
 }
@@ -148,6 +148,9 @@ pub struct ParticleSpec {
     /// Contact material name; without one the particle has no contact forces.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub material: Option<String>,
+    /// A fixed sphere has no degrees of freedom: it stays put, but takes part in hydrodynamics and contact.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub fixed: bool,
 }
 
 /// A fully resolved scene: every default filled in, every generator expanded.
@@ -318,7 +321,9 @@ impl Scene {
             step: 0,
             time: 0.0,
         };
-        System { fluid, flow, gravity: v3(self.gravity.acceleration), particles, state }
+        let fixed: Vec<bool> = self.particles.iter().map(|p| p.fixed).collect();
+        let kinematics = std::sync::Arc::new(crate::kinematics::Kinematics::with_fixed(&fixed));
+        System { fluid, flow, kinematics, gravity: v3(self.gravity.acceleration), particles, state }
     }
 
     /// Two particles that start overlapped by more than [`MAX_INITIAL_OVERLAP`] are an error.
@@ -462,7 +467,7 @@ impl Scene {
         }
         if re_max.0 > 0.1 {
             w.push(format!(
-                "particle Reynolds number reaches {:.3} (particle {}): Stokes flow (fluid inertia neglected, PHYSICS.md §1) \
+                "particle Reynolds number reaches {:.3} (particle {}): Stokes flow (fluid inertia neglected, docs/physics.md §1) \
                  is accurate only for Re_p << 1",
                 re_max.0, re_max.1
             ));

@@ -82,9 +82,10 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     }
     let substeps_per_collision = it.f64_or("substeps_per_collision", 50.0)?;
     if substeps_per_collision < 50.0 {
-        return Err(
-            it.error("substeps_per_collision", "must be at least 50 (PHYSICS.md §5.6: sub-steps of at most t_c / 50)")
-        );
+        return Err(it.error(
+            "substeps_per_collision",
+            "must be at least 50 (docs/physics.md §5.6: sub-steps of at most t_c / 50)",
+        ));
     }
     let hydro_refresh = positive(&it, "hydro_refresh", it.f64_or("hydro_refresh", 0.1)?, "fraction of a radius")?;
     let drift_correction = it.bool_or("drift_correction", true)?;
@@ -130,6 +131,14 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
             "particles",
             None,
             "the scene has no particles; add at least one [[particles]] table (or a [[lattice]] / [[random]] generator)",
+        ));
+    }
+    if particles.iter().all(|p| p.fixed) {
+        return Err(SceneError::new(
+            &root.error("particles", "").source,
+            "particles.0.fixed",
+            Some("true".into()),
+            "every sphere is fixed: nothing can move; set fixed = false on at least one",
         ));
     }
     root.finish()?;
@@ -195,7 +204,15 @@ fn read_particle(p: &Tab) -> Result<ParticleSpec, SceneError> {
         torque: p.vec3_or("torque", [0.0; 3])?,
         orientation,
         material: p.opt_str("material")?,
+        fixed: p.bool_or("fixed", false)?,
     };
+    if spec.fixed {
+        for (key, v) in [("velocity", spec.velocity), ("angular_velocity", spec.angular_velocity)] {
+            if v != [0.0; 3] {
+                return Err(p.error(key, "a fixed sphere does not move; remove the velocity or set fixed = false"));
+            }
+        }
+    }
     p.finish()?;
     Ok(spec)
 }

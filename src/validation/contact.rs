@@ -1,4 +1,4 @@
-//! Contact validation (PHYSICS.md §6, §6.1): Hertz impacts, viscoelastic restitution, friction regimes,
+//! Contact validation (docs/physics.md §6, §6.1): Hertz impacts, viscoelastic restitution, friction regimes,
 //! invisibility of sub-stepping, and Newton's third law. Dry spheres (`hydrodynamics.model = "none"`).
 
 use super::{Check, Effort, Report};

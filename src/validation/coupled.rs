@@ -1,5 +1,5 @@
 //! `coupled_diffusion`: two Brownian spheres (radii 2 um and 1 um, 6 um apart) with RPY hydrodynamics.
-//! Over `t` with `tau << t << r^2 / D` the displacement covariance is `2 kT M t` (PHYSICS.md §1; the
+//! Over `t` with `tau << t << r^2 / D` the displacement covariance is `2 kT M t` (docs/physics.md §1; the
 //! inertial offset `-2 kT M M_m M` is 1e-4 of it here, the drift of the configuration second order):
 //! the cross-correlation `<dx_0 dx_1^T>` measures the pair mobility `M_01` of §2 directly.
 

@@ -1,4 +1,4 @@
-//! `stokes_drag`: one sphere under a constant force and torque (Stokes 1851; PHYSICS.md §1, §5.2).
+//! `stokes_drag`: one sphere under a constant force and torque (Stokes 1851; docs/physics.md §1, §5.2).
 //!
 //! Drag-implicit Euler at fixed `R` is the linear map `u_{n+1} = (m u_n + dt F) / (m + dt zeta)`, whose
 //! exact solution from rest is `u_n = (F / zeta) (1 - (1 + dt/tau)^-n)`: the simulation must follow it to

@@ -1,4 +1,4 @@
-//! Equilibrium of a Brownian pair with lubrication and contact repulsion (PHYSICS.md §1, §5.5): whatever
+//! Equilibrium of a Brownian pair with lubrication and contact repulsion (docs/physics.md §1, §5.5): whatever
 //! the mobility, positions are Boltzmann-distributed. Two spheres of radius `a` in a harmonic trap
 //! `k = 2 kT / a^2` each: the centre of mass and the separation `r` decouple, and
 //! `p(r) ~ r^2 exp(-k r^2 / (4 kT) - U_H(r) / kT)`, `U_H = (8/15) E* sqrt(a/2) (2a - r)^5/2` for overlaps.
@@ -124,7 +124,7 @@ fn pair(setup: &Setup, seed: u64) -> Simulation {
 }
 
 /// Fractions of steps: `[0]` overlapping, `[b >= 1]` in gap bin `b` among the steps without overlap
-/// (the distribution outside contact, PHYSICS.md §5.5), and the wall-clock seconds the run took; or the
+/// (the distribution outside contact, docs/physics.md §5.5), and the wall-clock seconds the run took; or the
 /// failure that stopped the run.
 fn run(setup: &Setup, seed: u64, steps: usize) -> Result<([f64; NB], f64), FailureKind> {
     let mut sim = pair(setup, seed);

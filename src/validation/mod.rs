@@ -1,5 +1,5 @@
 //! Validation cases: each compares `dhd` against an exact or published number computed here
-//! (PHYSICS.md §8), with a tolerance derived from the method's error. The base scenes live in
+//! (docs/physics.md §8), with a tolerance derived from the method's error. The base scenes live in
 //! `validation/*.toml` at the top of the repository and are compiled in.
 
 mod contact;

@@ -1,4 +1,4 @@
-//! Near-field hydrodynamics of two spheres (PHYSICS.md §3, §8). For N = 2, `rpy+lubrication` gives
+//! Near-field hydrodynamics of two spheres (docs/physics.md §3, §8). For N = 2, `rpy+lubrication` gives
 //! `R = R2B_exact` by construction, so the solver must reproduce the exact two-sphere solutions to the
 //! accuracy of the resistance functions (series truncation near contact: ~5e-5 absolute on O(1) values).
 //!
@@ -58,7 +58,7 @@ pub fn stimson_jeffery(r_over_a: f64) -> f64 {
 /// Brenner (1961) / Maude (1961): drag factor of two equal spheres approaching each other with equal and
 /// opposite velocities, `cosh alpha = r / (2a)`: `4/3 sinh a sum_n n(n+1)/((2n-1)(2n+3))
 /// [(4 cosh^2((n+1/2)a) + (2n+1)^2 sinh^2 a) / (2 sinh((2n+1)a) - (2n+1) sinh 2a) - 1]`. (Not the
-/// sphere-plane formula of PHYSICS.md §8: the mid-plane between approaching spheres is free of shear
+/// sphere-plane formula of docs/physics.md §8: the mid-plane between approaching spheres is free of shear
 /// stress, not a no-slip wall; near contact this gives `1/(2 xi)`, the plane `2/xi`.)
 pub fn brenner(r_over_a: f64) -> f64 {
     bispherical(r_over_a, |e, k, sh, sh2| {

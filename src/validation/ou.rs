@@ -1,5 +1,5 @@
 //! `ou_process` and `stokes_einstein`: free Brownian spheres against the Ornstein-Uhlenbeck process
-//! (Uhlenbeck & Ornstein 1930; Chandrasekhar 1943; PHYSICS.md §1) and Stokes-Einstein.
+//! (Uhlenbeck & Ornstein 1930; Chandrasekhar 1943; docs/physics.md §1) and Stokes-Einstein.
 //!
 //! Discrete-time results for drag-implicit Euler (§5.2) at fixed friction `zeta`, per Cartesian
 //! component, with `r = dt / tau`: the velocity obeys the AR(1) recursion `u' = a u + b xi` with

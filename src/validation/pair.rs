@@ -1,4 +1,4 @@
-//! `rpy_pair` and `rpy_positive_definite` (PHYSICS.md §2, §2.1).
+//! `rpy_pair` and `rpy_positive_definite` (docs/physics.md §2, §2.1).
 //!
 //! `rpy_pair` drives two unequal spheres through the full program (scene, hydrodynamics, drag-implicit
 //! step) and compares their velocities with the RPY tensors written out here independently of
@@ -122,7 +122,7 @@ pub fn rpy_pair(_effort: Effort, _out: Option<&Path>) -> Report {
             basis,
         ));
     }
-    // PHYSICS.md §2 sign check: sphere j at the origin pushed down makes sphere i at +x spin with W_y < 0.
+    // docs/physics.md §2 sign check: sphere j at the origin pushed down makes sphere i at +x spin with W_y < 0.
     let r = 6e-6;
     let got = one_step(Vector3::new(r, 0.0, 0.0), Vector3::new(0.0, 0.0, -1e-12), Vector3::zeros());
     rep.checks.push(Check::new(
@@ -206,7 +206,7 @@ pub fn positive_definite(effort: Effort, _out: Option<&Path>) -> Report {
         "exact, eigenvalues to round-off (6N eps lambda_max)",
     ));
     rep.notes.push(format!("smallest lambda_min / lambda_max over the random configurations: {worst:.3e}"));
-    // Negative control: the far-field form inside overlap is indefinite (PHYSICS.md §2.1).
+    // Negative control: the far-field form inside overlap is indefinite (docs/physics.md §2.1).
     let a = 1e-6;
     let mut neg = 0;
     let edges = [0.3, 0.35, 0.4, 0.46];
@@ -241,7 +241,7 @@ pub fn positive_definite(effort: Effort, _out: Option<&Path>) -> Report {
         edges.len() as f64,
         neg as f64,
         0.0,
-        "exact: the unregularised form must fail (PHYSICS.md §2.1)",
+        "exact: the unregularised form must fail (docs/physics.md §2.1)",
     ));
     rep
 }

@@ -1,4 +1,4 @@
-//! The ten two-sphere resistance scalars at any gap, in Kim & Karrila scaling (PHYSICS.md §3.1).
+//! The ten two-sphere resistance scalars at any gap, in Kim & Karrila scaling (docs/physics.md §3.1).
 //!
 //! Each function is evaluated in Jeffrey & Onishi's "lubrication form": the closed-form functions
 //! `B1 = y^p / (1 - y^2)` (the `1/xi` squeeze), `B2` (the `log(1/xi)` shear and rotation) and `B3`
@@ -72,7 +72,7 @@ pub fn tables() -> &'static Tables {
     })
 }
 
-/// Near-contact coefficients of (B1, B2, B3) for each scalar, Kim & Karrila scaling (PHYSICS.md §3.1).
+/// Near-contact coefficients of (B1, B2, B3) for each scalar, Kim & Karrila scaling (docs/physics.md §3.1).
 pub fn singular(lambda: f64) -> [[f64; 3]; 10] {
     let l = lambda;
     let l1 = 1.0 + l;

@@ -1,4 +1,4 @@
-//! Exact hydrodynamics of two spheres: Jeffrey & Onishi (1984) resistance functions (PHYSICS.md §3).
+//! Exact hydrodynamics of two spheres: Jeffrey & Onishi (1984) resistance functions (docs/physics.md §3).
 
 pub mod functions;
 pub mod recurrence;

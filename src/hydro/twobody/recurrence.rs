@@ -1,5 +1,5 @@
 //! Twin-multipole coefficients of Jeffrey & Onishi, J. Fluid Mech. 139 (1984) 261, computed from their
-//! recurrences (as corrected by Townsend, arXiv:1802.08226, 2023) for any size ratio (PHYSICS.md §3).
+//! recurrences (as corrected by Townsend, arXiv:1802.08226, 2023) for any size ratio (docs/physics.md §3).
 //!
 //! Every far-field series is `X = sum_k e_k y^k` with `y = 2/s`, `s = 2r/(a1 + a2)`, and
 //! `e_k(lambda) = sum_q c[k][q] t^q u^(k-q)`, `t = lambda/(1+lambda)`, `u = 1/(1+lambda)` (this form of
