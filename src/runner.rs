@@ -96,6 +96,13 @@ pub fn plan(scene: &Scene) -> Vec<String> {
             6 * n
         )),
     }
+    let fixed = scene.particles.iter().filter(|q| q.fixed).count();
+    if fixed > 0 && Hydrodynamics::dense_matrices(model, false, false) > 0 {
+        p.push(format!(
+            "{fixed} fixed spheres: R of all spheres is formed, reduced to the {} free ones and factored (it sets the flow they see)",
+            n - fixed
+        ));
+    }
     let scheme = scene.integrator.scheme.build();
     if scene.fluid.temperature == 0.0 {
         p.push("temperature = 0: no Brownian force, no factor of R".into());

@@ -529,8 +529,10 @@ impl Hydrodynamics {
                 b.shifted_dt = None;
                 if self.brownian {
                     dense::copy_lower(b.noise.as_mut(), b.resistance.as_ref());
-                    dense::cholesky(b.noise.as_mut(), &mut b.stack)
-                        .map_err(|pivot| NotPositiveDefinite { matrix: "R", pivot: self.kinematics.sphere_row(pivot) })?;
+                    dense::cholesky(b.noise.as_mut(), &mut b.stack).map_err(|pivot| NotPositiveDefinite {
+                        matrix: "R",
+                        pivot: self.kinematics.sphere_row(pivot),
+                    })?;
                 }
             }
         }
