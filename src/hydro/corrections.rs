@@ -1,0 +1,108 @@
+//! What the hydrodynamics adds to `R = M_inf^-1` (docs/physics.md §3, §9, §10): pair corrections (the
+//! exact two-sphere near field), one-body corrections (a sphere near a wall) and excluded pairs (members of
+//! one rigid body), and how they are added into the lower triangle of `R`.
+
+use super::neighbors;
+use crate::system::System;
+use faer::Mat;
+use nalgebra::Vector3;
+use std::sync::Arc;
+
+/// A pairwise near-field correction `R2B_exact - R2B_inf` (docs/physics.md §3), added into `R` after the
+/// inversion of `M_inf`. This is the hook where lubrication enters; `rpy` alone registers none.
+pub trait PairCorrection: Send + Sync {
+    /// Largest centre distance at which the correction of spheres of radii `ai`, `aj` is not negligible, m.
+    fn cutoff(&self, ai: f64, aj: f64) -> f64;
+    /// The 12x12 correction for the pair, rows and columns ordered `(F_i, T_i, F_j, T_j)`,
+    /// with `rij = x_i - x_j`; `None` where it is negligible.
+    fn correction(&self, ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> Option<[[f64; 12]; 12]>;
+}
+
+/// A one-body correction (docs/physics.md §10: a sphere near a wall), added into the sphere's own 6x6 block of
+/// `R` after the inversion of `M_inf`.
+pub trait OneBodyCorrection: Send + Sync {
+    /// The 6x6 correction of sphere `i` (radius `a`, centre `x`), rows and columns `(F, T)`; `None` where
+    /// it is negligible.
+    fn correction(&self, i: usize, a: f64, x: &Vector3<f64>, mu: f64) -> Option<[[f64; 6]; 6]>;
+}
+
+/// What the hydrodynamics adds to `R = M_inf^-1` (§3): pair terms, one-body terms, and the pairs that get
+/// no pair term (members of one rigid body, whose relative motion is zero). Shared by every copy of the
+/// hydrodynamics ([`Hydrodynamics::fresh`]: the midpoint, random finite differences), so none loses a term.
+#[derive(Clone, Default)]
+pub struct Corrections {
+    pub pairs: Vec<Arc<dyn PairCorrection>>,
+    pub one_body: Vec<Arc<dyn OneBodyCorrection>>,
+    /// Sorted `(i, j)` with `i < j`.
+    pub excluded: Vec<(usize, usize)>,
+}
+
+impl Corrections {
+    pub fn is_empty(&self) -> bool {
+        self.pairs.is_empty() && self.one_body.is_empty()
+    }
+    pub(super) fn excludes(&self, i: usize, j: usize) -> bool {
+        !self.excluded.is_empty() && self.excluded.binary_search(&(i.min(j), i.max(j))).is_ok()
+    }
+}
+
+/// Adds the pair corrections (except excluded pairs) and the one-body corrections into the lower
+/// triangle of `r`.
+pub(super) fn apply_corrections(c: &Corrections, r: &mut Mat<f64>, system: &System) {
+    pair_corrections(&c.pairs, |i, j| c.excludes(i, j), r, system, 1.0);
+    let mu = system.fluid.viscosity;
+    for one in &c.one_body {
+        for (i, (p, x)) in system.particles.iter().zip(&system.state.positions).enumerate() {
+            let Some(d) = one.correction(i, p.radius, x, mu) else { continue };
+            for (k, row) in d.iter().enumerate() {
+                for (l, v) in row.iter().enumerate().take(k + 1) {
+                    r[(6 * i + k, 6 * i + l)] += v;
+                }
+            }
+        }
+    }
+}
+
+/// Adds `scale` times pair corrections into the lower triangle of `r` (§3); pairs from a cell list.
+pub fn add_corrections<C: std::ops::Deref<Target = dyn PairCorrection>>(
+    corrections: &[C],
+    r: &mut Mat<f64>,
+    system: &System,
+    scale: f64,
+) {
+    pair_corrections(corrections, |_, _| false, r, system, scale)
+}
+
+fn pair_corrections<C: std::ops::Deref<Target = dyn PairCorrection>>(
+    corrections: &[C],
+    excluded: impl Fn(usize, usize) -> bool,
+    r: &mut Mat<f64>,
+    system: &System,
+    scale: f64,
+) {
+    if corrections.is_empty() {
+        return;
+    }
+    let mu = system.fluid.viscosity;
+    let x = &system.state.positions;
+    let radii = system.radii();
+    let amax = radii.iter().cloned().fold(0.0, f64::max);
+    for c in corrections {
+        let pairs = neighbors::pairs_within(x, &radii, c.cutoff(amax, amax), |ai, aj| c.cutoff(ai, aj));
+        for (i, j) in pairs {
+            if excluded(i, j) {
+                continue;
+            }
+            let Some(d) = c.correction(radii[i], radii[j], &(x[i] - x[j]), mu) else { continue };
+            let idx = |k: usize| if k < 6 { 6 * i + k } else { 6 * j + k - 6 };
+            for (k, row) in d.iter().enumerate() {
+                for (l, v) in row.iter().enumerate() {
+                    let (gi, gj) = (idx(k), idx(l));
+                    if gi >= gj {
+                        r[(gi, gj)] += scale * v;
+                    }
+                }
+            }
+        }
+    }
+}
