@@ -1,6 +1,6 @@
 //! Diagnostic: one `pair_equilibrium` ensemble with extra scene overrides, bin by bin against Boltzmann.
 //! cargo run --release --example pair_diag -- SCHEME DT_OVER_TAU DRIFT RUNS STEPS [key=value ...]
-use dhd::validation::equilibrium::{ensemble, reference, Setup};
+use dhd::problems::pair_trap::{ensemble, reference, Setup};
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();

@@ -1,22 +1,24 @@
 //! `dhd`: dissipative hydrodynamics of spheres in a viscous fluid (see README.md and docs/physics.md).
 //!
-//! Layers, from inputs to outputs: [`scene`] (TOML, defaults, errors) -> [`system`] (state only) ->
-//! [`hydro`] and [`forces`] (physics, unaware of each other) -> [`integrate`] (schemes) -> composed by
-//! [`simulation`]; [`io`], [`runner`] and the binary sit at the edges.
+//! A workspace in three parts (docs/ARCHITECTURE.md): the simulation core `dhd-core` ([`system`],
+//! [`kinematics`], [`flow`], [`hydro`], [`forces`], [`contact`], [`integrate`], [`simulation`]), scenes and
+//! I/O `dhd-scene` ([`scene`], [`io`]), and this crate, the applications behind the `dhd` binary
+//! ([`runner`], [`validation`], [`chart`], [`bench`]). The first two are re-exported here under short paths.
+//!
+//! A scene from a string, stepped, and a position read back (`examples/first_steps.rs`, run by
+//! `tests/examples.rs`; `no_run` here because doctests linked against thin-LTO libraries can be
+//! miscompiled, rust-lang/rust#92869):
+//!
+//! ```no_run
+#![doc = include_str!("../examples/first_steps.rs")]
+//! ```
+
+pub use dhd_core::{contact, dense, flow, forces, hydro, integrate, kinematics, simulation, system};
+pub use dhd_scene::{io, scene};
 
 pub mod bench;
 pub mod chart;
-pub mod contact;
-pub mod dense;
-pub mod flow;
-pub mod forces;
-pub mod hydro;
-pub mod integrate;
-pub mod io;
-pub mod kinematics;
 pub mod plot;
+pub mod problems;
 pub mod runner;
-pub mod scene;
-pub mod simulation;
-pub mod system;
 pub mod validation;

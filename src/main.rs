@@ -58,8 +58,9 @@ enum Command {
     /// Time the dense kernels and whole steps against N; GFLOP/s against the measured peak, faer against
     /// nalgebra, fitted exponents, reuse across steps. Writes bench.md and scaling.png.
     Bench {
-        /// Particle numbers to time (N = 2000 takes about 3 minutes and 8 GB).
-        #[arg(long, value_delimiter = ',', default_values_t = vec![10, 30, 100, 300, 1000])]
+        /// Particle numbers to time, e.g. `--sizes 100 1000` or `--sizes 100,1000` (N = 2000 takes about 3
+        /// minutes and 8 GB).
+        #[arg(long, num_args = 1.., value_delimiter = ',', default_values_t = vec![10, 30, 100, 300, 1000])]
         sizes: Vec<usize>,
         /// Folder for bench.md and scaling.png.
         #[arg(long, default_value = "bench-report")]

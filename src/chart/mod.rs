@@ -14,6 +14,7 @@ pub mod pair;
 
 use crate::hydro::stokes;
 use crate::plot::{xy_chart, Axes, Series, Style};
+use crate::problems::doublet::doublet_scene;
 use crate::scene::Scene;
 use crate::system::K_B;
 use std::path::Path;
@@ -104,8 +105,9 @@ fn free_spheres(scheme: &'static str, ratio: f64, out: &mut Vec<Point>) {
         }
     }
     let cost = t0.elapsed().as_secs_f64() / ((burn + steps) as f64 * dt);
-    let stats =
-        |v: &[f64], c: usize| crate::validation::mean_se(&v.iter().map(|x| x / c.max(1) as f64).collect::<Vec<_>>());
+    let stats = |v: &[f64], c: usize| {
+        crate::problems::stats::mean_se(&v.iter().map(|x| x / c.max(1) as f64).collect::<Vec<_>>())
+    };
     let d = kt / stokes::drag(MU, A);
     let t = lag_x as f64 * dt;
     let mut push = |quantity, value: f64, se: f64, exact: f64| {
@@ -128,24 +130,6 @@ fn free_spheres(scheme: &'static str, ratio: f64, out: &mut Vec<Point>) {
         sx / (2.0 * t),
         d * (1.0 - (1.0 - (-t / tau).exp()) * tau / t),
     );
-}
-
-/// The settling unequal doublet shared by `dhd chart` and the `deterministic_limit` case: glass spheres
-/// of 10 and 6 um (RPY, kT = 0), the large one overtaking the small one so that `R` changes, run for
-/// `taus` relaxation times of the large sphere at `dt = tau / per_tau`. Returns the scene, the steps and dt.
-pub fn doublet_scene(scheme: &str, per_tau: f64, taus: f64) -> (Scene, u64, f64) {
-    let (a, rho) = (1e-5, 2500.0);
-    let tau = 2.0 * rho * a * a / (9.0 * MU);
-    let dt = tau / per_tau;
-    let steps = (taus * per_tau).round().max(1.0) as u64;
-    let text = format!(
-        "[fluid]\nviscosity = {MU:e}\ndensity = 1000.0\n[gravity]\nacceleration = [0.0, 0.0, -9.81]\n[hydrodynamics]\nmodel = \"rpy\"\n\
-         [integrator]\nscheme = \"{scheme}\"\ndt = {dt:e}\nsteps = {steps}\n\
-         [[particles]]\nposition = [0.0, 0.0, 0.0]\nradius = {a:e}\ndensity = {rho}\n\
-         [[particles]]\nposition = [3.0e-5, 0.0, 1.0e-5]\nradius = {:e}\ndensity = {rho}\n",
-        0.6 * a
-    );
-    (Scene::parse(&text, "doublet", &[]).expect("doublet scene"), steps, dt)
 }
 
 fn doublet(scheme: &'static str, per_tau: f64) -> Option<(nalgebra::Vector3<f64>, f64)> {

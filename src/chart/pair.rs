@@ -13,8 +13,8 @@
 //! resolved by more sub-steps.
 
 use super::{classify, Point};
-use crate::validation::equilibrium::{ensemble, reference, Setup, EDGES};
-use crate::validation::mean_se;
+use crate::problems::pair_trap::{ensemble, reference, Setup, EDGES};
+use crate::problems::stats::mean_se;
 
 pub const QUANTITY: &str = "pair near contact (gap < 0.05 a)";
 /// `dt / tau` of the pair points. At 100 the light particles' contacts take thousands of sub-steps, and
@@ -76,5 +76,5 @@ const DT: f64 = 1e-3;
 
 /// `dt = 1e-3 a^2 / D` in seconds (the base scene's).
 fn dt_seconds() -> f64 {
-    crate::validation::scene("pair_trap", &[]).integrator.dt
+    crate::problems::scene("pair_trap", &[]).integrator.dt
 }

@@ -3,9 +3,9 @@
 //! inertial offset `-2 kT M M_m M` is 1e-4 of it here, the drift of the configuration second order):
 //! the cross-correlation `<dx_0 dx_1^T>` measures the pair mobility `M_01` of §2 directly.
 
-use super::stats::mean_se;
 use super::{scene, simulation, Check, Effort, Report};
 use crate::hydro::stokes;
+use crate::problems::stats::mean_se;
 use crate::system::K_B;
 use std::f64::consts::PI;
 use std::path::Path;

@@ -5,13 +5,13 @@
 mod contact;
 mod coupled;
 mod drag;
-pub mod equilibrium;
+mod equilibrium;
 mod nearfield;
 mod ou;
 mod pair;
-mod stats;
 
-pub use stats::mean_se;
+pub use crate::problems::scene;
+pub use crate::problems::stats::mean_se;
 
 use crate::scene::Scene;
 use crate::simulation::Simulation;
@@ -142,18 +142,6 @@ pub const CASES: [(&str, &str, CaseFn); 13] = [
         nearfield::three_spheres,
     ),
 ];
-
-/// A validation scene from `validation/NAME.toml` with overrides.
-pub fn scene(name: &str, sets: &[String]) -> Scene {
-    let text = match name {
-        "single_sphere" => include_str!("../../validation/single_sphere.toml"),
-        "ensemble" => include_str!("../../validation/ensemble.toml"),
-        "pair" => include_str!("../../validation/pair.toml"),
-        "pair_trap" => include_str!("../../validation/pair_trap.toml"),
-        other => panic!("no validation scene {other}"),
-    };
-    Scene::parse(text, &format!("validation/{name}.toml"), sets).unwrap_or_else(|e| panic!("validation scene: {e}"))
-}
 
 /// A simulation of a validation scene.
 pub fn simulation(scene: &Scene) -> Simulation {

@@ -12,10 +12,10 @@
 //! Every sphere of the free-draining ensemble is an independent sample: standard errors come from the
 //! spread of per-sphere time averages.
 
-use super::stats::{mean_se, Ring};
 use super::{scene, simulation, Check, Effort, Report};
 use crate::hydro::stokes;
 use crate::plot::{xy_chart, Axes, Series, Style};
+use crate::problems::stats::{mean_se, Ring};
 use crate::simulation::Simulation;
 use crate::system::K_B;
 use nalgebra::{Matrix3, Vector3};
@@ -439,7 +439,7 @@ const DOUBLET_TAUS: f64 = 400.0;
 /// kT = 0; the large one overtakes the small one, so the configuration and `R` change) after
 /// `DOUBLET_TAUS` tau, with `scheme` at `dt = tau / per_tau`.
 fn doublet_end(scheme: &str, per_tau: f64) -> Vector3<f64> {
-    let (scene, steps, _) = crate::chart::doublet_scene(scheme, per_tau, DOUBLET_TAUS);
+    let (scene, steps, _) = crate::problems::doublet::doublet_scene(scheme, per_tau, DOUBLET_TAUS);
     let mut sim = scene.simulation();
     for _ in 0..steps {
         sim.step().expect("doublet step");

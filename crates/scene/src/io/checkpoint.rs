@@ -3,7 +3,7 @@
 //! shortest round-trip numbers, so that a resumed run continues bit for bit.
 
 use super::{at, Result};
-use crate::system::State;
+use dhd_core::system::State;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use std::io::Write;

@@ -1,7 +1,7 @@
 //! Particle generators: `[[lattice]]` (simple cubic block) and `[[random]]` (non-overlapping random
 //! placement in a box). Both expand into plain particles in `scene.resolved.toml`.
 
-use super::parse::read_material;
+use super::checks::read_sphere;
 use super::reader::Tab;
 use super::{ParticleSpec, SceneError};
 use rand::{Rng, SeedableRng};
@@ -32,7 +32,7 @@ pub fn lattices(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
         if c.iter().any(|&x| x < 1.0 || x.fract() != 0.0) {
             return Err(t.error("count", "expected three whole numbers >= 1"));
         }
-        let (radius, density) = read_material(t)?;
+        let (radius, density) = read_sphere(t)?;
         let sp = t.f64s_or("spacing", &[])?;
         let spacing: [f64; 3] = match sp.len() {
             1 => [sp[0]; 3],
@@ -88,7 +88,7 @@ pub fn random(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
         if (0..3).any(|k| hi[k] <= lo[k]) {
             return Err(t.error("box_max", "must exceed box_min in every component"));
         }
-        let (radius, density) = read_material(t)?;
+        let (radius, density) = read_sphere(t)?;
         let gap = t.f64_or("min_gap", 0.0)?;
         let seed = t.u64_or("seed", 1)?;
         let material = t.opt_str("material")?;

@@ -1,5 +1,8 @@
-//! Output files at the edge of the program: extended XYZ trajectories, observables CSV, run metadata.
-//! Every writer flushes each frame, so a killed run keeps all frames written before.
+//! Output files at the edge of the program: extended XYZ trajectories, observables CSV, contacts, H5MD,
+//! checkpoints. Every writer flushes each frame, so a killed run keeps all frames written before.
+//!
+//! A run hands each frame to its outputs through [`Output`]: a new file format is a new writer that
+//! implements it, not an edit of the run loop.
 
 pub mod checkpoint;
 pub mod contacts;
@@ -8,6 +11,8 @@ pub mod h5md;
 pub mod observables;
 pub mod xyz;
 
+use dhd_core::contact::ContactRecord;
+use dhd_core::system::System;
 use std::fs::{self, File};
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
@@ -31,6 +36,39 @@ impl std::fmt::Display for OutputError {
 }
 
 impl std::error::Error for OutputError {}
+
+impl OutputError {
+    /// A failure that is not an operating-system one (e.g. from the HDF5 library), with its path.
+    pub fn other(path: &Path, message: String) -> Self {
+        OutputError { path: path.to_path_buf(), error: std::io::Error::other(message) }
+    }
+}
+
+/// What one output frame holds, computed once by the run and handed to every [`Output`].
+pub struct Frame<'a> {
+    pub system: &'a System,
+    /// Total non-hydrodynamic generalised force on every sphere, 6N (N, N m).
+    pub forces: &'a [f64],
+    /// The contacts of this frame (empty without a contact model).
+    pub contacts: &'a [ContactRecord],
+    /// Total contact force per sphere, 3N (N).
+    pub contact_force: &'a [f64],
+}
+
+/// One output of a run (a trajectory, a time series, a figure), fed every frame.
+pub trait Output {
+    /// Writes one frame; flushed before returning, so a killed run keeps it.
+    fn write(&mut self, frame: &Frame) -> Result<()>;
+    /// Called once after the last frame (e.g. to draw a figure). Nothing by default.
+    fn finish(&mut self) -> Result<()> {
+        Ok(())
+    }
+    /// The file this output appends to, whose length a checkpoint records so that a resume can cut it
+    /// back to the checkpointed frame. `None` for outputs that resume by other means (H5MD counts frames).
+    fn appends_to(&self) -> Option<&Path> {
+        None
+    }
+}
 
 pub type Result<T> = std::result::Result<T, OutputError>;
 

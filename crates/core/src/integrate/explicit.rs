@@ -2,6 +2,7 @@
 
 use super::{set_velocity_and_advance, Integrator, Noise, Range, Scheme, SchemeError};
 use crate::hydro::Hydrodynamics;
+use crate::mass::Mass;
 use crate::system::System;
 
 /// `u' = u + M_m^-1 [(Q_p - R (u - u_inf)) dt + sqrt(2 kT dt) L xi]`, `x' = x + U' dt`.
@@ -12,7 +13,7 @@ use crate::system::System;
 /// Cheapest per step (no factorisation beyond the noise factor), and the scheme that fails.
 #[derive(Default)]
 pub struct Explicit {
-    mass: Vec<f64>,
+    mass: Mass,
     u: Vec<f64>,
     rel: Vec<f64>,
     xi: Vec<f64>,
@@ -31,7 +32,7 @@ impl Integrator for Explicit {
 
     fn setup(&mut self, system: &System, _hydro: &mut Hydrodynamics) {
         let n = system.kinematics.dofs();
-        self.mass = system.mass_diagonal();
+        self.mass = Mass::of(system);
         self.u = vec![0.0; n];
         self.rel = vec![0.0; n];
         self.xi = vec![0.0; n];
@@ -74,10 +75,8 @@ impl Integrator for Explicit {
             let s = (2.0 * kt * dt).sqrt();
             self.du.iter_mut().zip(&self.work).for_each(|(d, w)| *d += s * w);
         }
-        let u = &mut self.u;
-        for k in 0..u.len() {
-            u[k] += self.du[k] / self.mass[k];
-        }
+        self.mass.solve_in_place(&mut self.du);
+        self.u.iter_mut().zip(&self.du).for_each(|(u, du)| *u += du);
         set_velocity_and_advance(system, &self.u, dt);
         Ok(())
     }

@@ -3,6 +3,7 @@
 use super::drift::{self, Midpoint};
 use super::{set_velocity_and_advance, DriftMethod, Integrator, Noise, Scheme, SchemeError};
 use crate::hydro::Hydrodynamics;
+use crate::mass::Mass;
 use crate::system::System;
 
 /// `(M_m + dt R) v' = M_m v + dt Q_p + sqrt(2 kT dt) L xi` for the velocity relative to the flow
@@ -25,7 +26,7 @@ use crate::system::System;
 /// hydrodynamic update (without the noise factor), a second Cholesky and solve.
 #[derive(Default)]
 pub struct DragImplicit {
-    mass: Vec<f64>,
+    mass: Mass,
     /// The generalised velocity at the start of the step.
     u: Vec<f64>,
     rhs: Vec<f64>,
@@ -56,7 +57,7 @@ impl Integrator for DragImplicit {
 
     fn setup(&mut self, system: &System, hydro: &mut Hydrodynamics) {
         let n = system.kinematics.dofs();
-        self.mass = system.mass_diagonal();
+        self.mass = Mass::of(system);
         self.u = vec![0.0; n];
         self.rhs = vec![0.0; n];
         self.xi = vec![0.0; n];
@@ -78,9 +79,10 @@ impl Integrator for DragImplicit {
         let u = &self.u;
         let flow = !system.flow.is_zero();
         for k in 0..u.len() {
-            let v = if flow { u[k] - u_inf[k] } else { u[k] };
-            self.rhs[k] = self.mass[k] * v + dt * qp[k];
+            self.rhs[k] = if flow { u[k] - u_inf[k] } else { u[k] };
         }
+        self.mass.mul_in_place(&mut self.rhs);
+        self.rhs.iter_mut().zip(qp).for_each(|(r, q)| *r += dt * q);
         let kt = system.fluid.kt();
         if kt > 0.0 {
             noise.fill_normal(&mut self.xi);

@@ -2,7 +2,7 @@
 //! `j = -1` marks a wall contact, with the wall's index in `wall`.
 
 use super::{at, create, Result};
-use crate::contact::ContactRecord;
+use dhd_core::contact::ContactRecord;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -41,5 +41,14 @@ impl ContactsWriter {
         }
         at(&self.path, self.out.write_all(b.as_bytes()))?;
         at(&self.path, self.out.flush())
+    }
+}
+
+impl super::Output for ContactsWriter {
+    fn write(&mut self, f: &super::Frame) -> Result<()> {
+        self.write_frame(f.system.state.step, f.system.state.time, f.contacts)
+    }
+    fn appends_to(&self) -> Option<&Path> {
+        Some(&self.path)
     }
 }

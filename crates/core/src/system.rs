@@ -45,6 +45,10 @@ pub struct Particle {
 }
 
 impl Particle {
+    /// A sphere of radius `a` (m) and density `rho_p` (kg/m^3) with no external force or torque.
+    pub fn sphere(radius: f64, density: f64) -> Particle {
+        Particle { radius, density, force: Vector3::zeros(), torque: Vector3::zeros() }
+    }
     pub fn volume(&self) -> f64 {
         4.0 / 3.0 * PI * self.radius.powi(3)
     }
@@ -113,6 +117,29 @@ pub struct System {
 }
 
 impl System {
+    /// Free spheres at rest at `positions` (unit orientations, step 0), in a still fluid without gravity:
+    /// the starting point for code that builds a system without a scene (set `flow`, `gravity` or
+    /// `kinematics` afterwards).
+    pub fn at_rest(fluid: Fluid, particles: Vec<Particle>, positions: Vec<Vector3<f64>>) -> System {
+        let n = particles.len();
+        assert_eq!(positions.len(), n, "one position per particle");
+        let state = State {
+            positions,
+            orientations: vec![UnitQuaternion::identity(); n],
+            velocity: vec![0.0; 6 * n],
+            step: 0,
+            time: 0.0,
+        };
+        System {
+            fluid,
+            kinematics: Arc::new(Kinematics::free(n)),
+            flow: crate::flow::still(),
+            gravity: Vector3::zeros(),
+            particles,
+            state,
+        }
+    }
+
     pub fn len(&self) -> usize {
         self.particles.len()
     }
@@ -122,18 +149,6 @@ impl System {
     pub fn radii(&self) -> Vec<f64> {
         self.particles.iter().map(|p| p.radius).collect()
     }
-    /// Diagonal of the mass matrix `M_m` of the degrees of freedom (§1): for each free sphere `m_i` three
-    /// times, then `J_i` three times (fixed spheres have none).
-    pub fn mass_diagonal(&self) -> Vec<f64> {
-        let mut d = Vec::with_capacity(self.kinematics.dofs());
-        for (i, _) in self.kinematics.free_spheres() {
-            let p = &self.particles[i];
-            let (m, j) = (p.mass(), p.inertia());
-            d.extend_from_slice(&[m, m, m, j, j, j]);
-        }
-        d
-    }
-
     /// Number of spheres that move (the rest are fixed).
     pub fn free_count(&self) -> usize {
         self.kinematics.free_spheres().count()

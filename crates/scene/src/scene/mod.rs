@@ -1,8 +1,9 @@
 //! Scenes: TOML files in SI units, their defaults, `--set` overrides and every check on them.
 //!
-//! The key names are the public contract documented in the README's scene reference. Reading goes
+//! The key names are the public contract documented in docs/scenes.md. Reading goes
 //! text -> TOML table -> overrides -> typed [`Scene`] (with defaults filled) -> checks -> [`System`].
 
+mod checks;
 pub mod error;
 mod generate;
 mod overrides;
@@ -11,13 +12,13 @@ mod reader;
 
 pub use error::SceneError;
 
-use crate::flow::{Shear, Uniform};
-use crate::hydro::lubrication::LubricationParams;
-use crate::hydro::stokes;
-use crate::hydro::twobody::table::XI_MAX;
-use crate::hydro::Model;
-use crate::integrate::Scheme;
-use crate::system::{Fluid, Particle, State, System};
+use dhd_core::flow::{Shear, Uniform};
+use dhd_core::hydro::lubrication::LubricationParams;
+use dhd_core::hydro::stokes;
+use dhd_core::hydro::twobody::table::XI_MAX;
+use dhd_core::hydro::Model;
+use dhd_core::integrate::Scheme;
+use dhd_core::system::{Fluid, Particle, State, System};
 use nalgebra::{UnitQuaternion, Vector3};
 use reader::{Origin, Tab};
 use serde::Serialize;
@@ -217,8 +218,8 @@ impl Scene {
     }
 
     /// The contact model, if any particle has a material.
-    pub fn contact(&self) -> Option<crate::contact::Contact> {
-        use crate::contact::{Contact, Material, Wall};
+    pub fn contact(&self) -> Option<dhd_core::contact::Contact> {
+        use dhd_core::contact::{Contact, Material, Wall};
         let mat = |name: &str| {
             let m = &self.materials[name];
             Material {
@@ -243,15 +244,17 @@ impl Scene {
     }
 
     /// The simulation this scene describes, at time 0.
-    pub fn simulation(&self) -> crate::simulation::Simulation {
+    pub fn simulation(&self) -> dhd_core::simulation::Simulation {
         let system = self.system();
-        let mut forces = crate::forces::for_system(&system);
+        let mut forces = dhd_core::forces::for_system(&system);
         for f in &self.forces {
             match f {
-                ForceSpec::HarmonicTrap { centre, stiffness } => forces.push(Box::new(crate::forces::HarmonicTrap {
-                    centre: Vector3::from(*centre),
-                    stiffness: *stiffness,
-                })),
+                ForceSpec::HarmonicTrap { centre, stiffness } => {
+                    forces.push(Box::new(dhd_core::forces::HarmonicTrap {
+                        centre: Vector3::from(*centre),
+                        stiffness: *stiffness,
+                    }))
+                }
             }
         }
         let contact = self.contact().map(std::sync::Arc::new);
@@ -260,7 +263,7 @@ impl Scene {
         }
         let mut scheme = self.integrator.scheme.build();
         scheme.set_drift_correction(self.integrator.drift_correction);
-        let mut sim = crate::simulation::Simulation::new(
+        let mut sim = dhd_core::simulation::Simulation::new(
             system,
             self.model(),
             self.lubrication(),
@@ -285,7 +288,7 @@ impl Scene {
         let v3 = |a: [f64; 3]| Vector3::new(a[0], a[1], a[2]);
         let f = &self.fluid;
         let fluid = Fluid { viscosity: f.viscosity, density: f.density, temperature: f.temperature };
-        let flow: std::sync::Arc<dyn crate::flow::Flow> = match &self.flow {
+        let flow: std::sync::Arc<dyn dhd_core::flow::Flow> = match &self.flow {
             None => std::sync::Arc::new(Uniform { velocity: v3(f.velocity) }),
             Some(FlowSpec::Uniform { velocity }) => std::sync::Arc::new(Uniform { velocity: v3(*velocity) }),
             Some(FlowSpec::Shear { rate, velocity_direction, gradient_direction, origin }) => {
@@ -322,7 +325,7 @@ impl Scene {
             time: 0.0,
         };
         let fixed: Vec<bool> = self.particles.iter().map(|p| p.fixed).collect();
-        let kinematics = std::sync::Arc::new(crate::kinematics::Kinematics::with_fixed(&fixed));
+        let kinematics = std::sync::Arc::new(dhd_core::kinematics::Kinematics::with_fixed(&fixed));
         System { fluid, flow, kinematics, gravity: v3(self.gravity.acceleration), particles, state }
     }
 

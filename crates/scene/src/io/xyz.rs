@@ -2,7 +2,7 @@
 //! formatting, so every f64 reads back bit for bit.
 
 use super::{at, create, Result};
-use crate::system::System;
+use dhd_core::system::System;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -53,5 +53,14 @@ impl XyzWriter {
         }
         at(&self.path, self.out.write_all(b.as_bytes()))?;
         at(&self.path, self.out.flush())
+    }
+}
+
+impl super::Output for XyzWriter {
+    fn write(&mut self, f: &super::Frame) -> Result<()> {
+        self.write_frame(f.system, f.forces, f.contact_force)
+    }
+    fn appends_to(&self) -> Option<&Path> {
+        Some(&self.path)
     }
 }

@@ -123,38 +123,43 @@ impl Force for HarmonicTrap {
 
 #[cfg(test)]
 mod tests {
-    use crate::scene::Scene;
+    use super::*;
+    use crate::contact::{Contact, Material, Wall};
+    use crate::system::{Fluid, Particle};
+    use nalgebra::Vector3;
 
     /// Every force is minus the gradient of its energy (at rest, where contact damping and friction
     /// vanish): central differences of `energy` against `add`, relative error of O(h^2).
     #[test]
     fn forces_are_minus_the_gradient_of_their_energy() {
-        let text = "[fluid]\nviscosity = 1e-3\ndensity = 1000\n[gravity]\nacceleration = [0.3, 0, -9.81]\n\
-                    [materials.m]\nyoung = 1e7\npoisson = 0.3\ndamping = 1e-6\n\
-                    [[walls]]\npoint = [0, 0, -1.05e-6]\nnormal = [0, 0, 1]\nmaterial = \"m\"\n\
-                    [[forces]]\nkind = \"harmonic_trap\"\ncentre = [1e-7, 0, 2e-7]\nstiffness = 1e-6\n\
-                    [integrator]\ndt = 1e-6\nsteps = 1\n\
-                    [[particles]]\nposition = [0, 0, 0]\nradius = 1e-6\ndensity = 2000\nmaterial = \"m\"\nforce = [1e-13, 0, 2e-13]\n\
-                    [[particles]]\nposition = [3.0e-6, 0.3e-6, 0.2e-6]\nradius = 1.2e-6\ndensity = 1500\nmaterial = \"m\"\n";
-        let scene = Scene::parse(text, "test", &[]).expect("scene");
-        let mut sim = scene.simulation();
-        // press the spheres into each other and into the wall (the scene refuses such a start)
-        sim.system.state.positions[1] = nalgebra::Vector3::new(2.1e-6, 0.3e-6, -0.1e-6);
-        sim.system.state.positions[0].z = -0.1e-6;
-        assert!(sim.forces.len() >= 4, "gravity, external, trap and contact");
-        for f in &sim.forces {
+        let fluid = Fluid { viscosity: 1e-3, density: 1000.0, temperature: 0.0 };
+        let mut spheres = vec![Particle::sphere(1e-6, 2000.0), Particle::sphere(1.2e-6, 1500.0)];
+        spheres[0].force = Vector3::new(1e-13, 0.0, 2e-13);
+        // the spheres pressed into each other and into the wall (a scene would refuse such a start)
+        let positions = vec![Vector3::new(0.0, 0.0, -0.1e-6), Vector3::new(2.1e-6, 0.3e-6, -0.1e-6)];
+        let mut system = System::at_rest(fluid, spheres, positions);
+        system.gravity = Vector3::new(0.3, 0.0, -9.81);
+        let m = Material { young: 1e7, poisson: 0.3, damping: 1e-6, friction: 0.0, tangential_damping: 0.0 };
+        let wall = Wall { point: Vector3::new(0.0, 0.0, -1.05e-6), normal: Vector3::z(), material: m.clone() };
+        let contact =
+            Contact { materials: vec![Some(m.clone()), Some(m)], walls: vec![wall], substeps_per_collision: 50.0 };
+        let mut forces = for_system(&system);
+        forces.push(Box::new(HarmonicTrap { centre: Vector3::new(1e-7, 0.0, 2e-7), stiffness: 1e-6 }));
+        forces.push(Box::new(contact));
+        assert!(forces.len() >= 4, "gravity, external, trap and contact");
+        for f in &forces {
             let mut q = vec![0.0; 12];
-            f.add(&sim.system, &mut q);
+            f.add(&system, &mut q);
             let h = 1e-11;
             for i in 0..2 {
                 for c in 0..3 {
-                    let mut s = sim.system.clone();
+                    let mut s = system.clone();
                     s.state.positions[i][c] += h;
                     let up = f.energy(&s);
                     s.state.positions[i][c] -= 2.0 * h;
                     let down = f.energy(&s);
                     let grad = (up - down) / (2.0 * h);
-                    let scale = q.iter().fold(1e-30f64, |m, v| m.max(v.abs()));
+                    let scale = q.iter().fold(1e-30f64, |m: f64, v: &f64| m.max(v.abs()));
                     assert!(
                         (q[6 * i + c] + grad).abs() < 1e-5 * scale,
                         "{}: particle {i} axis {c}: force {:e}, -dE/dx {:e}",

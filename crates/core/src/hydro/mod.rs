@@ -3,6 +3,7 @@
 //! new model (lubrication, walls) changes nothing in `integrate`.
 
 pub mod corrections;
+pub mod far_field;
 pub mod lubrication;
 pub mod mobility;
 pub mod neighbors;
@@ -11,6 +12,7 @@ pub mod stokes;
 pub mod twobody;
 
 use crate::dense;
+use crate::mass::Mass;
 use crate::system::System;
 use faer::dyn_stack::MemBuffer;
 use faer::Mat;
@@ -18,6 +20,7 @@ use std::sync::Arc;
 
 use corrections::apply_corrections;
 pub use corrections::{add_corrections, Corrections, OneBodyCorrection, PairCorrection};
+pub use far_field::FarField;
 
 /// Which hydrodynamic model a scene uses (`hydrodynamics.model`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -148,6 +151,8 @@ pub struct Hydrodynamics {
     lub: lubrication::LubricationParams,
     /// Whether `R` is factored (for the noise, or for schemes that solve with `R`).
     brownian: bool,
+    /// The grand mobility inverted before the corrections (`None`: `R` starts from Stokes drag).
+    far_field: Option<Arc<dyn FarField>>,
     corrections: Corrections,
     /// The degrees of freedom: every vector the integrators pass is of their length.
     kinematics: Arc<crate::kinematics::Kinematics>,
@@ -180,14 +185,16 @@ impl Hydrodynamics {
             }
             _ => {}
         }
-        Hydrodynamics::with_corrections(model, system, brownian, lub, corrections)
+        let far_field = model.far_field().then(|| Arc::new(far_field::Rpy) as Arc<dyn FarField>);
+        Hydrodynamics::build(model, system, brownian, lub, far_field, corrections)
     }
 
-    fn with_corrections(
+    fn build(
         model: Model,
         system: &System,
         brownian: bool,
         lub: lubrication::LubricationParams,
+        far_field: Option<Arc<dyn FarField>>,
         corrections: Corrections,
     ) -> Self {
         let kinematics = system.kinematics.clone();
@@ -198,7 +205,7 @@ impl Hydrodynamics {
         let storage = match model {
             Model::None | Model::FreeDraining => Storage::Diagonal { r: vec![0.0; n] },
             _ => {
-                let factor_only = model == Model::Rpy && corrections.is_empty() && !select;
+                let factor_only = far_field.is_some() && corrections.is_empty() && !select;
                 let spheres = select.then(|| {
                     Box::new(SphereResistance {
                         r: Mat::zeros(n_spheres, n_spheres),
@@ -207,7 +214,7 @@ impl Hydrodynamics {
                     })
                 });
                 Storage::Dense(Box::new(DenseBuffers {
-                    mobility: if model.far_field() { Mat::zeros(n_spheres, n_spheres) } else { Mat::zeros(0, 0) },
+                    mobility: if far_field.is_some() { Mat::zeros(n_spheres, n_spheres) } else { Mat::zeros(0, 0) },
                     resistance: Mat::zeros(n, n),
                     spheres,
                     resistance_formed: false,
@@ -221,7 +228,17 @@ impl Hydrodynamics {
                 }))
             }
         };
-        Hydrodynamics { model, lub, brownian, corrections, kinematics, storage, modes: None, work: Default::default() }
+        Hydrodynamics {
+            model,
+            lub,
+            brownian,
+            far_field,
+            corrections,
+            kinematics,
+            storage,
+            modes: None,
+            work: Default::default(),
+        }
     }
 
     pub fn model(&self) -> Model {
@@ -230,16 +247,30 @@ impl Hydrodynamics {
 
     /// A second, independent set of buffers for the same model (for evaluations at displaced
     /// configurations); `factor_r` as in [`new`](Self::new)'s `brownian`.
-    /// It keeps every registered correction and exclusion.
+    /// It keeps the far field and every registered correction and exclusion.
     pub fn fresh(&self, system: &System, factor_r: bool) -> Hydrodynamics {
-        Hydrodynamics::with_corrections(self.model, system, factor_r, self.lub, self.corrections.clone())
+        let (far_field, corrections) = (self.far_field.clone(), self.corrections.clone());
+        Hydrodynamics::build(self.model, system, factor_r, self.lub, far_field, corrections)
+    }
+
+    /// Replaces the far field of a model that has one (`rpy`, `rpy+lubrication`): e.g. a wall-corrected
+    /// mobility; applies from the next [`update`](Self::update).
+    pub fn set_far_field(&mut self, far_field: Arc<dyn FarField>) {
+        assert!(self.far_field.is_some(), "model {} has no far field to replace", self.model);
+        self.far_field = Some(far_field);
+    }
+
+    /// The far field, if the model has one.
+    pub fn far_field(&self) -> Option<&dyn FarField> {
+        self.far_field.as_deref()
     }
 
     /// Whether `kT div M` is non-zero, so that schemes stepping over `tau` need a drift correction
-    /// ([`crate::integrate::drift`]): free-space RPY is divergence-free (§2), and the diagonal models have
-    /// no configuration dependence; any correction makes `M` depend on the configuration.
+    /// ([`crate::integrate::drift`]): asked of the far field (free-space RPY is divergence-free, §2; the
+    /// diagonal models have no configuration dependence) and of the corrections (any makes `M` depend on
+    /// the configuration).
     pub fn has_divergence(&self) -> bool {
-        !self.corrections.is_empty()
+        !self.corrections.is_empty() || self.far_field.as_ref().is_some_and(|f| !f.divergence_free())
     }
 
     /// How many dense `6N x 6N` matrices [`new`](Self::new) allocates for `model` (`factor_r` as its
@@ -311,7 +342,8 @@ impl Hydrodynamics {
 
     /// Largest eigenvalue of `M_m^-1 R` (the fastest relaxation rate, 1/s): exact for diagonal models,
     /// by 30 power iterations on `M_m^-1/2 R M_m^-1/2` otherwise. Allocates only on the first call.
-    pub fn max_rate(&mut self, m: &[f64]) -> f64 {
+    pub fn max_rate(&mut self, m: &Mass) -> f64 {
+        let m = m.diagonal();
         if let Storage::Diagonal { r } = &self.storage {
             return r.iter().zip(m).map(|(r, m)| r / m).fold(0.0, f64::max);
         }
@@ -355,7 +387,8 @@ impl Hydrodynamics {
     /// [`update`](Self::update) (the mass `m` is the scene's, the same on every call) and read with
     /// [`mode_rates`](Self::mode_rates) and [`mode_vectors`](Self::mode_vectors). Allocates its buffers on
     /// the first call only.
-    pub fn modes(&mut self, m: &[f64]) -> Result<(), String> {
+    pub fn modes(&mut self, m: &Mass) -> Result<(), String> {
+        let m = m.diagonal();
         if self.modes.as_ref().is_some_and(|md| md.valid) {
             return Ok(());
         }
@@ -462,8 +495,8 @@ impl Hydrodynamics {
                     Some(s) => &mut s.r,
                     None => &mut b.resistance,
                 };
-                if self.model.far_field() {
-                    mobility::assemble_rpy_lower(b.mobility.as_mut(), &system.state.positions, radii, mu);
+                if let Some(far_field) = &self.far_field {
+                    far_field.assemble_lower(b.mobility.as_mut(), &system.state.positions, radii, mu);
                     dense::cholesky(b.mobility.as_mut(), &mut b.stack)
                         .map_err(|pivot| NotPositiveDefinite { matrix: "M_inf", pivot })?;
                     b.shifted_dt = None;
@@ -560,12 +593,13 @@ impl Hydrodynamics {
         }
     }
 
-    /// Solves `(diag(m) + dt R) x = rhs` in place (§5.2). The factor is kept until the next
+    /// Solves `(M_m + dt R) x = rhs` in place (§5.2). The factor is kept until the next
     /// [`update`](Self::update) or a different `dt`. For `rpy` alone no inverse is formed: with
     /// `M = L_M L_M^T`, `diag(m) + dt R = L_M^-T (S) L_M^-1`, `S = L_M^T diag(m) L_M + dt I`, so
     /// `x = L_M S^-1 L_M^T rhs`: a triangular product and a Cholesky of `S` (`2 n^3 / 3` flops) replace the
     /// inverse and the Cholesky of `M_m + dt R` (`n^3`), and the noise needs no factor of `R` at all.
-    pub fn solve_shifted(&mut self, m: &[f64], dt: f64, rhs: &mut [f64]) -> Result<(), NotPositiveDefinite> {
+    pub fn solve_shifted(&mut self, m: &Mass, dt: f64, rhs: &mut [f64]) -> Result<(), NotPositiveDefinite> {
+        let m = m.diagonal();
         let kin = &self.kinematics;
         match &mut self.storage {
             Storage::Diagonal { r } => {
@@ -627,19 +661,20 @@ impl Hydrodynamics {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::system::{Fluid, Particle};
     use nalgebra::Vector3;
+
+    /// `n` spheres of radius 1 um along x, `spacing` apart, in water at `temperature`.
+    fn spheres_in_a_row(n: usize, spacing: f64, temperature: f64) -> System {
+        let fluid = Fluid { viscosity: 1e-3, density: 1000.0, temperature };
+        let positions = (0..n).map(|i| Vector3::new(i as f64 * spacing, 0.0, 0.0)).collect();
+        System::at_rest(fluid, vec![Particle::sphere(1e-6, 1000.0); n], positions)
+    }
 
     /// The memory estimate made before allocating is what `new` allocates, for every model.
     #[test]
     fn dense_matrices_counts_what_new_allocates() {
-        let scene = crate::scene::Scene::parse(
-            "[fluid]\nviscosity = 1e-3\n[integrator]\ndt = 1e-6\nsteps = 1\n\
-             [[lattice]]\ncount = [2, 1, 1]\nspacing = 3e-6\nradius = 1e-6\ndensity = 1000\n",
-            "test",
-            &[],
-        )
-        .expect("scene");
-        let system = scene.system();
+        let system = spheres_in_a_row(2, 3e-6, 0.0);
         let n = 6 * system.len() as u64;
         for name in Model::NAMES {
             let model = Model::parse(name).expect("model");
@@ -672,14 +707,7 @@ mod tests {
     /// random finite differences) keeps them, so the drift it estimates is that of the same `R`.
     #[test]
     fn corrections_and_exclusions_reach_r_and_survive_fresh() {
-        let scene = crate::scene::Scene::parse(
-            "[fluid]\nviscosity = 1e-3\ntemperature = 300\n[integrator]\ndt = 1e-6\nsteps = 1\n\
-             [[lattice]]\ncount = [3, 1, 1]\nspacing = 2.1e-6\nradius = 1e-6\ndensity = 1000\n",
-            "test",
-            &[],
-        )
-        .expect("scene");
-        let system = scene.system();
+        let system = spheres_in_a_row(3, 2.1e-6, 300.0);
         let build = |model| {
             let mut h = Hydrodynamics::new(model, &system, true, Default::default());
             h.update(&system).expect("update");
@@ -710,6 +738,43 @@ mod tests {
             let r = lower(h);
             let off = (0..18).flat_map(|i| (0..=i).map(move |j| (i, j))).map(|ij| (r[ij] - r_rpy[ij]).abs());
             assert!(off.fold(0.0, f64::max) < 1e-12 * r_rpy[(0, 0)], "excluded pairs get no correction");
+        }
+    }
+
+    /// A made-up far field: RPY at twice the viscosity, claimed to have a divergence.
+    struct ThickRpy;
+    impl FarField for ThickRpy {
+        fn name(&self) -> &'static str {
+            "thick-rpy"
+        }
+        fn assemble_lower(&self, m: faer::MatMut<'_, f64>, x: &[Vector3<f64>], a: &[f64], mu: f64) {
+            far_field::Rpy.assemble_lower(m, x, a, 2.0 * mu)
+        }
+        fn divergence_free(&self) -> bool {
+            false
+        }
+    }
+
+    /// A replaced far field is what `R` is built from (twice the viscosity: twice `R`, to round-off), in
+    /// every copy, and its divergence is what `has_divergence` reports.
+    #[test]
+    fn a_replaced_far_field_builds_r_in_every_copy() {
+        let system = spheres_in_a_row(3, 2.5e-6, 300.0);
+        let mut rpy = Hydrodynamics::new(Model::Rpy, &system, true, Default::default());
+        rpy.update(&system).expect("update");
+        let r_rpy = lower(&mut rpy);
+        rpy.set_far_field(Arc::new(ThickRpy));
+        assert!(rpy.has_divergence());
+        let mut copy = rpy.fresh(&system, true);
+        for h in [&mut rpy, &mut copy] {
+            assert_eq!(h.far_field().map(|f| f.name()), Some("thick-rpy"));
+            h.update(&system).expect("update");
+            let r = lower(h);
+            for j in 0..18 {
+                for i in j..18 {
+                    assert!((r[(i, j)] - 2.0 * r_rpy[(i, j)]).abs() < 1e-9 * r_rpy[(0, 0)], "({i}, {j})");
+                }
+            }
         }
     }
 }

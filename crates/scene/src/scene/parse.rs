@@ -1,25 +1,10 @@
 //! Reading a scene table into a [`Scene`]: every key, its default and its check.
 
+use super::checks::{non_negative, positive, read_sphere};
 use super::error::SceneError;
 use super::generate;
 use super::reader::Tab;
 use super::*;
-
-fn positive(t: &Tab, key: &'static str, v: f64, what: &str) -> Result<f64, SceneError> {
-    if v > 0.0 {
-        Ok(v)
-    } else {
-        Err(t.error(key, format!("must be positive ({what})")))
-    }
-}
-
-fn non_negative(t: &Tab, key: &'static str, v: f64, what: &str) -> Result<f64, SceneError> {
-    if v >= 0.0 {
-        Ok(v)
-    } else {
-        Err(t.error(key, format!("must be zero or positive ({what})")))
-    }
-}
 
 pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     let missing = |name: &str, hint: &str| {
@@ -183,16 +168,9 @@ fn read_hydro(root: &Tab) -> Result<HydroSpec, SceneError> {
     Ok(hydrodynamics)
 }
 
-/// The material keys shared by `[[particles]]` and generators: radius (m) and density (kg/m^3).
-pub(super) fn read_material(p: &Tab) -> Result<(f64, f64), SceneError> {
-    let radius = positive(p, "radius", p.f64_req("radius", "sphere radius in m, e.g. 1.0e-6")?, "radius in m")?;
-    let density = positive(p, "density", p.f64_req("density", "kg/m^3, e.g. 1050.0")?, "kg/m^3")?;
-    Ok((radius, density))
-}
-
 fn read_particle(p: &Tab) -> Result<ParticleSpec, SceneError> {
     let position = p.vec3_req("position", "centre in m")?;
-    let (radius, density) = read_material(p)?;
+    let (radius, density) = read_sphere(p)?;
     let orientation = read_quaternion(p)?;
     let spec = ParticleSpec {
         position,

@@ -1,7 +1,7 @@
 //! `observables.csv`: scalar time series, one row per frame.
 
 use super::{at, create, Result};
-use crate::system::{System, K_B};
+use dhd_core::system::{System, K_B};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -57,5 +57,14 @@ impl ObservablesWriter {
         line.push('\n');
         at(&self.path, self.out.write_all(line.as_bytes()))?;
         at(&self.path, self.out.flush())
+    }
+}
+
+impl super::Output for ObservablesWriter {
+    fn write(&mut self, f: &super::Frame) -> Result<()> {
+        self.write_frame(f.system)
+    }
+    fn appends_to(&self) -> Option<&Path> {
+        Some(&self.path)
     }
 }

@@ -9,8 +9,8 @@
 //! the contacts of frame k are rows `offset[k] .. offset[k+1]` (or to the end) of the flat arrays,
 //! `pair` holding `(i, j)` with `j = -1 - wall` for walls. The file is flushed after every frame.
 
-use crate::contact::ContactRecord;
-use crate::system::System;
+use dhd_core::contact::ContactRecord;
+use dhd_core::system::System;
 use hdf5::types::VarLenUnicode;
 use hdf5::{Dataset, File, Group};
 use ndarray::{s, Array1, Array2, Array3};
@@ -310,5 +310,13 @@ impl H5mdWriter {
         write().map_err(&err)?;
         self.frames += 1;
         Ok(())
+    }
+}
+
+impl super::Output for H5mdWriter {
+    fn write(&mut self, f: &super::Frame) -> super::Result<()> {
+        let obs = super::observables::observe(f.system);
+        self.write_frame(f.system, f.forces, f.contact_force, &obs, f.contacts)
+            .map_err(|m| super::OutputError::other(&self.path, m))
     }
 }

@@ -4,6 +4,7 @@
 use super::drift::{self, RandomFiniteDifference};
 use super::{displace_dofs, DriftMethod, Integrator, Noise, Scheme, SchemeError};
 use crate::hydro::Hydrodynamics;
+use crate::mass::Mass;
 use crate::system::System;
 
 /// With `S = M_m^-1/2 R M_m^-1/2 = V diag(lambda) V^T` and modal velocities `y = V^T M_m^1/2 u`, each mode is
@@ -26,7 +27,7 @@ use crate::system::System;
 /// Cholesky factorisations), nothing for diagonal models.
 #[derive(Default)]
 pub struct Exponential {
-    mass: Vec<f64>,
+    mass: Mass,
     buf: [Vec<f64>; 8],
     /// 6N scratch for spreading the displacement to the spheres (fixed spheres only).
     sphere: Vec<f64>,
@@ -81,7 +82,7 @@ impl Integrator for Exponential {
     fn setup(&mut self, system: &System, hydro: &mut Hydrodynamics) {
         let n = system.kinematics.dofs();
         self.rfd = drift::build(!self.no_drift, system, hydro, || RandomFiniteDifference::new(system, hydro));
-        self.mass = system.mass_diagonal();
+        self.mass = Mass::of(system);
         self.buf = std::array::from_fn(|_| vec![0.0; n]);
     }
 
@@ -101,11 +102,12 @@ impl Integrator for Exponential {
         // velocity relative to the flow, held over the step
         let flow = !system.flow.is_zero();
         system.kinematics.velocity_of(&system.state, y);
-        for k in 0..n {
-            force[k] = qp[k] / self.mass[k].sqrt();
-            let v = if flow { y[k] - u_inf[k] } else { y[k] };
-            y[k] = v * self.mass[k].sqrt();
+        force.copy_from_slice(qp);
+        self.mass.sqrt_solve_in_place(force);
+        if flow {
+            y.iter_mut().zip(u_inf).for_each(|(y, f)| *y -= f);
         }
+        self.mass.sqrt_mul_in_place(y);
         // to modal coordinates and back: y = V^T x, x = V y
         let to_modes = |x: &[f64], out: &mut [f64]| match &v {
             None => out.copy_from_slice(x),
@@ -130,23 +132,18 @@ impl Integrator for Exponential {
             // P = M_m^1/2 V diag(impulse_weight) V^T M_m^-1/2 = R C-bar (module docs)
             let mass = &self.mass;
             let pair = |w: &[f64], pw: &mut [f64]| {
-                for k in 0..n {
-                    force[k] = w[k] / mass[k].sqrt();
-                }
+                force.copy_from_slice(w);
+                mass.sqrt_solve_in_place(force);
                 to_modes(force, gd);
                 for k in 0..n {
                     gd[k] *= impulse_weight(lambda[k] * h);
                 }
                 from_modes(gd, pw);
-                for k in 0..n {
-                    pw[k] *= mass[k].sqrt();
-                }
+                mass.sqrt_mul_in_place(pw);
             };
             rfd.drift_paired(system, noise, pair, xi)?;
             hydro.resistance_mul(xi, force);
-            for k in 0..n {
-                force[k] /= self.mass[k].sqrt();
-            }
+            self.mass.sqrt_solve_in_place(force);
             to_modes(force, gd);
             for k in 0..n {
                 g[k] += gd[k];
@@ -189,11 +186,10 @@ impl Integrator for Exponential {
         // back: u = M_m^-1/2 V y
         from_modes(ym, y);
         from_modes(disp, xi);
-        for k in 0..n {
-            let s = 1.0 / self.mass[k].sqrt();
-            y[k] *= s;
-            xi[k] *= s;
-            if flow {
+        self.mass.sqrt_solve_in_place(y);
+        self.mass.sqrt_solve_in_place(xi);
+        if flow {
+            for k in 0..n {
                 y[k] += u_inf[k];
                 xi[k] += u_inf[k] * h;
             }

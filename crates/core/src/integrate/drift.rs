@@ -36,6 +36,7 @@
 
 use super::{Noise, SchemeError};
 use crate::hydro::Hydrodynamics;
+use crate::mass::Mass;
 use crate::system::System;
 
 /// Whether a scheme stepping over `tau` misses a drift in this system.
@@ -106,7 +107,7 @@ impl Midpoint {
         &mut self,
         system: &System,
         predicted: &[f64],
-        m: &[f64],
+        m: &Mass,
         dt: f64,
         rhs: &mut [f64],
         u_inf: Option<&[f64]>,
@@ -120,9 +121,13 @@ impl Midpoint {
         self.u_mid_dof.resize(rhs.len(), 0.0);
         crate::flow::fill(&*system.flow, &self.at.system.state.positions, &mut self.u_mid);
         self.at.hydro.flow_velocity(&self.u_mid, &mut self.u_mid_dof);
+        // M_m (u_inf(x_mid) - u_inf(x)), in u_mid (whose sphere values are spent)
+        let shift = &mut self.u_mid[..rhs.len()];
         for k in 0..rhs.len() {
-            rhs[k] -= m[k] * (self.u_mid_dof[k] - u_inf[k]);
+            shift[k] = self.u_mid_dof[k] - u_inf[k];
         }
+        m.mul_in_place(shift);
+        rhs.iter_mut().zip(shift.iter()).for_each(|(r, s)| *r -= s);
         self.at.hydro.solve_shifted(m, dt, rhs)?;
         rhs.iter_mut().zip(&self.u_mid_dof).for_each(|(v, f)| *v += f);
         Ok(())

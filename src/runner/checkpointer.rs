@@ -1,0 +1,68 @@
+//! Checkpoints of a run (docs/outputs.md): the state, the noise stream's position and the length of every
+//! appended file, so that `--resume` continues bit for bit.
+
+use super::RunError;
+use crate::io::checkpoint::Checkpoint;
+use crate::io::{self, Output};
+use crate::simulation::Simulation;
+use std::path::{Path, PathBuf};
+
+/// Writes checkpoints of one run into its folder.
+pub struct Checkpointer {
+    dir: PathBuf,
+    scene_hash: String,
+}
+
+impl Checkpointer {
+    pub fn new(dir: &Path, scene_hash: String) -> Self {
+        Checkpointer { dir: dir.to_path_buf(), scene_hash }
+    }
+
+    /// Reads `checkpoint.json` of this folder, refuses one written by another scene, and puts `sim`
+    /// where it stopped (state, noise position, counters).
+    pub fn resume(&self, sim: &mut Simulation) -> Result<Checkpoint, RunError> {
+        let path = self.dir.join("checkpoint.json");
+        let ck = Checkpoint::read(&path).map_err(RunError::Resume)?;
+        if ck.scene_hash != self.scene_hash {
+            return Err(RunError::Resume(format!(
+                "{} was written by a different scene (hash {} here, {} there); resume with the same scene and --set options",
+                path.display(),
+                self.scene_hash,
+                ck.scene_hash
+            )));
+        }
+        sim.system.state = ck.state();
+        let position =
+            ck.noise_position.parse().map_err(|_| RunError::Resume("bad noise position in checkpoint".into()))?;
+        sim.noise.seek(position);
+        sim.substeps = ck.substeps;
+        sim.refreshes = ck.refreshes;
+        Ok(ck)
+    }
+
+    /// Writes `name` (e.g. `checkpoint.json`) for `sim` after `frames` frames, with the current length of
+    /// every file the outputs append to.
+    pub fn save(&self, sim: &Simulation, frames: u64, outputs: &[Box<dyn Output>], name: &str) -> Result<(), RunError> {
+        let (positions, orientations) = Checkpoint::positions_of(&sim.system.state);
+        let file_lengths = outputs
+            .iter()
+            .filter_map(|o| o.appends_to())
+            .filter_map(|p| Some((p.file_name()?.to_string_lossy().into_owned(), io::length(p))))
+            .collect();
+        let c = Checkpoint {
+            scene_hash: self.scene_hash.clone(),
+            step: sim.system.state.step,
+            time: sim.system.state.time,
+            positions,
+            orientations,
+            velocity: sim.system.state.velocity.clone(),
+            noise_position: sim.noise.position().to_string(),
+            substeps: sim.substeps,
+            refreshes: sim.refreshes,
+            frames,
+            file_lengths,
+        };
+        c.write(&self.dir.join(name))?;
+        Ok(())
+    }
+}

@@ -1,0 +1,186 @@
+//! Running a scene to its output folder: the loop that steps a [`Simulation`], hands frames to the
+//! [`Output`]s and writes checkpoints ([`Checkpointer`]); the plan and memory check it runs before.
+
+mod checkpointer;
+pub mod outputs;
+mod plan;
+
+pub use checkpointer::Checkpointer;
+pub use plan::{available_memory, check_memory, matrix_bytes, plan};
+
+use crate::io::checkpoint;
+use crate::io::{self, Frame, Output};
+use crate::scene::Scene;
+use crate::simulation::{Simulation, StepFailure};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::Path;
+use std::time::Instant;
+
+/// What ended a run.
+#[derive(Debug)]
+pub enum RunError {
+    Output(io::OutputError),
+    /// The run stopped on a numerical failure; every frame before it is on disk.
+    Step {
+        failure: StepFailure,
+        frames: u64,
+    },
+    /// SIGINT or SIGTERM: the step finished, outputs flushed, a checkpoint written.
+    Interrupted {
+        step: u64,
+    },
+    /// `--resume` could not continue.
+    Resume(String),
+    /// The H5MD file could not be written.
+    Hdf5(String),
+}
+
+/// Set by the SIGINT/SIGTERM handler; the run loop stops cleanly after the current step.
+pub static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunError::Output(e) => write!(f, "cannot write output: {e}"),
+            RunError::Step { failure, frames } => {
+                write!(f, "run stopped at {failure} ({frames} frames kept on disk; last good state in checkpoint-failed.json)")
+            }
+            RunError::Interrupted { step } => write!(
+                f,
+                "interrupted after step {step}; outputs flushed and checkpoint.json written: continue with the same command plus --resume"
+            ),
+            RunError::Resume(m) => write!(f, "cannot resume: {m}"),
+            RunError::Hdf5(m) => write!(f, "cannot write H5MD output: {m}"),
+        }
+    }
+}
+
+impl From<io::OutputError> for RunError {
+    fn from(e: io::OutputError) -> Self {
+        RunError::Output(e)
+    }
+}
+
+/// Summary of a finished run.
+#[derive(Debug, Clone)]
+pub struct RunSummary {
+    pub steps: u64,
+    pub frames: u64,
+    pub wall_seconds: f64,
+}
+
+/// Runs `scene`, writing its outputs ([`outputs::open`]), `scene.resolved.toml` and `run.json` into `out`,
+/// with checkpoints as the scene asks. `progress` shows a progress bar on stderr; `resume` continues from
+/// `out/checkpoint.json`.
+pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume: bool) -> Result<RunSummary, RunError> {
+    io::prepare_dir(out)?;
+    let resolved = scene.to_toml();
+    let scene_hash = checkpoint::hash(&resolved);
+    let spec = &scene.integrator;
+    let mut sim = scene.simulation();
+    let checkpointer = Checkpointer::new(out, scene_hash.clone());
+    let ck = if resume {
+        Some(checkpointer.resume(&mut sim)?)
+    } else {
+        io::write_text(&out.join("scene.resolved.toml"), &resolved)?;
+        None
+    };
+    let mut outputs = outputs::open(scene, &sim, out, &resolved, ck.as_ref())?;
+    let mut frames = ck.as_ref().map_or(0, |c| c.frames);
+    if ck.is_none() {
+        write_frame(&mut sim, &mut outputs)?;
+        frames += 1;
+    }
+
+    let bar = if progress { ProgressBar::new(spec.steps) } else { ProgressBar::hidden() };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} steps  {per_sec}  ETA {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let start = Instant::now();
+    let mut failure = None;
+    let mut interrupted = None;
+    for step in sim.system.state.step + 1..=spec.steps {
+        if let Err(f) = sim.step() {
+            failure = Some(f);
+            break;
+        }
+        if step % scene.output.every == 0 || step == spec.steps {
+            write_frame(&mut sim, &mut outputs)?;
+            frames += 1;
+        }
+        let every = scene.output.checkpoint_every;
+        if every > 0 && step % every == 0 {
+            checkpointer.save(&sim, frames, &outputs, "checkpoint.json")?;
+        }
+        if INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst) {
+            checkpointer.save(&sim, frames, &outputs, "checkpoint.json")?;
+            interrupted = Some(step);
+            break;
+        }
+        if step % 64 == 0 {
+            bar.set_position(step);
+        }
+    }
+    if failure.is_some() {
+        checkpointer.save(&sim, frames, &outputs, "checkpoint-failed.json")?;
+    }
+    bar.finish_and_clear();
+    for o in outputs.iter_mut() {
+        o.finish()?;
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let done = sim.system.state.step;
+    let status = match (&failure, interrupted) {
+        (Some(f), _) => format!("failed: {f}"),
+        (None, Some(s)) => format!("interrupted after step {s}"),
+        (None, None) => "completed".to_string(),
+    };
+    let info = serde_json::json!({
+        "program": "dhd",
+        "version": env!("CARGO_PKG_VERSION"),
+        "scene": scene_path.display().to_string(),
+        "resolved_scene": "scene.resolved.toml",
+        "scene_hash": scene_hash,
+        "command": std::env::args().collect::<Vec<_>>(),
+        "resumed_from_step": ck.as_ref().map(|c| c.step),
+        "seed": spec.seed,
+        "threads": rayon::current_num_threads(),
+        "particles": scene.particles.len(),
+        "model": scene.hydrodynamics.model,
+        "scheme": spec.scheme,
+        "dt": spec.dt,
+        "steps_requested": spec.steps,
+        "steps_done": done,
+        "frames": frames,
+        "wall_time_s": wall,
+        "steps_per_second": done as f64 / wall.max(1e-12),
+        "substeps": sim.substeps,
+        "hydrodynamic_updates_within_steps": sim.refreshes,
+        "status": status,
+    });
+    io::write_text(&out.join("run.json"), &serde_json::to_string_pretty(&info).expect("json"))?;
+    match (failure, interrupted) {
+        (Some(failure), _) => Err(RunError::Step { failure, frames }),
+        (None, Some(step)) => Err(RunError::Interrupted { step }),
+        (None, None) => Ok(RunSummary { steps: done, frames, wall_seconds: wall }),
+    }
+}
+
+/// One frame to every output: the forces and contacts of the current state, computed once.
+fn write_frame(sim: &mut Simulation, outputs: &mut [Box<dyn Output>]) -> Result<(), RunError> {
+    let forces = sim.forces_now().to_vec();
+    let (contacts, contact_force) = match &sim.contact {
+        Some(c) => {
+            let r = c.contacts(&sim.system);
+            let f = c.per_particle(&sim.system, &r);
+            (r, f)
+        }
+        None => (Vec::new(), vec![0.0; 3 * sim.system.len()]),
+    };
+    let frame = Frame { system: &sim.system, forces: &forces, contacts: &contacts, contact_force: &contact_force };
+    for o in outputs.iter_mut() {
+        o.write(&frame)?;
+    }
+    Ok(())
+}

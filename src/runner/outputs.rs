@@ -1,0 +1,138 @@
+//! The outputs a scene asks for (`output.format`, docs/outputs.md), opened fresh or resumed, and the
+//! force-network figure drawn at the end of a run with contacts.
+
+use super::RunError;
+use crate::contact::{Contact, ContactRecord};
+use crate::io::checkpoint::Checkpoint;
+use crate::io::contacts::ContactsWriter;
+use crate::io::observables::ObservablesWriter;
+use crate::io::xyz::XyzWriter;
+use crate::io::{Frame, Output, Result};
+use crate::scene::Scene;
+use crate::simulation::Simulation;
+use crate::system::System;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Opens the outputs of `scene` in `dir`: created, or continued from the lengths `ck` recorded. `resolved`
+/// is the resolved scene's text (H5MD stores it).
+pub fn open(
+    scene: &Scene,
+    sim: &Simulation,
+    dir: &Path,
+    resolved: &str,
+    ck: Option<&Checkpoint>,
+) -> std::result::Result<Vec<Box<dyn Output>>, RunError> {
+    let wants = |f: &str| scene.output.format.iter().any(|x| x == f);
+    let len_of = |name: &str| ck.and_then(|c| c.file_lengths.iter().find(|f| f.0 == name).map(|f| f.1)).unwrap_or(0);
+    let mut outputs: Vec<Box<dyn Output>> = Vec::new();
+    let path = |name: &str| dir.join(name);
+    if wants("xyz") {
+        let p = path("trajectory.xyz");
+        outputs.push(Box::new(match ck {
+            Some(_) => XyzWriter::resume(&p, len_of("trajectory.xyz"))?,
+            None => XyzWriter::create(&p)?,
+        }));
+    }
+    if wants("csv") {
+        let p = path("observables.csv");
+        outputs.push(Box::new(match ck {
+            Some(_) => ObservablesWriter::resume(&p, len_of("observables.csv"))?,
+            None => ObservablesWriter::create(&p)?,
+        }));
+        if sim.contact.is_some() {
+            let p = path("contacts.csv");
+            outputs.push(Box::new(match ck {
+                Some(_) => ContactsWriter::resume(&p, len_of("contacts.csv"))?,
+                None => ContactsWriter::create(&p)?,
+            }));
+        }
+    }
+    #[cfg(feature = "hdf5")]
+    if wants("h5md") {
+        use crate::io::h5md::H5mdWriter;
+        let p = path("trajectory.h5");
+        let writer = match ck {
+            Some(c) => H5mdWriter::resume(&p, c.frames as usize),
+            None => {
+                let spec = &scene.integrator;
+                let parameters = [
+                    ("dt", spec.dt.to_string()),
+                    ("steps", spec.steps.to_string()),
+                    ("seed", spec.seed.to_string()),
+                    ("scheme", spec.scheme.to_string()),
+                    ("model", scene.hydrodynamics.model.to_string()),
+                    ("viscosity", scene.fluid.viscosity.to_string()),
+                    ("temperature", scene.fluid.temperature.to_string()),
+                    ("fluid_density", scene.fluid.density.to_string()),
+                ];
+                H5mdWriter::create(&p, &sim.system, resolved, &parameters, sim.contact.is_some())
+            }
+        };
+        outputs.push(Box::new(writer.map_err(RunError::Hdf5)?));
+    }
+    #[cfg(not(feature = "hdf5"))]
+    let _ = resolved;
+    if let Some(contact) = &sim.contact {
+        outputs.push(Box::new(ForceNetwork::new(
+            contact.clone(),
+            path("force_network.png"),
+            scene.output.network_time,
+        )));
+    }
+    Ok(outputs)
+}
+
+/// `force_network.png`: the contact forces of one frame as segments between the spheres (x-z projection),
+/// from the frame nearest `output.network_time`, or else the one with the strongest contact.
+pub struct ForceNetwork {
+    contact: Arc<Contact>,
+    path: PathBuf,
+    time: Option<f64>,
+    best: Option<(f64, System, Vec<ContactRecord>)>,
+}
+
+impl ForceNetwork {
+    pub fn new(contact: Arc<Contact>, path: PathBuf, time: Option<f64>) -> Self {
+        ForceNetwork { contact, path, time, best: None }
+    }
+}
+
+impl Output for ForceNetwork {
+    fn write(&mut self, f: &Frame) -> Result<()> {
+        let strongest = f.contacts.iter().map(|c| c.normal).fold(0.0, f64::max);
+        // score: closeness to the requested time, else the strength of the strongest contact
+        let score = match self.time {
+            Some(t) => -(f.system.state.time - t).abs(),
+            None => strongest,
+        };
+        if self.best.as_ref().is_none_or(|b| score > b.0) {
+            self.best = Some((score, f.system.clone(), f.contacts.to_vec()));
+        }
+        Ok(())
+    }
+
+    /// Draws the figure; a failure to draw is a warning, not a failed run (the data is in contacts.csv).
+    fn finish(&mut self) -> Result<()> {
+        let Some((_, system, records)) = &self.best else { return Ok(()) };
+        let fmax = records.iter().map(|r| r.normal).fold(0.0, f64::max);
+        let segments: Vec<_> = records
+            .iter()
+            .map(|r| {
+                let (a, b) = self.contact.ends(system, r);
+                ((a.x, a.z), (b.x, b.z), r.normal)
+            })
+            .collect();
+        let discs: Vec<_> = (0..system.len())
+            .map(|i| (system.state.positions[i].x, system.state.positions[i].z, system.particles[i].radius))
+            .collect();
+        let title = format!(
+            "Contact force network at t = {:.4e} s (strongest normal force {fmax:.3e} N), x-z projection",
+            system.state.time
+        );
+        if let Err(e) = crate::plot::force_network(&self.path, &title, &discs, &segments) {
+            eprintln!("warning: force network plot failed: {e}");
+        }
+        Ok(())
+    }
+}

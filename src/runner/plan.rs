@@ -1,0 +1,117 @@
+//! What a scene needs before it runs: the plan printed by `dhd check` and `dhd run` ("model no more than a
+//! scene needs") and the memory its dense matrices take.
+
+use crate::hydro::stokes;
+use crate::hydro::{Hydrodynamics, Model};
+use crate::scene::Scene;
+
+/// What the scene needs and what is skipped (printed before a run: "model no more than a scene needs").
+pub fn plan(scene: &Scene) -> Vec<String> {
+    let n = scene.particles.len();
+    let mut p = vec![format!(
+        "{n} particles, hydrodynamics `{}`, scheme `{}`, dt = {:e} s, {} steps",
+        scene.hydrodynamics.model, scene.integrator.scheme, scene.integrator.dt, scene.integrator.steps
+    )];
+    let model = scene.model();
+    if model.near_field() {
+        p.push(format!(
+            "near field: exact two-sphere corrections for gaps 2h/(a_i + a_j) < {} (roughness {})",
+            scene.hydrodynamics.lubrication_cutoff, scene.hydrodynamics.roughness
+        ));
+    }
+    if model == Model::Lubrication {
+        p.push("lubrication: pairwise-additive resistance, no many-body far field (an approximation)".into());
+    }
+    let mb = matrix_bytes(scene) as f64 / 1e6;
+    match model {
+        Model::None => p.push("no fluid: dry granular matter, no drag".into()),
+        Model::FreeDraining => p.push("free-draining: diagonal resistance, no dense linear algebra".into()),
+        Model::Lubrication => {
+            p.push(format!("dense {0} x {0} resistance, no mobility inversion ({mb:.1} MB of matrices)", 6 * n))
+        }
+        Model::Rpy => p.push(format!(
+            "rpy: dense {0} x {0} mobility, Cholesky of M each step, no inverse and no factor of R ({mb:.1} MB of matrices)",
+            6 * n
+        )),
+        Model::RpyLubrication => p.push(format!(
+            "rpy+lubrication: dense {0} x {0} mobility, Cholesky + SPD inverse + near field each step ({mb:.1} MB of matrices)",
+            6 * n
+        )),
+    }
+    let fixed = scene.particles.iter().filter(|q| q.fixed).count();
+    if fixed > 0 && Hydrodynamics::dense_matrices(model, false, false) > 0 {
+        p.push(format!(
+            "{fixed} fixed spheres: R of all spheres is formed, reduced to the {} free ones and factored (it sets the flow they see)",
+            n - fixed
+        ));
+    }
+    let scheme = scene.integrator.scheme.build();
+    if scene.fluid.temperature == 0.0 {
+        p.push("temperature = 0: no Brownian force, no factor of R".into());
+    } else if model.near_field() {
+        match scheme.drift_method() {
+            None => p.push("drift kT div M (docs/physics.md §5.5): none needed (the scheme resolves tau)".into()),
+            Some(m) if scene.integrator.drift_correction => {
+                p.push(format!("drift kT div M (docs/physics.md §5.5): {}", m.description))
+            }
+            Some(_) => p.push(
+                "drift correction OFF (integrator.drift_correction = false): the equilibrium is wrong once dt > tau"
+                    .into(),
+            ),
+        }
+    }
+    let sys = scene.system();
+    let (tau, tau_min) = (stokes::tau(&sys), stokes::tau_min(&sys));
+    let dt = scene.integrator.dt;
+    p.push(format!(
+        "dt / tau = {:.3e} (tau = {tau:e} s, translational relaxation of the fastest sphere); dt / tau_min = {:.3e} \
+         (tau_min = {tau_min:e} s, its rotational relaxation)",
+        dt / tau,
+        dt / tau_min
+    ));
+    p
+}
+
+/// Bytes of the dense matrices a scene allocates, before allocating them: the hydrodynamics' own
+/// ([`Hydrodynamics::dense_matrices`]), the copies a drift correction keeps ([`crate::integrate::DriftMethod`]) and the
+/// scheme's own (the exponential scheme's eigenvectors).
+pub fn matrix_bytes(scene: &Scene) -> u64 {
+    let model = scene.model();
+    let n = 6 * scene.particles.len() as u64;
+    let scheme = scene.integrator.scheme.build();
+    let brownian = scene.fluid.temperature > 0.0;
+    let fixed = scene.particles.iter().any(|p| p.fixed);
+    let mut count = Hydrodynamics::dense_matrices(model, brownian || scheme.solves_with_resistance(), fixed);
+    if model.near_field() && brownian && scene.integrator.drift_correction {
+        if let Some(m) = scheme.drift_method() {
+            count += m.copies as u64 * Hydrodynamics::dense_matrices(model, m.copies_factor_r, fixed);
+        }
+    }
+    if Hydrodynamics::dense_matrices(model, false, false) > 0 {
+        count += scheme.own_matrices() as u64;
+    }
+    count * 8 * n * n
+}
+
+/// Memory available to this process, bytes (Linux `MemAvailable`), if known.
+pub fn available_memory() -> Option<u64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let kb: u64 = info.lines().find(|l| l.starts_with("MemAvailable:"))?.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// Refuses a scene whose matrices cannot fit in memory, before anything is allocated.
+pub fn check_memory(scene: &Scene) -> Result<(), String> {
+    let need = matrix_bytes(scene);
+    match available_memory() {
+        Some(avail) if need > avail => Err(format!(
+            "{} particles with hydrodynamics.model = \"{}\" need {:.1} GB of dense matrices, but only {:.1} GB of memory \
+             is available; use fewer particles or hydrodynamics.model = \"free-draining\"",
+            scene.particles.len(),
+            scene.hydrodynamics.model,
+            need as f64 / 1e9,
+            avail as f64 / 1e9
+        )),
+        _ => Ok(()),
+    }
+}
