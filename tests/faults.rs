@@ -1,6 +1,7 @@
 //! Numerical faults are detected and reported with the step, the matrix and the particle.
 
 use dhd::hydro::{Model, PairCorrection};
+use dhd::integrate::SchemeError;
 use dhd::scene::Scene;
 use dhd::simulation::{FailureKind, Simulation};
 use nalgebra::Vector3;
@@ -40,7 +41,7 @@ fn indefinite_resistance_is_reported_with_particle() {
         let f = sim.step().expect_err("indefinite R must fail");
         assert_eq!(f.step, 1);
         match &f.kind {
-            FailureKind::NotPositiveDefinite(e) => {
+            FailureKind::Scheme(SchemeError::NotPositiveDefinite(e)) => {
                 assert_eq!(e.matrix, matrix);
                 assert_eq!(e.particle(), 1);
             }

@@ -2,6 +2,7 @@
 //! distributed whatever the mobility (the problem and its exact fractions: [`crate::problems::pair_trap`]).
 
 use super::{scene, Check, Effort, Report};
+use crate::integrate::SchemeError;
 use crate::problems::pair_trap::{ensemble, reference, run, Setup, EDGES, NB};
 use crate::simulation::FailureKind;
 use std::path::Path;
@@ -106,7 +107,8 @@ pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
         overlap_convergence(&mut rep, reference[0], runs, steps);
     }
     // explicit: lubrication stiffens the relative mode far beyond tau; the run must be refused
-    let refused = matches!(run(&Setup::new("explicit", 0.1), 7, steps), Err(FailureKind::Unstable { .. }));
+    let refused =
+        matches!(run(&Setup::new("explicit", 0.1), 7, steps), Err(FailureKind::Scheme(SchemeError::Unstable { .. })));
     rep.checks.push(Check::new(
         "explicit at dt/tau = 0.1 is refused (lubrication's stiff mode)",
         1.0,

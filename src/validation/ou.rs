@@ -401,7 +401,7 @@ pub fn schemes(effort: Effort, _out: Option<&Path>) -> Report {
     let mut e = ensemble(Effort::Quick, 3.0 * tau, 9);
     e.sim.integrator = crate::integrate::Scheme::Explicit.build();
     e.sim.integrator.setup(&e.sim.system, &mut e.sim.hydro);
-    let refused = matches!(e.sim.step(), Err(f) if matches!(f.kind, crate::simulation::FailureKind::Unstable { .. }));
+    let refused = matches!(e.sim.step(), Err(f) if matches!(f.kind, crate::simulation::FailureKind::Scheme(crate::integrate::SchemeError::Unstable { .. })));
     rep.checks.push(Check::new(
         "explicit at dt = 3 tau: refused with the stability error (1 = yes)",
         1.0,

@@ -10,21 +10,11 @@ use crate::system::{State, System};
 /// Why a step failed. The state is left as it was after the failure; outputs already written are intact.
 #[derive(Debug, Clone, PartialEq)]
 pub enum FailureKind {
-    NotPositiveDefinite(NotPositiveDefinite),
-    /// The scheme is outside its stable range.
-    Unstable {
-        scheme: &'static str,
-        quantity: &'static str,
-        value: f64,
-        limit: f64,
-        advice: &'static str,
-    },
-    Other(String),
+    /// The hydrodynamics or the scheme refused the step (a matrix not positive definite, `dt` outside the
+    /// scheme's stable range, ...).
+    Scheme(SchemeError),
     /// A NaN or infinity appeared in the state.
-    NonFinite {
-        particle: usize,
-        quantity: &'static str,
-    },
+    NonFinite { particle: usize, quantity: &'static str },
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -39,16 +29,7 @@ impl std::fmt::Display for StepFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(f, "step {} (t = {:e} s): ", self.step, self.time)?;
         match &self.kind {
-            FailureKind::NotPositiveDefinite(e) => write!(
-                f,
-                "{e}; check for overlapping or coincident particles near particle {}, or a NaN in the scene",
-                e.particle()
-            ),
-            FailureKind::Unstable { scheme, quantity, value, limit, advice } => write!(
-                f,
-                "scheme `{scheme}` is unstable here: {quantity} = {value:.4} exceeds its bound {limit}; {advice}"
-            ),
-            FailureKind::Other(m) => write!(f, "{m}"),
+            FailureKind::Scheme(e) => write!(f, "{e}"),
             FailureKind::NonFinite { particle, quantity } => write!(
                 f,
                 "the {quantity} of particle {particle} is not finite; the step is unstable or a force diverged: \
@@ -163,7 +144,7 @@ impl Simulation {
     fn advance(&mut self) -> Result<(), StepFailure> {
         let (step, time) = (self.system.state.step, self.system.state.time);
         let fail = |kind| StepFailure { step, time, kind };
-        let pd = |e| fail(FailureKind::NotPositiveDefinite(e));
+        let pd = |e: NotPositiveDefinite| fail(FailureKind::Scheme(e.into()));
         let keep = self.hydro_valid
             && self.reuse > 0.0
             && !self.integrator.fresh_hydrodynamics()
@@ -205,17 +186,9 @@ impl Simulation {
                 self.hydro.flow_velocity(&self.u_inf, &mut self.u_inf_dof);
             }
             let (qp, u_inf) = (&self.qp_dof, &self.u_inf_dof);
-            self.integrator.integrate(&mut self.system, &mut self.hydro, qp, u_inf, h, &mut self.noise).map_err(
-                |e| {
-                    fail(match e {
-                        SchemeError::NotPositiveDefinite(e) => FailureKind::NotPositiveDefinite(e),
-                        SchemeError::Unstable { scheme, quantity, value, limit, advice } => {
-                            FailureKind::Unstable { scheme, quantity, value, limit, advice }
-                        }
-                        SchemeError::Other(m) => FailureKind::Other(m),
-                    })
-                },
-            )?;
+            self.integrator
+                .integrate(&mut self.system, &mut self.hydro, qp, u_inf, h, &mut self.noise)
+                .map_err(|e| fail(FailureKind::Scheme(e)))?;
             if let Some(kind) = non_finite(&self.system) {
                 return Err(fail(kind));
             }

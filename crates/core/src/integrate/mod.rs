@@ -135,6 +135,23 @@ pub enum SchemeError {
     Other(String),
 }
 
+impl std::fmt::Display for SchemeError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SchemeError::NotPositiveDefinite(e) => write!(
+                f,
+                "{e}; check for overlapping or coincident particles near particle {}, or a NaN in the scene",
+                e.particle()
+            ),
+            SchemeError::Unstable { scheme, quantity, value, limit, advice } => write!(
+                f,
+                "scheme `{scheme}` is unstable here: {quantity} = {value:.4} exceeds its bound {limit}; {advice}"
+            ),
+            SchemeError::Other(m) => write!(f, "{m}"),
+        }
+    }
+}
+
 impl From<NotPositiveDefinite> for SchemeError {
     fn from(e: NotPositiveDefinite) -> Self {
         SchemeError::NotPositiveDefinite(e)
