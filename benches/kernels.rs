@@ -38,8 +38,9 @@ fn kernels(c: &mut Criterion) {
         let lub =
             dhd::hydro::lubrication::Lubrication::new(Default::default(), dhd::hydro::lubrication::Baseline::RpyPair);
         let corr: Vec<Box<dyn dhd::hydro::PairCorrection>> = vec![Box::new(lub)];
+        let mut cells = dhd::geometry::CellList::new();
         g.bench_with_input(BenchmarkId::new("lubrication", n), &n, |b, _| {
-            b.iter(|| dhd::hydro::add_corrections(&corr, &mut r, &sys, 1.0))
+            b.iter(|| dhd::hydro::add_corrections(&corr, &mut cells, &mut r, &sys, 1.0))
         });
     }
     g.finish();

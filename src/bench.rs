@@ -117,8 +117,9 @@ pub fn kernels(n: usize) -> Kernels {
         crate::hydro::lubrication::Lubrication::new(Default::default(), crate::hydro::lubrication::Baseline::RpyPair);
     let corrections: Vec<Box<dyn crate::hydro::PairCorrection>> = vec![Box::new(lub)];
     let mut r = Mat::<f64>::zeros(dim, dim);
-    crate::hydro::add_corrections(&corrections, &mut r, &sys, 1.0); // warm the table cache
-    let lubrication = best(reps, || crate::hydro::add_corrections(&corrections, &mut r, &sys, 1.0));
+    let mut cells = crate::geometry::CellList::new();
+    crate::hydro::add_corrections(&corrections, &mut cells, &mut r, &sys, 1.0); // warm the table cache
+    let lubrication = best(reps, || crate::hydro::add_corrections(&corrections, &mut cells, &mut r, &sys, 1.0));
     let m0 = m.clone();
     let cholesky = time_cholesky(&mut m, &m0, &mut buf, reps);
     let inverse = best(reps, || dense::spd_inverse(r.as_mut(), m.as_ref(), &mut buf));
@@ -370,12 +371,13 @@ pub fn measure_lubrication(n: usize, phi: f64) -> LubricationRow {
     let x = &sim.system.state.positions;
     let radii = sim.system.radii();
     let reach = crate::hydro::PairCorrection::cutoff(&lub, radii[0], radii[0]);
-    let pairs = crate::hydro::neighbors::pairs_within(x, &radii, reach, |_, _| reach).len();
+    let mut cells = crate::geometry::CellList::new();
+    let pairs = cells.pairs_within(x, reach, |_, _| reach).len();
     let corrections: Vec<Box<dyn crate::hydro::PairCorrection>> = vec![Box::new(lub)];
     let mut r = Mat::<f64>::zeros(6 * n, 6 * n);
-    crate::hydro::add_corrections(&corrections, &mut r, &sim.system, 1.0); // warm the table cache
+    crate::hydro::add_corrections(&corrections, &mut cells, &mut r, &sim.system, 1.0); // warm the table cache
     let reps = if n <= 100 { 10 } else { 2 };
-    let corr = best(reps, || crate::hydro::add_corrections(&corrections, &mut r, &sim.system, 1.0));
+    let corr = best(reps, || crate::hydro::add_corrections(&corrections, &mut cells, &mut r, &sim.system, 1.0));
     let step = best(reps.min(2), || sim.step().expect("step"));
     LubricationRow { n, pairs, corrections: corr, step }
 }

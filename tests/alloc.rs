@@ -1,12 +1,15 @@
 //! No allocation inside the step loop: a counting global allocator around steps of dense scenes.
 //! The dense path (rpy, Brownian or not; free-draining) allocates nothing after the first step, in every
-//! scheme (the exponential scheme's eigendecomposition and the explicit scheme's rate estimate included). Near-field
-//! scenes rebuild a cell list per update (O(N) bytes, no matrix): bounded here far below one matrix.
+//! scheme (the exponential scheme's eigendecomposition and the explicit scheme's rate estimate included). The
+//! near field and contact search their neighbours in cell lists they keep, so they allocate nothing either.
 
 use dhd::bench::lattice_system;
+use dhd::contact::{Contact, Material, Wall};
 use dhd::forces;
+use dhd::geometry::Plane;
 use dhd::hydro::Model;
 use dhd::simulation::Simulation;
+use nalgebra::Vector3;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
@@ -39,9 +42,44 @@ static A: Counting = Counting;
 /// start-up, the test harness) can land in the window: the least of three windows is returned. An
 /// allocation in the step loop repeats in every window.
 fn count(model: Model, scheme: &str, n: usize, temperature: f64, steps: usize) -> (usize, usize) {
+    count_with(model, scheme, n, temperature, steps, false, 2)
+}
+
+/// [`count`], with Hertz contact between the spheres and with a wall just below the lowest layer when
+/// `contact` (the lattice's spheres are 1 radius apart, so every neighbour is a contact candidate), on a
+/// pool of `threads` workers. Everything runs on a worker of that pool: a call from outside queues a job in
+/// the pool's injector, which allocates a block per 63 jobs (rayon's cost, not the step's).
+fn count_with(
+    model: Model,
+    scheme: &str,
+    n: usize,
+    temperature: f64,
+    steps: usize,
+    contact: bool,
+    threads: usize,
+) -> (usize, usize) {
     let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    pool(threads).install(|| measure(model, scheme, n, temperature, steps, contact))
+}
+
+/// One pool per size for the whole test program: a pool dropped while another measures would tear its
+/// threads down (and free, even allocate, their thread-locals) inside the window.
+fn pool(threads: usize) -> &'static rayon::ThreadPool {
+    static POOLS: [std::sync::OnceLock<rayon::ThreadPool>; 2] =
+        [std::sync::OnceLock::new(), std::sync::OnceLock::new()];
+    POOLS[threads - 1]
+        .get_or_init(|| rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool"))
+}
+
+fn measure(model: Model, scheme: &str, n: usize, temperature: f64, steps: usize, contact: bool) -> (usize, usize) {
     let sys = lattice_system(n, temperature);
-    let forces = forces::for_system(&sys);
+    let mut forces = forces::for_system(&sys);
+    if contact {
+        let m = Material { young: 1e8, poisson: 0.3, damping: 1e-7, friction: 0.3, tangential_damping: 1e-3 };
+        let plane = Plane { point: Vector3::new(0.0, 0.0, -1.0e-6), normal: Vector3::z() };
+        let wall = Wall { plane, material: m.clone() };
+        forces.push(Box::new(Contact::new(vec![Some(m); n], vec![wall], 50.0)));
+    }
     let integ = dhd::integrate::Scheme::parse(scheme).expect("scheme").build();
     // explicit is stable only below 2 tau_min = 1.4e-7 s here
     let dt = if scheme == "explicit" { 1e-8 } else { 1e-6 };
@@ -79,23 +117,18 @@ fn dense_steps_do_not_allocate() {
         let (allocs, bytes) = count(model, scheme, 80, t, 5);
         assert_eq!(allocs, 0, "{model:?} {scheme} kT>0 {}: {allocs} allocations ({bytes} bytes) in 5 steps", t > 0.0);
     }
-    // N = 200 (n = 1200): faer factors on both threads, and its rayon tasks allocate small blocks
-    // (measured: about 7000 of 22 bytes per step, 1.4 % of one matrix, in thousands of tasks); dhd adds none
-    let (allocs, bytes) = count(Model::Rpy, "drag-implicit", 200, 298.15, 2);
-    let matrix = 8 * 1200 * 1200;
-    assert!(bytes / 2 * 50 < matrix, "parallel factorisation: {allocs} allocations ({bytes} bytes) in 2 steps");
+    // N = 200 (n = 1200) is where faer factors in parallel; its rayon tasks allocate small blocks of their
+    // own (measured: about 7000 of 43 bytes per step, 2.6 % of one matrix, on 2 threads). On one thread
+    // faer factors sequentially, and the step at this size allocates nothing.
+    let (allocs, bytes) = count_with(Model::Rpy, "drag-implicit", 200, 298.15, 2, false, 1);
+    assert_eq!(allocs, 0, "N = 200 on one thread: {allocs} allocations ({bytes} bytes) in 2 steps");
 }
 
 #[test]
-fn near_field_steps_allocate_no_matrix() {
-    // cell lists and pair lists are rebuilt per update (three per Brownian step with the midpoint):
-    // O(N) bytes, so doubling N doubles them, where a hidden matrix would quadruple them
-    let (_, small) = count(Model::RpyLubrication, "drag-implicit", 80, 298.15, 5);
-    let (allocs, large) = count(Model::RpyLubrication, "drag-implicit", 160, 298.15, 5);
-    let matrix = 8 * 960 * 960;
-    assert!((large as f64) < 3.0 * small as f64, "bytes per 5 steps: {small} at N = 80, {large} at N = 160");
-    assert!(
-        large / 5 * 10 < matrix,
-        "{allocs} allocations, {large} bytes in 5 steps at N = 160 (one matrix: {matrix})"
-    );
+fn near_field_and_contact_steps_do_not_allocate() {
+    for (model, contact) in [(Model::RpyLubrication, false), (Model::RpyLubrication, true), (Model::FreeDraining, true)]
+    {
+        let (allocs, bytes) = count_with(model, "drag-implicit", 80, 298.15, 5, contact, 2);
+        assert_eq!(allocs, 0, "{model:?} contact {contact}: {allocs} allocations ({bytes} bytes) in 5 steps");
+    }
 }

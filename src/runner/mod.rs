@@ -8,6 +8,7 @@ mod plan;
 pub use checkpointer::Checkpointer;
 pub use plan::{available_memory, check_memory, matrix_bytes, plan};
 
+use crate::contact::Contact;
 use crate::io::checkpoint;
 use crate::io::{self, Frame, Output};
 use crate::scene::Scene;
@@ -170,14 +171,8 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
 /// One frame to every output: the forces and contacts of the current state, computed once.
 fn write_frame(sim: &mut Simulation, outputs: &mut [Box<dyn Output>]) -> Result<(), RunError> {
     let forces = sim.forces_now().to_vec();
-    let (contacts, contact_force) = match &sim.contact {
-        Some(c) => {
-            let r = c.contacts(&sim.system);
-            let f = c.per_particle(&sim.system, &r);
-            (r, f)
-        }
-        None => (Vec::new(), vec![0.0; 3 * sim.system.len()]),
-    };
+    let contacts = sim.force::<Contact>().map(|c| c.contacts(&sim.system)).unwrap_or_default();
+    let contact_force = crate::contact::per_particle(sim.system.len(), &contacts);
     let frame = Frame { system: &sim.system, forces: &forces, contacts: &contacts, contact_force: &contact_force };
     for o in outputs.iter_mut() {
         o.write(&frame)?;

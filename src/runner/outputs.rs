@@ -12,7 +12,6 @@ use crate::scene::Scene;
 use crate::simulation::Simulation;
 use crate::system::System;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 /// Opens the outputs of `scene` in `dir`: created, or continued from the lengths `ck` recorded. `resolved`
 /// is the resolved scene's text (H5MD stores it).
@@ -40,7 +39,7 @@ pub fn open(
             Some(_) => ObservablesWriter::resume(&p, len_of("observables.csv"))?,
             None => ObservablesWriter::create(&p)?,
         }));
-        if sim.contact.is_some() {
+        if sim.force::<Contact>().is_some() {
             let p = path("contacts.csv");
             outputs.push(Box::new(match ck {
                 Some(_) => ContactsWriter::resume(&p, len_of("contacts.csv"))?,
@@ -66,19 +65,15 @@ pub fn open(
                     ("temperature", scene.fluid.temperature.to_string()),
                     ("fluid_density", scene.fluid.density.to_string()),
                 ];
-                H5mdWriter::create(&p, &sim.system, resolved, &parameters, sim.contact.is_some())
+                H5mdWriter::create(&p, &sim.system, resolved, &parameters, sim.force::<Contact>().is_some())
             }
         };
         outputs.push(Box::new(writer.map_err(RunError::Hdf5)?));
     }
     #[cfg(not(feature = "hdf5"))]
     let _ = resolved;
-    if let Some(contact) = &sim.contact {
-        outputs.push(Box::new(ForceNetwork::new(
-            contact.clone(),
-            path("force_network.png"),
-            scene.output.network_time,
-        )));
+    if sim.force::<Contact>().is_some() {
+        outputs.push(Box::new(ForceNetwork::new(path("force_network.png"), scene.output.network_time)));
     }
     Ok(outputs)
 }
@@ -86,15 +81,14 @@ pub fn open(
 /// `force_network.png`: the contact forces of one frame as segments between the spheres (x-z projection),
 /// from the frame nearest `output.network_time`, or else the one with the strongest contact.
 pub struct ForceNetwork {
-    contact: Arc<Contact>,
     path: PathBuf,
     time: Option<f64>,
     best: Option<(f64, System, Vec<ContactRecord>)>,
 }
 
 impl ForceNetwork {
-    pub fn new(contact: Arc<Contact>, path: PathBuf, time: Option<f64>) -> Self {
-        ForceNetwork { contact, path, time, best: None }
+    pub fn new(path: PathBuf, time: Option<f64>) -> Self {
+        ForceNetwork { path, time, best: None }
     }
 }
 
@@ -119,7 +113,7 @@ impl Output for ForceNetwork {
         let segments: Vec<_> = records
             .iter()
             .map(|r| {
-                let (a, b) = self.contact.ends(system, r);
+                let (a, b) = r.ends(system);
                 ((a.x, a.z), (b.x, b.z), r.normal)
             })
             .collect();

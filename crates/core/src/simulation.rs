@@ -49,8 +49,6 @@ pub struct Simulation {
     pub integrator: Box<dyn Integrator>,
     pub noise: Noise,
     pub dt: f64,
-    /// Contact model, if the scene has one (also in `forces`); kept for output.
-    pub contact: Option<std::sync::Arc<crate::contact::Contact>>,
     /// Fraction of a radius a particle may move during sub-steps before the hydrodynamics is refreshed.
     pub refresh: f64,
     /// Fraction of a radius a particle may move over whole steps before the hydrodynamics is
@@ -102,7 +100,6 @@ impl Simulation {
             integrator,
             noise: Noise::new(seed),
             dt,
-            contact: None,
             refresh: 0.1,
             reuse: 0.0,
             anchor: saved.positions.clone(),
@@ -116,6 +113,11 @@ impl Simulation {
             u_inf_dof,
             saved,
         }
+    }
+
+    /// The first force of type `T` (e.g. the [`crate::contact::Contact`] model, for its contact records).
+    pub fn force<T: Force>(&self) -> Option<&T> {
+        self.forces.iter().find_map(|f| (&**f as &dyn std::any::Any).downcast_ref::<T>())
     }
 
     /// The non-hydrodynamic forces and torques `Q_p` at the current configuration (6N).
@@ -228,4 +230,79 @@ fn non_finite(system: &System) -> Option<FailureKind> {
         return Some(FailureKind::NonFinite { particle: i, quantity });
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::integrate::Scheme;
+    use crate::system::{Fluid, Particle};
+    use nalgebra::Vector3;
+
+    /// A force that asks for a fixed sub-step, or that breaks on particle 1 after `fail_after` calls.
+    struct Probe {
+        limit: Option<f64>,
+        fail_after: Option<usize>,
+        calls: std::sync::atomic::AtomicUsize,
+    }
+
+    impl Force for Probe {
+        fn name(&self) -> &'static str {
+            "probe"
+        }
+        fn add(&self, _: &System, q: &mut [f64]) {
+            let n = self.calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            q[0] += 1e-15;
+            if self.fail_after.is_some_and(|k| n >= k) {
+                q[6] = f64::NAN;
+            }
+        }
+        fn energy(&self, _: &System) -> f64 {
+            0.0
+        }
+        fn step_limit(&self, _: &System, _: f64) -> Option<f64> {
+            self.limit
+        }
+    }
+
+    fn simulation(probe: Probe, dt: f64) -> Simulation {
+        let fluid = Fluid { viscosity: 1e-3, density: 1000.0, temperature: 0.0 };
+        let spheres = vec![Particle::sphere(1e-6, 2000.0); 2];
+        let system = System::at_rest(fluid, spheres, vec![Vector3::zeros(), Vector3::new(1e-5, 0.0, 0.0)]);
+        let forces: Vec<Box<dyn Force>> = vec![Box::new(probe)];
+        let scheme = Scheme::DragImplicit.build();
+        Simulation::new(system, Model::FreeDraining, Default::default(), forces, scheme, dt, 1)
+    }
+
+    /// A step limit of `dt / 7.5` gives 8 equal sub-steps per step, and the step still ends at `t + dt`.
+    #[test]
+    fn steps_are_split_to_honour_the_stiffest_force() {
+        let dt = 1e-6;
+        let mut sim = simulation(Probe { limit: Some(dt / 7.5), fail_after: None, calls: 0.into() }, dt);
+        for _ in 0..3 {
+            sim.step().expect("step");
+        }
+        assert_eq!(sim.substeps, 24);
+        assert_eq!(sim.system.state.step, 3);
+        assert!((sim.system.state.time - 3.0 * dt).abs() < 1e-15 * dt);
+        let probe = sim.force::<Probe>().expect("the probe is among the forces");
+        assert_eq!(probe.calls.load(std::sync::atomic::Ordering::Relaxed), 24, "one force evaluation per sub-step");
+    }
+
+    /// A NaN in a sub-step fails the step, names the particle and quantity, and restores the state of the
+    /// step's start (the sub-steps already taken are undone).
+    #[test]
+    fn a_non_finite_state_fails_the_step_and_restores_it() {
+        let dt = 1e-6;
+        let mut sim = simulation(Probe { limit: Some(dt / 4.0), fail_after: Some(6), calls: 0.into() }, dt);
+        sim.step().expect("first step: four clean sub-steps");
+        let before = sim.system.state.clone();
+        let err = sim.step().expect_err("the third sub-step of step 1 breaks");
+        assert_eq!(err.step, 1);
+        assert_eq!(err.kind, FailureKind::NonFinite { particle: 1, quantity: "velocity" });
+        assert!(err.to_string().contains("particle 1"), "{err}");
+        assert_eq!(sim.system.state.positions, before.positions);
+        assert_eq!(sim.system.state.velocity, before.velocity);
+        assert_eq!((sim.system.state.step, sim.system.state.time), (before.step, before.time));
+    }
 }

@@ -1,6 +1,6 @@
 //! Contact materials and walls (scene tables `[materials.NAME]` and `[[walls]]`).
 
-use nalgebra::Vector3;
+use crate::geometry::Plane;
 
 /// Elastic and dissipative constants of a material (docs/physics.md §6).
 #[derive(Clone, Debug, PartialEq)]
@@ -17,10 +17,9 @@ pub struct Material {
     pub tangential_damping: f64,
 }
 
-/// A plane through `point` with unit `normal` pointing into the region where particles live.
+/// A wall that spheres touch: a plane (its normal points to where the particles live) and its material.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Wall {
-    pub point: Vector3<f64>,
-    pub normal: Vector3<f64>,
+    pub plane: Plane,
     pub material: Material,
 }

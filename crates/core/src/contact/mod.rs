@@ -3,13 +3,16 @@
 //! nothing of hydrodynamics; it is a force with a time-step limit that the simulation sub-steps for.
 
 mod material;
+#[cfg(test)]
+mod tests;
 
 pub use material::{Material, Wall};
 
 use crate::forces::Force;
-use crate::hydro::neighbors::pairs_within;
+use crate::geometry::CellList;
 use crate::system::System;
 use nalgebra::Vector3;
+use std::sync::Mutex;
 
 /// One active contact of a frame (for output): `j = None` is wall `wall`.
 #[derive(Clone, Debug, PartialEq)]
@@ -18,10 +21,44 @@ pub struct ContactRecord {
     pub j: Option<usize>,
     pub wall: usize,
     pub overlap: f64,
+    /// Unit normal from `j` (or the wall) to `i`.
+    pub direction: Vector3<f64>,
     /// Normal force magnitude on `i`, N (>= 0).
     pub normal: f64,
     /// Tangential force on `i`, N.
     pub tangential: Vector3<f64>,
+}
+
+impl ContactRecord {
+    /// The force on `i` (`j` gets its opposite), N.
+    pub fn force(&self) -> Vector3<f64> {
+        self.direction * self.normal + self.tangential
+    }
+
+    /// The two ends of the contact for drawing: the centre of `i`, and the centre of `j` or the contact
+    /// point on the wall.
+    pub fn ends(&self, sys: &System) -> (Vector3<f64>, Vector3<f64>) {
+        let xi = sys.state.positions[self.i];
+        match self.j {
+            Some(j) => (xi, sys.state.positions[j]),
+            None => (xi, xi - self.direction * sys.particles[self.i].radius),
+        }
+    }
+}
+
+/// Total contact force on each of `n` particles (3 per particle), from a list of contacts.
+pub fn per_particle(n: usize, contacts: &[ContactRecord]) -> Vec<f64> {
+    let mut f = vec![0.0; 3 * n];
+    for c in contacts {
+        let v = c.force();
+        for k in 0..3 {
+            f[3 * c.i + k] += v[k];
+            if let Some(j) = c.j {
+                f[3 * j + k] -= v[k];
+            }
+        }
+    }
+    f
 }
 
 /// Contact forces for a system whose particles carry materials (`None`: that particle never touches).
@@ -30,6 +67,9 @@ pub struct Contact {
     pub walls: Vec<Wall>,
     /// Sub-steps per Hertz collision time (at least 50, docs/physics.md §5.6).
     pub substeps_per_collision: f64,
+    /// Neighbour search, kept from one call to the next (a force is shared, hence the lock; it is never
+    /// contended, the simulation calls one force at a time).
+    cells: Mutex<CellList>,
 }
 
 /// Effective contact constants of a pair (§6): `E*`, `R_eff`, `m_eff`, damping `A`, friction, `gamma_t`.
@@ -59,6 +99,11 @@ impl Pair {
         (4.0 / 3.0 * self.e_star * self.r_eff.sqrt() * (xi.powf(1.5) + self.damping * xi.sqrt() * xi_dot)).max(0.0)
     }
 
+    /// Hertz elastic energy `8/15 E* sqrt(R) xi^5/2` (§6).
+    fn energy(&self, xi: f64) -> f64 {
+        8.0 / 15.0 * self.e_star * self.r_eff.sqrt() * xi.powf(2.5)
+    }
+
     /// Hertz collision time at approach speed `v` (§6): `2.87 (m^2 / (R E*^2 v))^(1/5)`.
     fn duration(&self, v: f64) -> f64 {
         2.87 * (self.m_eff * self.m_eff / (self.r_eff * self.e_star * self.e_star * v)).powf(0.2)
@@ -68,9 +113,32 @@ impl Pair {
     fn speed_for_overlap(&self, xi: f64) -> f64 {
         (16.0 * self.e_star * self.r_eff.sqrt() * xi.powf(2.5) / (15.0 * self.m_eff)).sqrt()
     }
+
+    /// The contact of `i` with `j` (or a wall) at overlap `xi > 0` along `n`, contact-point velocity `g`.
+    /// The force on `i` is normal `F_n n` plus tangential `F_t` on the slip `g_t` (seed eqs. 50-52).
+    fn record(
+        &self,
+        i: usize,
+        j: Option<usize>,
+        wall: usize,
+        xi: f64,
+        n: Vector3<f64>,
+        g: Vector3<f64>,
+    ) -> ContactRecord {
+        let fnorm = self.normal(xi, -g.dot(&n));
+        let gt = g - n * g.dot(&n);
+        let slip = gt.norm();
+        let tangential =
+            if slip > 0.0 { -gt / slip * (self.gamma_t * slip).min(self.friction * fnorm) } else { Vector3::zeros() };
+        ContactRecord { i, j, wall, overlap: xi, direction: n, normal: fnorm, tangential }
+    }
 }
 
 impl Contact {
+    pub fn new(materials: Vec<Option<Material>>, walls: Vec<Wall>, substeps_per_collision: f64) -> Self {
+        Contact { materials, walls, substeps_per_collision, cells: Mutex::new(CellList::new()) }
+    }
+
     fn pair(&self, sys: &System, i: usize, j: usize) -> Option<Pair> {
         let (mi, mj) = (self.materials[i].as_ref()?, self.materials[j].as_ref()?);
         let (pi, pj) = (&sys.particles[i], &sys.particles[j]);
@@ -84,51 +152,61 @@ impl Contact {
         Some(Pair::new(m, &w.material, sys.particles[i].radius, sys.particles[i].mass()))
     }
 
-    /// Sphere pairs that touch or may touch within `horizon` seconds.
-    fn candidates(&self, sys: &System, horizon: f64) -> Vec<(usize, usize)> {
+    /// Calls `f(i, j, pair)` for the sphere pairs with materials that touch or may touch within `horizon`
+    /// seconds, in a fixed order.
+    fn for_candidates(&self, sys: &System, horizon: f64, mut f: impl FnMut(usize, usize, Pair)) {
         let s = &sys.state;
-        let radii = sys.radii();
         let vmax = (0..sys.len()).map(|i| s.translational(i).norm()).fold(0.0, f64::max);
         let margin = 2.0 * vmax * horizon;
-        let amax = radii.iter().cloned().fold(0.0, f64::max);
-        pairs_within(&s.positions, &radii, 2.0 * amax + margin, |a, b| a + b + margin)
-            .into_iter()
-            .filter(|&(i, j)| self.materials[i].is_some() && self.materials[j].is_some())
-            .collect()
+        let a = |i: usize| sys.particles[i].radius;
+        let amax = sys.particles.iter().map(|p| p.radius).fold(0.0, f64::max);
+        let mut cells = self.cells.lock().unwrap_or_else(|e| e.into_inner());
+        for &(i, j) in cells.pairs_within(&s.positions, 2.0 * amax + margin, |i, j| a(i) + a(j) + margin) {
+            if let Some(p) = self.pair(sys, i, j) {
+                f(i, j, p);
+            }
+        }
     }
 
-    /// Every active contact with its forces. The force on sphere `i` of pair `(i, j)`, with `n = (x_i - x_j)/r`:
-    /// normal `F_n n`, tangential `F_t` on the contact-point slip `g_t` (seed eq. 50-52); the torques are
-    /// `-a_i n x F_t` on `i` and `-a_j n x F_t` on `j` (seed eqs. 57-58), and `j` gets `-F`.
-    pub fn contacts(&self, sys: &System) -> Vec<ContactRecord> {
+    /// Calls `f(i, wall, pair, gap)` for every sphere with a material and every wall (gap: surface to wall).
+    fn for_walls(&self, sys: &System, mut f: impl FnMut(usize, usize, Pair, f64)) {
+        for (wi, w) in self.walls.iter().enumerate() {
+            for i in 0..sys.len() {
+                let Some(pair) = self.wall_pair(sys, i, w) else { continue };
+                f(i, wi, pair, w.plane.height(&sys.state.positions[i]) - sys.particles[i].radius);
+            }
+        }
+    }
+
+    /// Calls `f` on every active contact with its forces. For pair `(i, j)`, with `n = (x_i - x_j)/r`, `g`
+    /// is the velocity of the contact point of `i` relative to `j`; the torques are `-a_i n x F_t` on `i`
+    /// and `-a_j n x F_t` on `j` (seed eqs. 57-58), and `j` gets `-F`.
+    fn each_contact(&self, sys: &System, mut f: impl FnMut(ContactRecord)) {
         let s = &sys.state;
-        let mut out = Vec::new();
-        for (i, j) in self.candidates(sys, 0.0) {
+        self.for_candidates(sys, 0.0, |i, j, pair| {
             let d = s.positions[i] - s.positions[j];
             let r = d.norm();
             let (ai, aj) = (sys.particles[i].radius, sys.particles[j].radius);
             let xi = ai + aj - r;
-            if xi <= 0.0 || r == 0.0 {
-                continue;
+            if xi > 0.0 && r > 0.0 {
+                let n = d / r;
+                let g = s.translational(i) - s.translational(j) - (s.angular(i) * ai + s.angular(j) * aj).cross(&n);
+                f(pair.record(i, Some(j), 0, xi, n, g));
             }
-            let n = d / r;
-            let g = s.translational(i) - s.translational(j) - (s.angular(i) * ai + s.angular(j) * aj).cross(&n);
-            let pair = self.pair(sys, i, j).expect("candidates have materials");
-            out.push(record(i, Some(j), 0, &pair, xi, n, g));
-        }
-        for (wi, w) in self.walls.iter().enumerate() {
-            for i in 0..sys.len() {
-                let Some(pair) = self.wall_pair(sys, i, w) else { continue };
-                let a = sys.particles[i].radius;
-                let xi = a - (s.positions[i] - w.point).dot(&w.normal);
-                if xi <= 0.0 {
-                    continue;
-                }
-                let n = w.normal;
-                let g = s.translational(i) - (s.angular(i) * a).cross(&n);
-                out.push(record(i, None, wi, &pair, xi, n, g));
+        });
+        self.for_walls(sys, |i, wi, pair, gap| {
+            if gap < 0.0 {
+                let n = self.walls[wi].plane.normal;
+                let g = s.translational(i) - (s.angular(i) * sys.particles[i].radius).cross(&n);
+                f(pair.record(i, None, wi, -gap, n, g));
             }
-        }
+        });
+    }
+
+    /// Every active contact with its forces (see [`Contact::each_contact`] for the conventions).
+    pub fn contacts(&self, sys: &System) -> Vec<ContactRecord> {
+        let mut out = Vec::new();
+        self.each_contact(sys, |c| out.push(c));
         out
     }
 
@@ -146,78 +224,16 @@ impl Contact {
             let v = vn.abs().max(pair.speed_for_overlap((-gap).max(0.0))).max(1e-12);
             tmin = tmin.min(pair.duration(v));
         };
-        for (i, j) in self.candidates(sys, dt) {
+        self.for_candidates(sys, dt, |i, j, pair| {
             let d = s.positions[i] - s.positions[j];
             let r = d.norm();
             let gap = r - sys.particles[i].radius - sys.particles[j].radius;
-            let vn = -(s.translational(i) - s.translational(j)).dot(&(d / r));
-            if let Some(p) = self.pair(sys, i, j) {
-                consider(&p, gap, vn);
-            }
-        }
-        for w in &self.walls {
-            for i in 0..sys.len() {
-                let Some(p) = self.wall_pair(sys, i, w) else { continue };
-                let gap = (s.positions[i] - w.point).dot(&w.normal) - sys.particles[i].radius;
-                consider(&p, gap, -s.translational(i).dot(&w.normal));
-            }
-        }
+            consider(&pair, gap, -(s.translational(i) - s.translational(j)).dot(&(d / r)));
+        });
+        self.for_walls(sys, |i, wi, pair, gap| {
+            consider(&pair, gap, -s.translational(i).dot(&self.walls[wi].plane.normal))
+        });
         tmin.is_finite().then(|| tmin / self.substeps_per_collision)
-    }
-}
-
-fn record(
-    i: usize,
-    j: Option<usize>,
-    wall: usize,
-    pair: &Pair,
-    xi: f64,
-    n: Vector3<f64>,
-    g: Vector3<f64>,
-) -> ContactRecord {
-    let xi_dot = -g.dot(&n);
-    let fnorm = pair.normal(xi, xi_dot);
-    let gt = g - n * g.dot(&n);
-    let slip = gt.norm();
-    let tangential =
-        if slip > 0.0 { -gt / slip * (pair.gamma_t * slip).min(pair.friction * fnorm) } else { Vector3::zeros() };
-    ContactRecord { i, j, wall, overlap: xi, normal: fnorm, tangential }
-}
-
-impl Contact {
-    /// Normal directions of a record (from `j` or the wall to `i`).
-    fn normal_of(&self, sys: &System, c: &ContactRecord) -> Vector3<f64> {
-        match c.j {
-            Some(j) => (sys.state.positions[c.i] - sys.state.positions[j]).normalize(),
-            None => self.walls[c.wall].normal,
-        }
-    }
-}
-
-impl Contact {
-    /// Total contact force on each particle (3 per particle), from a list of contacts.
-    pub fn per_particle(&self, sys: &System, contacts: &[ContactRecord]) -> Vec<f64> {
-        let mut f = vec![0.0; 3 * sys.len()];
-        for c in contacts {
-            let v = self.normal_of(sys, c) * c.normal + c.tangential;
-            for k in 0..3 {
-                f[3 * c.i + k] += v[k];
-                if let Some(j) = c.j {
-                    f[3 * j + k] -= v[k];
-                }
-            }
-        }
-        f
-    }
-
-    /// Positions of the two ends of a contact for drawing: centre of `i`, and centre of `j` or the
-    /// contact point on the wall.
-    pub fn ends(&self, sys: &System, c: &ContactRecord) -> (Vector3<f64>, Vector3<f64>) {
-        let xi = sys.state.positions[c.i];
-        match c.j {
-            Some(j) => (xi, sys.state.positions[j]),
-            None => (xi, xi - self.walls[c.wall].normal * sys.particles[c.i].radius),
-        }
     }
 }
 
@@ -229,45 +245,40 @@ impl Force for Contact {
     /// Each pair is computed once and its forces applied with opposite signs: Newton's third law holds
     /// exactly.
     fn add(&self, sys: &System, q: &mut [f64]) {
-        for c in self.contacts(sys) {
-            let n = self.normal_of(sys, &c);
-            let f = n * c.normal + c.tangential;
-            let ti = -n.cross(&c.tangential) * sys.particles[c.i].radius;
+        self.each_contact(sys, |c| {
+            let f = c.force();
+            let t = -c.direction.cross(&c.tangential);
+            let ti = t * sys.particles[c.i].radius;
             for k in 0..3 {
                 q[6 * c.i + k] += f[k];
                 q[6 * c.i + 3 + k] += ti[k];
             }
             if let Some(j) = c.j {
-                let tj = -n.cross(&c.tangential) * sys.particles[j].radius;
+                let tj = t * sys.particles[j].radius;
                 for k in 0..3 {
                     q[6 * j + k] -= f[k];
                     q[6 * j + 3 + k] += tj[k];
                 }
             }
-        }
+        });
     }
 
     /// Hertz elastic energy `8/15 E* sqrt(R) xi^5/2` summed over the active contacts (§6); the
     /// viscoelastic damping and friction are dissipative and have none.
     fn energy(&self, sys: &System) -> f64 {
         let s = &sys.state;
-        let hertz = |p: &Pair, xi: f64| 8.0 / 15.0 * p.e_star * p.r_eff.sqrt() * xi.powf(2.5);
         let mut e = 0.0;
-        for (i, j) in self.candidates(sys, 0.0) {
+        self.for_candidates(sys, 0.0, |i, j, pair| {
             let xi = sys.particles[i].radius + sys.particles[j].radius - (s.positions[i] - s.positions[j]).norm();
             if xi > 0.0 {
-                e += hertz(&self.pair(sys, i, j).expect("candidates have materials"), xi);
+                e += pair.energy(xi);
             }
-        }
-        for w in &self.walls {
-            for i in 0..sys.len() {
-                let Some(pair) = self.wall_pair(sys, i, w) else { continue };
-                let xi = sys.particles[i].radius - (s.positions[i] - w.point).dot(&w.normal);
-                if xi > 0.0 {
-                    e += hertz(&pair, xi);
-                }
+        });
+        self.for_walls(sys, |_, _, pair, gap| {
+            if gap < 0.0 {
+                e += pair.energy(-gap);
             }
-        }
+        });
         e
     }
 

@@ -3,8 +3,9 @@
 
 use crate::system::System;
 
-/// A conservative or external force field.
-pub trait Force: Send + Sync {
+/// A conservative or external force field. `Any`, so that a simulation can hand a force back by its type
+/// ([`crate::simulation::Simulation::force`]).
+pub trait Force: std::any::Any + Send + Sync {
     fn name(&self) -> &'static str;
     /// Adds this force's contribution to `q` (length 6N, `(F_1, T_1, F_2, T_2, ...)`).
     fn add(&self, system: &System, q: &mut [f64]);
@@ -16,21 +17,6 @@ pub trait Force: Send + Sync {
     /// `None` if any step will do. The simulation sub-steps to honour it.
     fn step_limit(&self, _system: &System, _dt: f64) -> Option<f64> {
         None
-    }
-}
-
-impl<T: Force> Force for std::sync::Arc<T> {
-    fn name(&self) -> &'static str {
-        (**self).name()
-    }
-    fn add(&self, system: &System, q: &mut [f64]) {
-        (**self).add(system, q)
-    }
-    fn energy(&self, system: &System) -> f64 {
-        (**self).energy(system)
-    }
-    fn step_limit(&self, system: &System, dt: f64) -> Option<f64> {
-        (**self).step_limit(system, dt)
     }
 }
 
@@ -140,9 +126,9 @@ mod tests {
         let mut system = System::at_rest(fluid, spheres, positions);
         system.gravity = Vector3::new(0.3, 0.0, -9.81);
         let m = Material { young: 1e7, poisson: 0.3, damping: 1e-6, friction: 0.0, tangential_damping: 0.0 };
-        let wall = Wall { point: Vector3::new(0.0, 0.0, -1.05e-6), normal: Vector3::z(), material: m.clone() };
-        let contact =
-            Contact { materials: vec![Some(m.clone()), Some(m)], walls: vec![wall], substeps_per_collision: 50.0 };
+        let plane = crate::geometry::Plane { point: Vector3::new(0.0, 0.0, -1.05e-6), normal: Vector3::z() };
+        let wall = Wall { plane, material: m.clone() };
+        let contact = Contact::new(vec![Some(m.clone()), Some(m)], vec![wall], 50.0);
         let mut forces = for_system(&system);
         forces.push(Box::new(HarmonicTrap { centre: Vector3::new(1e-7, 0.0, 2e-7), stiffness: 1e-6 }));
         forces.push(Box::new(contact));

@@ -2,7 +2,7 @@
 //! exact two-sphere near field), one-body corrections (a sphere near a wall) and excluded pairs (members of
 //! one rigid body), and how they are added into the lower triangle of `R`.
 
-use super::neighbors;
+use crate::geometry::CellList;
 use crate::system::System;
 use faer::Mat;
 use nalgebra::Vector3;
@@ -48,8 +48,8 @@ impl Corrections {
 
 /// Adds the pair corrections (except excluded pairs) and the one-body corrections into the lower
 /// triangle of `r`.
-pub(super) fn apply_corrections(c: &Corrections, r: &mut Mat<f64>, system: &System) {
-    pair_corrections(&c.pairs, |i, j| c.excludes(i, j), r, system, 1.0);
+pub(super) fn apply_corrections(c: &Corrections, cells: &mut CellList, r: &mut Mat<f64>, system: &System) {
+    pair_corrections(&c.pairs, |i, j| c.excludes(i, j), cells, r, system, 1.0);
     let mu = system.fluid.viscosity;
     for one in &c.one_body {
         for (i, (p, x)) in system.particles.iter().zip(&system.state.positions).enumerate() {
@@ -63,19 +63,21 @@ pub(super) fn apply_corrections(c: &Corrections, r: &mut Mat<f64>, system: &Syst
     }
 }
 
-/// Adds `scale` times pair corrections into the lower triangle of `r` (§3); pairs from a cell list.
+/// Adds `scale` times pair corrections into the lower triangle of `r` (§3); pairs from `cells`.
 pub fn add_corrections<C: std::ops::Deref<Target = dyn PairCorrection>>(
     corrections: &[C],
+    cells: &mut CellList,
     r: &mut Mat<f64>,
     system: &System,
     scale: f64,
 ) {
-    pair_corrections(corrections, |_, _| false, r, system, scale)
+    pair_corrections(corrections, |_, _| false, cells, r, system, scale)
 }
 
 fn pair_corrections<C: std::ops::Deref<Target = dyn PairCorrection>>(
     corrections: &[C],
     excluded: impl Fn(usize, usize) -> bool,
+    cells: &mut CellList,
     r: &mut Mat<f64>,
     system: &System,
     scale: f64,
@@ -85,15 +87,14 @@ fn pair_corrections<C: std::ops::Deref<Target = dyn PairCorrection>>(
     }
     let mu = system.fluid.viscosity;
     let x = &system.state.positions;
-    let radii = system.radii();
-    let amax = radii.iter().cloned().fold(0.0, f64::max);
+    let a = |i: usize| system.particles[i].radius;
+    let amax = system.particles.iter().map(|p| p.radius).fold(0.0, f64::max);
     for c in corrections {
-        let pairs = neighbors::pairs_within(x, &radii, c.cutoff(amax, amax), |ai, aj| c.cutoff(ai, aj));
-        for (i, j) in pairs {
+        for &(i, j) in cells.pairs_within(x, c.cutoff(amax, amax), |i, j| c.cutoff(a(i), a(j))) {
             if excluded(i, j) {
                 continue;
             }
-            let Some(d) = c.correction(radii[i], radii[j], &(x[i] - x[j]), mu) else { continue };
+            let Some(d) = c.correction(a(i), a(j), &(x[i] - x[j]), mu) else { continue };
             let idx = |k: usize| if k < 6 { 6 * i + k } else { 6 * j + k - 6 };
             for (k, row) in d.iter().enumerate() {
                 for (l, v) in row.iter().enumerate() {

@@ -6,7 +6,6 @@ pub mod corrections;
 pub mod far_field;
 pub mod lubrication;
 pub mod mobility;
-pub mod neighbors;
 pub mod rpy;
 pub mod stokes;
 pub mod twobody;
@@ -132,6 +131,8 @@ struct DenseBuffers {
     vec: Vec<f64>,
     /// Radii of the particles (refilled at each update).
     radii: Vec<f64>,
+    /// Neighbour search for the pair corrections.
+    cells: crate::geometry::CellList,
     stack: MemBuffer,
 }
 
@@ -224,6 +225,7 @@ impl Hydrodynamics {
                     shifted_dt: None,
                     vec: vec![0.0; n],
                     radii: Vec::with_capacity(n_spheres / 6),
+                    cells: crate::geometry::CellList::new(),
                     stack: dense::scratch(n_spheres),
                 }))
             }
@@ -514,7 +516,7 @@ impl Hydrodynamics {
                         }
                     }
                 }
-                apply_corrections(&self.corrections, target, system);
+                apply_corrections(&self.corrections, &mut b.cells, target, system);
                 if let Some(s) = &b.spheres {
                     // K^T R K for a selection: the rows and columns of the free spheres
                     for (si, di) in self.kinematics.rows() {

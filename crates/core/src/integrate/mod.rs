@@ -6,6 +6,8 @@ pub mod drift;
 mod explicit;
 mod exponential;
 mod overdamped;
+#[cfg(test)]
+mod tests;
 
 pub use drag_implicit::DragImplicit;
 pub use explicit::Explicit;

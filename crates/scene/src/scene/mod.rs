@@ -9,6 +9,8 @@ mod generate;
 mod overrides;
 mod parse;
 mod reader;
+#[cfg(test)]
+mod tests;
 
 pub use error::SceneError;
 
@@ -220,6 +222,7 @@ impl Scene {
     /// The contact model, if any particle has a material.
     pub fn contact(&self) -> Option<dhd_core::contact::Contact> {
         use dhd_core::contact::{Contact, Material, Wall};
+        use dhd_core::geometry::Plane;
         let mat = |name: &str| {
             let m = &self.materials[name];
             Material {
@@ -238,9 +241,9 @@ impl Scene {
         let walls = self
             .walls
             .iter()
-            .map(|w| Wall { point: v3(w.point), normal: v3(w.normal), material: mat(&w.material) })
+            .map(|w| Wall { plane: Plane { point: v3(w.point), normal: v3(w.normal) }, material: mat(&w.material) })
             .collect();
-        Some(Contact { materials, walls, substeps_per_collision: self.integrator.substeps_per_collision })
+        Some(Contact::new(materials, walls, self.integrator.substeps_per_collision))
     }
 
     /// The simulation this scene describes, at time 0.
@@ -257,9 +260,8 @@ impl Scene {
                 }
             }
         }
-        let contact = self.contact().map(std::sync::Arc::new);
-        if let Some(c) = &contact {
-            forces.push(Box::new(c.clone()));
+        if let Some(c) = self.contact() {
+            forces.push(Box::new(c));
         }
         let mut scheme = self.integrator.scheme.build();
         scheme.set_drift_correction(self.integrator.drift_correction);
@@ -272,7 +274,6 @@ impl Scene {
             self.integrator.dt,
             self.integrator.seed,
         );
-        sim.contact = contact;
         sim.refresh = self.integrator.hydro_refresh;
         sim.reuse = self.hydrodynamics.reuse_distance;
         sim

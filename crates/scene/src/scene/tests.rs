@@ -1,6 +1,7 @@
-//! Bad scenes and overrides: each gives one error line naming the source, the key and the fix.
+//! Scenes as users write them: the base scene round-trips, overrides apply, and each bad scene or override gives
+//! one error line naming the source, the key and the fix.
 
-use dhd::scene::Scene;
+use super::Scene;
 
 const BASE: &str = r#"
 [fluid]
