@@ -7,7 +7,7 @@ fn main() {
     let usage = "usage: pair_diag SCHEME DT_OVER_TAU DRIFT(true|false) RUNS STEPS [key=value ...]";
     let parsed = (|| {
         Some((
-            a.get(1)?.clone(),
+            dhd::integrate::Scheme::parse(a.get(1)?)?,
             a.get(2)?.parse().ok()?,
             a.get(3)?.parse().ok()?,
             a.get(4)?.parse().ok()?,
@@ -18,7 +18,7 @@ fn main() {
         eprintln!("{usage}");
         std::process::exit(2);
     };
-    let setup = Setup { extra: a[6..].to_vec(), ..Setup::new(&scheme, ratio).drift(drift) };
+    let setup = Setup { extra: a[6..].to_vec(), ..Setup::new(scheme, ratio).drift(drift) };
     let r = reference();
     let t = std::time::Instant::now();
     let e = match ensemble(&setup, runs, steps, 777) {

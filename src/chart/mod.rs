@@ -13,6 +13,7 @@ pub mod models;
 pub mod pair;
 
 use crate::hydro::stokes;
+use crate::integrate::Scheme;
 use crate::plot::{xy_chart, Axes, Series, Style};
 use crate::problems::doublet::doublet_scene;
 use crate::scene::Scene;
@@ -20,7 +21,7 @@ use crate::system::K_B;
 use std::path::Path;
 use std::time::Instant;
 
-pub const SCHEMES: [&str; 4] = ["explicit", "drag-implicit", "exponential", "overdamped"];
+pub const SCHEMES: [Scheme; 4] = [Scheme::Explicit, Scheme::DragImplicit, Scheme::Exponential, Scheme::Overdamped];
 pub const RATIOS: [f64; 7] = [1e-3, 1e-2, 1e-1, 1.0, 10.0, 100.0, 1e3];
 
 /// One measured point.
@@ -51,7 +52,7 @@ pub(crate) fn classify(error: f64, se: f64) -> &'static str {
     }
 }
 
-fn free_spheres(scheme: &'static str, ratio: f64, out: &mut Vec<Point>) {
+fn free_spheres(scheme: Scheme, ratio: f64, out: &mut Vec<Point>) {
     let tau = 2.0 * RHO * A * A / (9.0 * MU);
     let dt = ratio * tau;
     let text = format!(
@@ -113,9 +114,9 @@ fn free_spheres(scheme: &'static str, ratio: f64, out: &mut Vec<Point>) {
     let mut push = |quantity, value: f64, se: f64, exact: f64| {
         let (error, se) =
             if ok && value.is_finite() { ((value - exact).abs() / exact, se / exact) } else { (f64::INFINITY, 0.0) };
-        out.push(Point { scheme, ratio, quantity, error, se, cost, status: classify(error, se) });
+        out.push(Point { scheme: scheme.name(), ratio, quantity, error, se, cost, status: classify(error, se) });
     };
-    if scheme != "overdamped" {
+    if scheme != Scheme::Overdamped {
         let (mt, st) = stats(&temp, steps);
         push("kinetic temperature", mt, st, 1.0);
         if ratio <= 1.0 {
@@ -132,7 +133,7 @@ fn free_spheres(scheme: &'static str, ratio: f64, out: &mut Vec<Point>) {
     );
 }
 
-fn doublet(scheme: &'static str, per_tau: f64) -> Option<(nalgebra::Vector3<f64>, f64)> {
+fn doublet(scheme: Scheme, per_tau: f64) -> Option<(nalgebra::Vector3<f64>, f64)> {
     let (scene, steps, dt) = doublet_scene(scheme, per_tau, DOUBLET_TAUS);
     let mut sim = scene.simulation();
     let t0 = Instant::now();
@@ -150,8 +151,8 @@ pub fn run(progress: bool, quick: bool) -> Vec<Point> {
     let (a, rho) = (1e-5, 2500.0);
     let tau_d = 2.0 * rho * a * a / (9.0 * MU);
     let us = 2.0 * (rho - 1000.0) * 9.81 * (0.6 * a).powi(2) / (9.0 * MU);
-    let reference = doublet("drag-implicit", 256.0).expect("reference").0 * 2.0
-        - doublet("drag-implicit", 128.0).expect("reference").0;
+    let reference = doublet(Scheme::DragImplicit, 256.0).expect("reference").0 * 2.0
+        - doublet(Scheme::DragImplicit, 128.0).expect("reference").0;
     for scheme in SCHEMES {
         if progress {
             eprintln!("chart: {scheme} ...");
@@ -166,7 +167,7 @@ pub fn run(progress: bool, quick: bool) -> Vec<Point> {
                 None => (f64::INFINITY, f64::NAN),
             };
             out.push(Point {
-                scheme,
+                scheme: scheme.name(),
                 ratio,
                 quantity: "settling doublet position",
                 error,
@@ -175,12 +176,12 @@ pub fn run(progress: bool, quick: bool) -> Vec<Point> {
                 status: classify(error, 0.0),
             });
         }
-        pair::points(scheme, scheme, true, quick, &mut out);
+        pair::points(scheme.name(), scheme, true, quick, &mut out);
     }
     if progress {
         eprintln!("chart: {} ...", pair::UNCORRECTED);
     }
-    pair::points(pair::UNCORRECTED, "drag-implicit", false, quick, &mut out);
+    pair::points(pair::UNCORRECTED, Scheme::DragImplicit, false, quick, &mut out);
     out
 }
 
@@ -223,7 +224,7 @@ pub fn write(points: &[Point], dir: &Path) -> Result<Vec<String>, String> {
         for ratio in RATIOS {
             let worst = points
                 .iter()
-                .filter(|p| p.scheme == *scheme && p.ratio == ratio)
+                .filter(|p| p.scheme == scheme.name() && p.ratio == ratio)
                 .map(|p| rank(p.status))
                 .max()
                 .unwrap_or(2);

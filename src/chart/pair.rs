@@ -13,6 +13,7 @@
 //! resolved by more sub-steps.
 
 use super::{classify, Point};
+use crate::integrate::Scheme;
 use crate::problems::pair_trap::{ensemble, reference, Setup, EDGES};
 use crate::problems::stats::mean_se;
 
@@ -35,10 +36,10 @@ fn effort(quick: bool) -> (usize, f64) {
 
 /// Whether `--quick` runs this point: `drag-implicit` (with and without the correction) at `dt / tau = 10`,
 /// and `explicit` (refused) at 1 and 10; the others take minutes.
-fn in_quick(scheme: &str, ratio: f64) -> bool {
+fn in_quick(scheme: Scheme, ratio: f64) -> bool {
     match scheme {
-        "explicit" => (1.0..=10.0).contains(&ratio),
-        "drag-implicit" => ratio == 10.0,
+        Scheme::Explicit => (1.0..=10.0).contains(&ratio),
+        Scheme::DragImplicit => ratio == 10.0,
         _ => false,
     }
 }
@@ -49,7 +50,7 @@ fn near(f: &[f64]) -> f64 {
 }
 
 /// Appends one point per ratio for `scheme`, with or without its drift correction, labelled `label`.
-pub fn points(label: &'static str, scheme: &str, drift: bool, quick: bool, out: &mut Vec<Point>) {
+pub fn points(label: &'static str, scheme: Scheme, drift: bool, quick: bool, out: &mut Vec<Point>) {
     let exact = near(&reference());
     let (runs, span) = effort(quick);
     for (k, &ratio) in RATIOS.iter().enumerate() {

@@ -1,6 +1,7 @@
 //! The settling unequal doublet: a deterministic problem whose `R` changes along the trajectory, shared by
 //! `dhd chart` (accuracy against cost) and the `deterministic_limit` validation case (order of convergence).
 
+use crate::integrate::Scheme;
 use crate::scene::Scene;
 
 /// Viscosity of the doublet's fluid, Pa s.
@@ -9,7 +10,7 @@ const MU: f64 = 1e-3;
 /// The settling unequal doublet shared by `dhd chart` and the `deterministic_limit` case: glass spheres
 /// of 10 and 6 um (RPY, kT = 0), the large one overtaking the small one so that `R` changes, run for
 /// `taus` relaxation times of the large sphere at `dt = tau / per_tau`. Returns the scene, the steps and dt.
-pub fn doublet_scene(scheme: &str, per_tau: f64, taus: f64) -> (Scene, u64, f64) {
+pub fn doublet_scene(scheme: Scheme, per_tau: f64, taus: f64) -> (Scene, u64, f64) {
     let (a, rho) = (1e-5, 2500.0);
     let tau = 2.0 * rho * a * a / (9.0 * MU);
     let dt = tau / per_tau;

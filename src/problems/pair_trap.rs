@@ -9,6 +9,7 @@
 
 use super::scene;
 use super::stats::mean_se;
+use crate::integrate::Scheme;
 use crate::simulation::{FailureKind, Simulation};
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
@@ -74,7 +75,7 @@ pub struct Setup {
 
 impl Setup {
     /// `dt = 1e-3 a^2/D` (the validation's), corrected.
-    pub fn new(scheme: &str, ratio: f64) -> Self {
+    pub fn new(scheme: Scheme, ratio: f64) -> Self {
         Setup { scheme: scheme.to_string(), ratio, drift: true, extra: Vec::new() }
     }
     pub fn drift(mut self, on: bool) -> Self {

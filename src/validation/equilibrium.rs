@@ -2,7 +2,7 @@
 //! distributed whatever the mobility (the problem and its exact fractions: [`crate::problems::pair_trap`]).
 
 use super::{scene, Check, Effort, Report};
-use crate::integrate::SchemeError;
+use crate::integrate::{Scheme, SchemeError};
 use crate::problems::pair_trap::{ensemble, reference, run, Setup, EDGES, NB};
 use crate::simulation::FailureKind;
 use std::path::Path;
@@ -34,19 +34,19 @@ pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
             .into(),
     );
     // schemes that should sample Boltzmann; ratios dt / tau (tau of a free sphere)
-    let cases: &[(&str, f64)] = if effort == Effort::Quick {
-        &[("drag-implicit", 10.0), ("exponential", 0.1), ("overdamped", 10.0)]
+    let cases: &[(Scheme, f64)] = if effort == Effort::Quick {
+        &[(Scheme::DragImplicit, 10.0), (Scheme::Exponential, 0.1), (Scheme::Overdamped, 10.0)]
     } else {
         &[
-            ("drag-implicit", 0.1),
-            ("drag-implicit", 10.0),
-            ("exponential", 0.1),
-            ("exponential", 10.0),
-            ("overdamped", 10.0),
+            (Scheme::DragImplicit, 0.1),
+            (Scheme::DragImplicit, 10.0),
+            (Scheme::Exponential, 0.1),
+            (Scheme::Exponential, 10.0),
+            (Scheme::Overdamped, 10.0),
         ]
     };
     for (ci, &(scheme, ratio)) in cases.iter().enumerate() {
-        let name = if scheme == "overdamped" { scheme.to_string() } else { format!("{scheme} dt/tau = {ratio}") };
+        let name = if scheme == Scheme::Overdamped { scheme.to_string() } else { format!("{scheme} dt/tau = {ratio}") };
         match ensemble(&Setup::new(scheme, ratio), runs, steps, 1000 * (ci as u64 + 1)) {
             Ok(e) => {
                 for b in 1..NB {
@@ -71,8 +71,11 @@ pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
         }
     }
     // documented negative cases: without the correction the pair piles up at contact
-    let negative: &[&str] =
-        if effort == Effort::Quick { &["drag-implicit"] } else { &["drag-implicit", "exponential", "overdamped"] };
+    let negative: &[Scheme] = if effort == Effort::Quick {
+        &[Scheme::DragImplicit]
+    } else {
+        &[Scheme::DragImplicit, Scheme::Exponential, Scheme::Overdamped]
+    };
     for (ci, &scheme) in negative.iter().enumerate() {
         match ensemble(&Setup::new(scheme, 10.0).drift(false), runs, steps, 50_000 + 1000 * ci as u64) {
             Ok(e) => {
@@ -107,8 +110,10 @@ pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
         overlap_convergence(&mut rep, reference[0], runs, steps);
     }
     // explicit: lubrication stiffens the relative mode far beyond tau; the run must be refused
-    let refused =
-        matches!(run(&Setup::new("explicit", 0.1), 7, steps), Err(FailureKind::Scheme(SchemeError::Unstable { .. })));
+    let refused = matches!(
+        run(&Setup::new(Scheme::Explicit, 0.1), 7, steps),
+        Err(FailureKind::Scheme(SchemeError::Unstable { .. }))
+    );
     rep.checks.push(Check::new(
         "explicit at dt/tau = 0.1 is refused (lubrication's stiff mode)",
         1.0,
@@ -126,8 +131,10 @@ fn overlap_convergence(rep: &mut Report, boltzmann: f64, runs: usize, steps: usi
     let dt = scene("pair_trap", &[]).integrator.dt;
     let mut excess = Vec::new();
     for (k, div) in [1usize, 4, 16].into_iter().enumerate() {
-        let setup =
-            Setup { extra: vec![format!("integrator.dt={:e}", dt / div as f64)], ..Setup::new("overdamped", 0.1) };
+        let setup = Setup {
+            extra: vec![format!("integrator.dt={:e}", dt / div as f64)],
+            ..Setup::new(Scheme::Overdamped, 0.1)
+        };
         match ensemble(&setup, runs, steps * div, 70_000 + 1000 * k as u64) {
             Ok(e) => {
                 rep.notes.push(format!(

@@ -14,6 +14,7 @@
 
 use super::{scene, simulation, Check, Effort, Report};
 use crate::hydro::stokes;
+use crate::integrate::Scheme;
 use crate::plot::{xy_chart, Axes, Series, Style};
 use crate::problems::stats::{mean_se, Ring};
 use crate::simulation::Simulation;
@@ -321,11 +322,11 @@ pub fn stokes_einstein(effort: Effort, _out: Option<&Path>) -> Report {
 
 /// Kinetic temperature a scheme should give for a free sphere at `r = dt/tau` (§5; derivations in the
 /// schemes' docs): drag-implicit `1/(1 + r/2)`, explicit `1/(1 - r/2)` (r < 2), exponential 1.
-pub fn temperature_ratio(scheme: &str, r: f64) -> Option<f64> {
+pub fn temperature_ratio(scheme: Scheme, r: f64) -> Option<f64> {
     match scheme {
-        "drag-implicit" => Some(1.0 / (1.0 + 0.5 * r)),
-        "explicit" => Some(1.0 / (1.0 - 0.5 * r)),
-        "exponential" => Some(1.0),
+        Scheme::DragImplicit => Some(1.0 / (1.0 + 0.5 * r)),
+        Scheme::Explicit => Some(1.0 / (1.0 - 0.5 * r)),
+        Scheme::Exponential => Some(1.0),
         _ => None,
     }
 }
@@ -338,12 +339,12 @@ pub fn schemes(effort: Effort, _out: Option<&Path>) -> Report {
     let tau = 2.0 * RHO * A * A / (9.0 * MU);
     let k = 3.5;
     let window = if effort == Effort::Quick { 2000 } else { 10000 };
-    for (si, scheme) in ["drag-implicit", "explicit", "exponential", "overdamped"].into_iter().enumerate() {
+    for (si, scheme) in Scheme::ALL.into_iter().enumerate() {
         // explicit: the rotational relaxation (tau_r = 0.3 tau) sets its bound, dt < 0.6 tau
-        let ratios: &[f64] = if scheme == "explicit" { &[0.1, 0.5] } else { &[0.1, 1.0, 10.0] };
+        let ratios: &[f64] = if scheme == Scheme::Explicit { &[0.1, 0.5] } else { &[0.1, 1.0, 10.0] };
         for (ri, &ratio) in ratios.iter().enumerate() {
             let mut e = ensemble(effort, ratio * tau, 300 + (10 * si + ri) as u64);
-            e.sim.integrator = crate::integrate::Scheme::parse(scheme).expect("scheme").build();
+            e.sim.integrator = scheme.build();
             e.sim.integrator.setup(&e.sim.system, &mut e.sim.hydro);
             let n = e.n;
             for _ in 0..((30.0 / ratio) as usize).max(30) {
@@ -384,10 +385,10 @@ pub fn schemes(effort: Effort, _out: Option<&Path>) -> Report {
             // exact discrete offsets differ by O(dt)); overdamped: 2 D t.
             let t = lag as f64 * ratio * tau;
             let d = e.kt / stokes::drag(MU, A);
-            let offset = if scheme == "overdamped" { 0.0 } else { tau };
+            let offset = if scheme == Scheme::Overdamped { 0.0 } else { tau };
             let (m, se) = mean_se(&msd.iter().map(|v| v / count as f64).collect::<Vec<_>>());
             let want = 2.0 * d * (t - offset);
-            let tol_offset = if scheme == "overdamped" { 0.0 } else { 2.0 * d * ratio * tau };
+            let tol_offset = if scheme == Scheme::Overdamped { 0.0 } else { 2.0 * d * ratio * tau };
             rep.checks.push(Check::new(
                 format!("{scheme}, dt/tau = {ratio}: MSD/axis over {t:.2e} s, m^2 (long-time diffusion kT/zeta)"),
                 want,
@@ -438,7 +439,7 @@ const DOUBLET_TAUS: f64 = 400.0;
 /// Final position of the small sphere of a settling unequal doublet (glass spheres of 10 and 6 um, RPY,
 /// kT = 0; the large one overtakes the small one, so the configuration and `R` change) after
 /// `DOUBLET_TAUS` tau, with `scheme` at `dt = tau / per_tau`.
-fn doublet_end(scheme: &str, per_tau: f64) -> Vector3<f64> {
+fn doublet_end(scheme: Scheme, per_tau: f64) -> Vector3<f64> {
     let (scene, steps, _) = crate::problems::doublet::doublet_scene(scheme, per_tau, DOUBLET_TAUS);
     let mut sim = scene.simulation();
     for _ in 0..steps {
@@ -456,17 +457,17 @@ fn doublet_end(scheme: &str, per_tau: f64) -> Vector3<f64> {
 pub fn deterministic_limit(effort: Effort, _out: Option<&Path>) -> Report {
     let mut rep = Report::new("deterministic_limit");
     let fine = if effort == Effort::Quick { 256.0 } else { 1024.0 };
-    let r1 = doublet_end("drag-implicit", fine / 2.0);
-    let r2 = doublet_end("drag-implicit", fine);
+    let r1 = doublet_end(Scheme::DragImplicit, fine / 2.0);
+    let r2 = doublet_end(Scheme::DragImplicit, fine);
     let reference = r2 * 2.0 - r1; // first-order Richardson
     let (a, rho) = (1e-5, 2500.0);
     let us = 2.0 * (rho - 1000.0) * 9.81 * a * a / (9.0 * MU);
     let tau = 2.0 * rho * a * a / (9.0 * MU);
     let travelled = 0.36 * us * DOUBLET_TAUS * tau;
-    let schemes: &[&str] = if effort == Effort::Quick {
-        &["drag-implicit", "explicit"]
+    let schemes: &[Scheme] = if effort == Effort::Quick {
+        &[Scheme::DragImplicit, Scheme::Explicit]
     } else {
-        &["drag-implicit", "explicit", "exponential"]
+        &[Scheme::DragImplicit, Scheme::Explicit, Scheme::Exponential]
     };
     for &scheme in schemes {
         let errs: Vec<f64> =
@@ -490,7 +491,7 @@ pub fn deterministic_limit(effort: Effort, _out: Option<&Path>) -> Report {
             "first-order schemes",
         ));
     }
-    let od = doublet_end("overdamped", 8.0);
+    let od = doublet_end(Scheme::Overdamped, 8.0);
     rep.notes.push(format!(
         "overdamped at dt = tau/8 ends {:.3e} m from the inertial reference ({:.3} U_s tau; the inertial lag is ~U_s tau)",
         (od - reference).norm(),

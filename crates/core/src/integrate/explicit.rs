@@ -52,7 +52,7 @@ impl Integrator for Explicit {
         let rate = hydro.max_rate(&self.mass);
         if rate * dt > 2.0 {
             return Err(SchemeError::Unstable {
-                scheme: "explicit",
+                scheme: Scheme::Explicit.name(),
                 quantity: "dt * lambda_max(M_m^-1 R) (about 2 dt / tau_min)",
                 value: rate * dt,
                 limit: 2.0,

@@ -54,7 +54,7 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     };
 
     let it = root.table("integrator")?.ok_or_else(|| missing("integrator", "add [integrator] with dt and steps"))?;
-    let scheme = Scheme::parse(&it.str_or("scheme", "drag-implicit")?)
+    let scheme = Scheme::parse(&it.str_or("scheme", Scheme::DragImplicit.name())?)
         .ok_or_else(|| it.error("scheme", format!("unknown scheme; use one of {}", Scheme::names())))?;
     let dt = positive(&it, "dt", it.f64_req("dt", "time step in s, e.g. 1.0e-7")?, "time step in s")?;
     let steps = it.u64_or("steps", 0)?;
