@@ -37,6 +37,11 @@ pub fn plan(scene: &Scene) -> Vec<String> {
             "rpy+lubrication: dense {0} x {0} mobility, Cholesky + SPD inverse + near field each step ({mb:.1} MB of matrices)",
             6 * n
         )),
+        Model::Multiblob(shell) => p.push(format!(
+            "multiblob: {} blobs per sphere, Cholesky of the {1} x {1} blob mobility and a triangular solve each update ({mb:.1} MB of matrices)",
+            shell.blobs(),
+            3 * n * shell.blobs()
+        )),
     }
     let fixed = scene.particles.iter().filter(|q| q.fixed).count();
     if fixed > 0 && Hydrodynamics::dense_matrices(model, false, false) > 0 {
@@ -48,7 +53,7 @@ pub fn plan(scene: &Scene) -> Vec<String> {
     let scheme = scene.integrator.scheme.build();
     if scene.fluid.temperature == 0.0 {
         p.push("temperature = 0: no Brownian force, no factor of R".into());
-    } else if model.near_field() {
+    } else if model.configuration_dependent() {
         match scheme.drift_method() {
             None => p.push("drift kT div M (docs/physics.md §5.5): none needed (the scheme resolves tau)".into()),
             Some(m) if scene.integrator.drift_correction => {
@@ -82,7 +87,7 @@ pub fn matrix_bytes(scene: &Scene) -> u64 {
     let brownian = scene.fluid.temperature > 0.0;
     let fixed = scene.particles.iter().any(|p| p.fixed);
     let mut count = Hydrodynamics::dense_matrices(model, brownian || scheme.solves_with_resistance(), fixed);
-    if model.near_field() && brownian && scene.integrator.drift_correction {
+    if model.configuration_dependent() && brownian && scene.integrator.drift_correction {
         if let Some(m) = scheme.drift_method() {
             count += m.copies as u64 * Hydrodynamics::dense_matrices(model, m.copies_factor_r, fixed);
         }
@@ -90,7 +95,7 @@ pub fn matrix_bytes(scene: &Scene) -> u64 {
     if Hydrodynamics::dense_matrices(model, false, false) > 0 {
         count += scheme.own_matrices() as u64;
     }
-    count * 8 * n * n
+    count * 8 * n * n + Hydrodynamics::far_field_bytes(model, scene.particles.len())
 }
 
 /// Memory available to this process, bytes (Linux `MemAvailable`), if known.

@@ -117,6 +117,27 @@ pub fn lower_gram(out: MatMut<'_, f64>, w: MatRef<'_, f64>) {
     );
 }
 
+/// Solves `L X = B` in place for lower-triangular `l` (only its lower triangle is read), `x` holding `B`.
+pub fn lower_solve_columns(l: MatRef<'_, f64>, x: MatMut<'_, f64>) {
+    faer::linalg::triangular_solve::solve_lower_triangular_in_place(l, x, par_for(l.nrows()));
+}
+
+/// Lower triangle of `Y^T Y` for a rectangular `y` (`out` is `y.ncols()` square).
+pub fn gram_lower(out: MatMut<'_, f64>, y: MatRef<'_, f64>) {
+    use faer::linalg::matmul::triangular::{matmul, BlockStructure};
+    matmul(
+        out,
+        BlockStructure::TriangularLower,
+        faer::Accum::Replace,
+        y.transpose(),
+        BlockStructure::Rectangular,
+        y,
+        BlockStructure::Rectangular,
+        1.0,
+        par_for(y.nrows()),
+    );
+}
+
 /// Copies the lower triangle (with diagonal) of `src` into `dst`.
 pub fn copy_lower(mut dst: MatMut<'_, f64>, src: MatRef<'_, f64>) {
     let n = src.nrows();

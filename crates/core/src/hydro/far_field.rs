@@ -1,10 +1,51 @@
-//! The far field: the grand mobility `M_inf` of the spheres that [`super::Hydrodynamics`] assembles,
-//! factors and inverts before the near-field corrections are added (docs/physics.md §2-§3). Free-space
-//! RPY is the one implementation today; a wall-corrected (Rotne-Prager-Blake) or a blob mobility is
-//! another implementation of [`FarField`], with no change to the hydrodynamics or the integrators.
+//! The far field: what [`super::Hydrodynamics`] builds the friction from before the near-field corrections
+//! are added (docs/physics.md §2-§3). Either a grand mobility `M_inf` of the spheres, which it factors and
+//! inverts ([`FarField`]: free-space RPY; a wall-corrected mobility next), or a resistance the model forms
+//! itself ([`FarResistance`]: the multiblob model; a stresslet-level Schur complement next). A new one is a
+//! new implementation, with no change to the hydrodynamics or the integrators.
 
+use super::NotPositiveDefinite;
 use faer::MatMut;
 use nalgebra::Vector3;
+use std::sync::Arc;
+
+/// The far field of a model, in one of its two forms.
+#[derive(Clone)]
+pub enum Far {
+    Mobility(Arc<dyn FarField>),
+    Resistance(Arc<dyn FarResistance>),
+}
+
+impl Far {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Far::Mobility(f) => f.name(),
+            Far::Resistance(f) => f.name(),
+        }
+    }
+    pub fn divergence_free(&self) -> bool {
+        match self {
+            Far::Mobility(f) => f.divergence_free(),
+            Far::Resistance(f) => f.divergence_free(),
+        }
+    }
+}
+
+/// A far field that forms the 6N x 6N resistance of the spheres itself (it owns whatever buffers that takes).
+pub trait FarResistance: Send + Sync {
+    fn name(&self) -> &'static str;
+    /// Writes the lower triangle of `R` (order `(F_1, T_1, F_2, ...)` against `(U_1, W_1, U_2, ...)`) for
+    /// spheres of `radii` at `positions` in a fluid of `viscosity`; symmetric positive definite.
+    fn resistance_lower(
+        &self,
+        r: MatMut<'_, f64>,
+        positions: &[Vector3<f64>],
+        radii: &[f64],
+        viscosity: f64,
+    ) -> Result<(), NotPositiveDefinite>;
+    /// Whether `div R^-1 = 0` for every configuration.
+    fn divergence_free(&self) -> bool;
+}
 
 /// A far-field grand mobility of spheres.
 pub trait FarField: Send + Sync {

@@ -6,6 +6,7 @@ pub mod corrections;
 pub mod far_field;
 pub mod lubrication;
 pub mod mobility;
+pub mod multiblob;
 pub mod rpy;
 pub mod stokes;
 pub mod twobody;
@@ -19,7 +20,7 @@ use std::sync::Arc;
 
 use corrections::apply_corrections;
 pub use corrections::{add_corrections, Corrections, OneBodyCorrection, PairCorrection};
-pub use far_field::FarField;
+pub use far_field::{Far, FarField, FarResistance};
 
 /// Which hydrodynamic model a scene uses (`hydrodynamics.model`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -35,28 +36,47 @@ pub enum Model {
     /// Stokes drag plus pairwise exact two-sphere corrections, no many-body far field (an approximation
     /// for dense non-Brownian packings, §3).
     Lubrication,
+    /// Each sphere a rigid shell of RPY blobs (§2.2): converges to exact Stokes flow as the shell is refined.
+    Multiblob(multiblob::Shell),
 }
 
 impl Model {
-    pub const NAMES: [&'static str; 5] = ["none", "free-draining", "rpy", "rpy+lubrication", "lubrication"];
-    const ALL: [Model; 5] = [Model::None, Model::FreeDraining, Model::Rpy, Model::RpyLubrication, Model::Lubrication];
+    pub const NAMES: [&'static str; 6] =
+        ["none", "free-draining", "rpy", "rpy+lubrication", "lubrication", "multiblob"];
+    const ALL: [Model; 6] = [
+        Model::None,
+        Model::FreeDraining,
+        Model::Rpy,
+        Model::RpyLubrication,
+        Model::Lubrication,
+        Model::Multiblob(multiblob::Shell::B42),
+    ];
+    /// The model of a scene name (`multiblob` with its default shell of 42 blobs).
     pub fn parse(s: &str) -> Option<Model> {
         Model::NAMES.iter().position(|n| *n == s).map(|i| Model::ALL[i])
     }
     pub fn name(self) -> &'static str {
-        Model::NAMES[Model::ALL.iter().position(|m| *m == self).expect("listed")]
+        match self {
+            Model::Multiblob(_) => "multiblob",
+            m => Model::NAMES[Model::ALL.iter().position(|a| *a == m).expect("listed")],
+        }
     }
     /// The names, for error messages.
     pub fn names() -> String {
         Model::NAMES.join(", ")
     }
-    /// Whether the model assembles and inverts the far-field grand mobility.
+    /// Whether the model has a many-body far field (a mobility it inverts, or a resistance it forms).
     pub fn far_field(self) -> bool {
-        matches!(self, Model::Rpy | Model::RpyLubrication)
+        matches!(self, Model::Rpy | Model::RpyLubrication | Model::Multiblob(_))
     }
     /// Whether the model adds near-field pair corrections.
     pub fn near_field(self) -> bool {
         matches!(self, Model::RpyLubrication | Model::Lubrication)
+    }
+    /// Whether the mobility of this preset has a divergence (`kT div M != 0`), known before building it (the
+    /// memory plan); a built [`Hydrodynamics::has_divergence`] asks its parts and is the one that decides.
+    pub fn configuration_dependent(self) -> bool {
+        self.near_field() || matches!(self, Model::Multiblob(_))
     }
 }
 
@@ -153,7 +173,7 @@ pub struct Hydrodynamics {
     /// Whether `R` is factored (for the noise, or for schemes that solve with `R`).
     brownian: bool,
     /// The grand mobility inverted before the corrections (`None`: `R` starts from Stokes drag).
-    far_field: Option<Arc<dyn FarField>>,
+    far_field: Option<Far>,
     corrections: Corrections,
     /// The degrees of freedom: every vector the integrators pass is of their length.
     kinematics: Arc<crate::kinematics::Kinematics>,
@@ -186,7 +206,11 @@ impl Hydrodynamics {
             }
             _ => {}
         }
-        let far_field = model.far_field().then(|| Arc::new(far_field::Rpy) as Arc<dyn FarField>);
+        let far_field = match model {
+            Model::Rpy | Model::RpyLubrication => Some(Far::Mobility(Arc::new(far_field::Rpy))),
+            Model::Multiblob(shell) => Some(Far::Resistance(Arc::new(multiblob::Multiblob::new(shell)))),
+            _ => None,
+        };
         Hydrodynamics::build(model, system, brownian, lub, far_field, corrections)
     }
 
@@ -195,7 +219,7 @@ impl Hydrodynamics {
         system: &System,
         brownian: bool,
         lub: lubrication::LubricationParams,
-        far_field: Option<Arc<dyn FarField>>,
+        far_field: Option<Far>,
         corrections: Corrections,
     ) -> Self {
         let kinematics = system.kinematics.clone();
@@ -206,7 +230,8 @@ impl Hydrodynamics {
         let storage = match model {
             Model::None | Model::FreeDraining => Storage::Diagonal { r: vec![0.0; n] },
             _ => {
-                let factor_only = far_field.is_some() && corrections.is_empty() && !select;
+                let mobility_form = matches!(far_field, Some(Far::Mobility(_)));
+                let factor_only = mobility_form && corrections.is_empty() && !select;
                 let spheres = select.then(|| {
                     Box::new(SphereResistance {
                         r: Mat::zeros(n_spheres, n_spheres),
@@ -215,7 +240,7 @@ impl Hydrodynamics {
                     })
                 });
                 Storage::Dense(Box::new(DenseBuffers {
-                    mobility: if far_field.is_some() { Mat::zeros(n_spheres, n_spheres) } else { Mat::zeros(0, 0) },
+                    mobility: if mobility_form { Mat::zeros(n_spheres, n_spheres) } else { Mat::zeros(0, 0) },
                     resistance: Mat::zeros(n, n),
                     spheres,
                     resistance_formed: false,
@@ -257,14 +282,14 @@ impl Hydrodynamics {
 
     /// Replaces the far field of a model that has one (`rpy`, `rpy+lubrication`): e.g. a wall-corrected
     /// mobility; applies from the next [`update`](Self::update).
-    pub fn set_far_field(&mut self, far_field: Arc<dyn FarField>) {
+    pub fn set_far_field(&mut self, far_field: Far) {
         assert!(self.far_field.is_some(), "model {} has no far field to replace", self.model);
         self.far_field = Some(far_field);
     }
 
     /// The far field, if the model has one.
-    pub fn far_field(&self) -> Option<&dyn FarField> {
-        self.far_field.as_deref()
+    pub fn far_field(&self) -> Option<&Far> {
+        self.far_field.as_ref()
     }
 
     /// Whether `kT div M` is non-zero, so that schemes stepping over `tau` need a drift correction
@@ -291,6 +316,17 @@ impl Hydrodynamics {
             // M_inf (far field only), R, L_R (noise or solves), the shifted factor
             Model::RpyLubrication => 3 + factor_r as u64,
             Model::Lubrication => 2 + factor_r as u64,
+            // R, L_R, the shifted factor (the blob matrices: [`Hydrodynamics::far_field_bytes`])
+            Model::Multiblob(_) => 2 + factor_r as u64,
+        }
+    }
+
+    /// Bytes a model's far field holds beside the `6N x 6N` matrices, for `n` spheres (shared by the copies of
+    /// the hydrodynamics): the blob mobility and `K` of the multiblob model.
+    pub fn far_field_bytes(model: Model, n: usize) -> u64 {
+        match model {
+            Model::Multiblob(shell) => multiblob::Multiblob::bytes(shell, n),
+            _ => 0,
         }
     }
 
@@ -497,22 +533,28 @@ impl Hydrodynamics {
                     Some(s) => &mut s.r,
                     None => &mut b.resistance,
                 };
-                if let Some(far_field) = &self.far_field {
-                    far_field.assemble_lower(b.mobility.as_mut(), &system.state.positions, radii, mu);
-                    dense::cholesky(b.mobility.as_mut(), &mut b.stack)
-                        .map_err(|pivot| NotPositiveDefinite { matrix: "M_inf", pivot })?;
-                    b.shifted_dt = None;
-                    if b.factor_only {
-                        b.resistance_formed = false;
-                        return Ok(());
+                match &self.far_field {
+                    Some(Far::Resistance(far_field)) => {
+                        far_field.resistance_lower(target.as_mut(), &system.state.positions, radii, mu)?
                     }
-                    dense::spd_inverse(target.as_mut(), b.mobility.as_ref(), &mut b.stack);
-                } else {
-                    target.fill(0.0);
-                    for (i, a) in radii.iter().enumerate() {
-                        for k in 0..3 {
-                            target[(6 * i + k, 6 * i + k)] = stokes::drag(mu, *a);
-                            target[(6 * i + 3 + k, 6 * i + 3 + k)] = stokes::rotational_drag(mu, *a);
+                    Some(Far::Mobility(far_field)) => {
+                        far_field.assemble_lower(b.mobility.as_mut(), &system.state.positions, radii, mu);
+                        dense::cholesky(b.mobility.as_mut(), &mut b.stack)
+                            .map_err(|pivot| NotPositiveDefinite { matrix: "M_inf", pivot })?;
+                        b.shifted_dt = None;
+                        if b.factor_only {
+                            b.resistance_formed = false;
+                            return Ok(());
+                        }
+                        dense::spd_inverse(target.as_mut(), b.mobility.as_ref(), &mut b.stack);
+                    }
+                    None => {
+                        target.fill(0.0);
+                        for (i, a) in radii.iter().enumerate() {
+                            for k in 0..3 {
+                                target[(6 * i + k, 6 * i + k)] = stokes::drag(mu, *a);
+                                target[(6 * i + 3 + k, 6 * i + 3 + k)] = stokes::rotational_drag(mu, *a);
+                            }
                         }
                     }
                 }
@@ -765,7 +807,7 @@ mod tests {
         let mut rpy = Hydrodynamics::new(Model::Rpy, &system, true, Default::default());
         rpy.update(&system).expect("update");
         let r_rpy = lower(&mut rpy);
-        rpy.set_far_field(Arc::new(ThickRpy));
+        rpy.set_far_field(Far::Mobility(Arc::new(ThickRpy)));
         assert!(rpy.has_divergence());
         let mut copy = rpy.fresh(&system, true);
         for h in [&mut rpy, &mut copy] {

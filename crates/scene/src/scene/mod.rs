@@ -77,6 +77,10 @@ pub struct HydroSpec {
     /// fraction of its radius, default 0 (recompute every step). The error is first order in the
     /// distance (README, "Performance").
     pub reuse_distance: f64,
+    /// Blobs per sphere of `model = "multiblob"` (42, 162 or 642; default 42); the model holds the shell,
+    /// this keeps it in the resolved scene.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub blobs_per_sphere: Option<u64>,
 }
 
 /// `[integrator]`.
@@ -432,7 +436,7 @@ impl Scene {
         // free-sphere estimate; near-field hydrodynamics is stiffer (schemes measure lambda_max themselves)
         let tau_min = stokes::tau_min(&sys);
         let dt = self.integrator.dt;
-        if self.model().near_field() && self.fluid.temperature > 0.0 {
+        if self.model().configuration_dependent() && self.fluid.temperature > 0.0 {
             if self.hydrodynamics.reuse_distance > 0.0 {
                 w.push(format!(
                     "hydrodynamics.reuse_distance = {} holds R across steps in a Brownian near-field scene: the drift kT div M is lost and the equilibrium is biased; set 0",

@@ -5,6 +5,7 @@ use super::error::SceneError;
 use super::generate;
 use super::reader::Tab;
 use super::*;
+use dhd_core::hydro::multiblob::Shell;
 
 pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     let missing = |name: &str, hint: &str| {
@@ -134,8 +135,24 @@ fn read_hydro(root: &Tab) -> Result<HydroSpec, SceneError> {
     let lub = LubricationParams::default();
     let hydrodynamics = match root.table("hydrodynamics")? {
         Some(h) => {
-            let model = Model::parse(&h.str_or("model", "rpy")?)
+            let mut model = Model::parse(&h.str_or("model", "rpy")?)
                 .ok_or_else(|| h.error("model", format!("unknown model; use one of {}", Model::names())))?;
+            let blobs_per_sphere = match model {
+                Model::Multiblob(_) => {
+                    let n = h.u64_or("blobs_per_sphere", Shell::default().blobs() as u64)?;
+                    let shell = Shell::from_blobs(n as usize).ok_or_else(|| {
+                        h.error("blobs_per_sphere", "must be 42, 162 or 642 (a geodesic shell; 42 is within 1 % of converged for spheres apart)")
+                    })?;
+                    model = Model::Multiblob(shell);
+                    Some(n)
+                }
+                _ if h.raw("blobs_per_sphere").is_some() => {
+                    return Err(
+                        h.error("blobs_per_sphere", "applies to hydrodynamics.model = \"multiblob\" only; remove it")
+                    )
+                }
+                _ => None,
+            };
             let roughness = positive(
                 &h,
                 "roughness",
@@ -156,13 +173,14 @@ fn read_hydro(root: &Tab) -> Result<HydroSpec, SceneError> {
                 );
             }
             h.finish()?;
-            HydroSpec { model, roughness, lubrication_cutoff: cutoff, reuse_distance }
+            HydroSpec { model, roughness, lubrication_cutoff: cutoff, reuse_distance, blobs_per_sphere }
         }
         None => HydroSpec {
             model: Model::Rpy,
             roughness: lub.roughness,
             lubrication_cutoff: lub.cutoff,
             reuse_distance: 0.0,
+            blobs_per_sphere: None,
         },
     };
     Ok(hydrodynamics)

@@ -47,6 +47,20 @@ fn base_scene_is_valid_and_round_trips() {
     assert_eq!(s, again);
 }
 
+/// `multiblob` carries its shell: 42 blobs by default, 162 when asked, kept by the resolved scene.
+#[test]
+fn multiblob_shells_round_trip() {
+    use dhd_core::hydro::{multiblob::Shell, Model};
+    let default =
+        Scene::parse(&BASE.replace("model = \"rpy\"", "model = \"multiblob\""), "scene.toml", &[]).expect("valid");
+    assert_eq!(default.model(), Model::Multiblob(Shell::B42));
+    let text = BASE.replace("model = \"rpy\"", "model = \"multiblob\"\nblobs_per_sphere = 162");
+    let s = Scene::parse(&text, "scene.toml", &[]).expect("valid");
+    assert_eq!(s.model(), Model::Multiblob(Shell::B162));
+    let again = Scene::parse(&s.to_toml(), "resolved.toml", &[]).expect("resolved scene parses");
+    assert_eq!(s, again);
+}
+
 #[test]
 fn overrides_apply() {
     let sets = [
@@ -89,6 +103,8 @@ fn bad_scenes_give_one_line_errors() {
     let neg_temp = BASE.replace("temperature = 298.15", "temperature = -3.0");
     let zero_every = BASE.replace("every = 5", "every = 0");
     let no_pos = BASE.replacen("position = [0.0, 0.0, 0.0]\n", "", 1);
+    let blobs = BASE.replace("model = \"rpy\"", "model = \"multiblob\"\nblobs_per_sphere = 100");
+    let blobs_rpy = BASE.replace("model = \"rpy\"", "model = \"rpy\"\nblobs_per_sphere = 42");
     let cases: Vec<(&str, &str, Vec<&str>, Vec<&str>)> = vec![
         ("missing viscosity", &no_visc, vec![], vec!["fluid.viscosity", "missing", "Pa s"]),
         ("negative radius", &neg_r, vec![], vec!["particles.0.radius", "-0.000001", "positive"]),
@@ -113,6 +129,8 @@ fn bad_scenes_give_one_line_errors() {
         ("negative temperature", &neg_temp, vec![], vec!["fluid.temperature", "zero or positive"]),
         ("zero output interval", &zero_every, vec![], vec!["output.every", "at least 1"]),
         ("missing position", &no_pos, vec![], vec!["particles.0.position", "missing"]),
+        ("odd shell", &blobs, vec![], vec!["hydrodynamics.blobs_per_sphere", "100", "42, 162 or 642"]),
+        ("blobs without multiblob", &blobs_rpy, vec![], vec!["hydrodynamics.blobs_per_sphere", "multiblob\" only"]),
         (
             "--set unknown key",
             BASE,
