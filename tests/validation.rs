@@ -56,6 +56,11 @@ fn three_spheres() {
 }
 
 #[test]
+fn clusters() {
+    case("clusters");
+}
+
+#[test]
 fn contact() {
     case("contact");
 }

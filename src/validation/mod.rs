@@ -2,6 +2,7 @@
 //! (docs/physics.md §8), with a tolerance derived from the method's error. The base scenes live in
 //! `validation/*.toml` at the top of the repository and are compiled in.
 
+mod clusters;
 mod contact;
 mod coupled;
 mod drag;
@@ -87,7 +88,7 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 13] = [
+pub const CASES: [(&str, &str, CaseFn); 14] = [
     (
         "stokes_drag",
         "terminal velocity, angular velocity and settling of one sphere; discrete relaxation",
@@ -140,6 +141,11 @@ pub const CASES: [(&str, &str, CaseFn); 13] = [
         "three_spheres",
         "three settling spheres: symmetry, and rpy vs rpy+lubrication vs lubrication",
         nearfield::three_spheres,
+    ),
+    (
+        "clusters",
+        "multiblob doublets against Stimson-Jeffery and Jeffrey-Onishi; touching chains: rpy, rpy+lubrication, multiblob",
+        clusters::clusters,
     ),
 ];
 

@@ -1,0 +1,141 @@
+//! Clusters of touching spheres (docs/physics.md §2.2, docs/validation.md, `clusters`): the drag of
+//! rigidly translating doublets and straight chains, where the force-torque-level models are known to be off.
+//!
+//! The multiblob model is checked against the exact two-sphere solution (Stimson & Jeffery's bispherical
+//! series along the line of centres; the Jeffrey-Onishi series of §3 across it). For chains, where no closed
+//! form exists, the reference is the multiblob model extrapolated in the shell resolution: its error falls as
+//! `1/n_b` (the blob spacing squared), so `f_inf = (162 f_162 - 42 f_42) / 120`. The extrapolation is checked on
+//! the doublets, where the exact answer is known.
+
+use super::nearfield::stimson_jeffery;
+use super::{Check, Effort, Report};
+use crate::hydro::lubrication::{exact_pair, ScalarCache};
+use crate::hydro::multiblob::Shell;
+use crate::hydro::{Hydrodynamics, Model};
+use crate::system::{Fluid, Particle, System};
+use nalgebra::Vector3;
+use std::f64::consts::PI;
+use std::path::Path;
+
+const MU: f64 = 1e-3;
+const A: f64 = 1e-6;
+
+/// Drag per sphere, in units of `6 pi mu a U`, of spheres at `positions` translating rigidly (no rotation)
+/// along `axis` with `model`: `sum_i (R U)_i . axis / (N 6 pi mu a U)`.
+pub fn rigid_drag(model: Model, positions: &[Vector3<f64>], axis: usize) -> f64 {
+    let fluid = Fluid { viscosity: MU, density: 1000.0, temperature: 0.0 };
+    let n = positions.len();
+    let system = System::at_rest(fluid, vec![Particle::sphere(A, 1000.0); n], positions.to_vec());
+    let mut hydro = Hydrodynamics::new(model, &system, false, Default::default());
+    hydro.update(&system).expect("a rigid cluster's resistance is positive definite");
+    let mut u = vec![0.0; 6 * n];
+    for i in 0..n {
+        u[6 * i + axis] = 1.0;
+    }
+    let mut f = vec![0.0; 6 * n];
+    hydro.resistance_mul(&u, &mut f);
+    (0..n).map(|i| f[6 * i + axis]).sum::<f64>() / (n as f64 * 6.0 * PI * MU * A)
+}
+
+/// `count` touching spheres in a line along x.
+pub fn chain(count: usize) -> Vec<Vector3<f64>> {
+    (0..count).map(|i| Vector3::new(2.0 * A * i as f64, 0.0, 0.0)).collect()
+}
+
+/// The multiblob drags at 42 and 162 blobs and their extrapolation to an infinitely fine shell.
+fn multiblob(positions: &[Vector3<f64>], axis: usize) -> [f64; 3] {
+    let f42 = rigid_drag(Model::Multiblob(Shell::B42), positions, axis);
+    let f162 = rigid_drag(Model::Multiblob(Shell::B162), positions, axis);
+    [f42, f162, (162.0 * f162 - 42.0 * f42) / 120.0]
+}
+
+pub fn clusters(effort: Effort, _out: Option<&Path>) -> Report {
+    let mut rep = Report::new("clusters");
+    let cache = ScalarCache::default();
+    // doublets: exact along (two series) and across (Jeffrey-Onishi) the line of centres
+    for r in [2.05, 2.5, 4.0] {
+        let x = [Vector3::zeros(), Vector3::new(r * A, 0.0, 0.0)];
+        let s = exact_pair(&cache, 1.0, 1.0, &Vector3::new(r, 0.0, 0.0), r - 2.0, 1.0);
+        let norm = 6.0 * PI;
+        let exact = [(s[(0, 0)] + s[(0, 6)]) / norm, (s[(1, 1)] + s[(1, 7)]) / norm];
+        if r > 2.0 {
+            rep.checks.push(Check::new(
+                format!("doublet r = {r} a along: Jeffrey-Onishi series against Stimson-Jeffery"),
+                stimson_jeffery(r),
+                exact[0],
+                1e-4,
+                "series truncation of the resistance functions (1e-4 near contact, §3)",
+            ));
+        }
+        for (axis, name) in [(0, "along"), (1, "across")] {
+            let [f42, f162, extrapolated] = multiblob(&x, axis);
+            rep.checks.push(Check::new(
+                format!("doublet r = {r} a {name}: multiblob 42"),
+                exact[axis],
+                f42,
+                5e-3,
+                "target of 0.5 % at 42 blobs (issue #13)",
+            ));
+            rep.checks.push(Check::new(
+                format!("doublet r = {r} a {name}: multiblob 162"),
+                exact[axis],
+                f162,
+                (f42 / exact[axis] - 1.0).abs(),
+                "must improve on 42 blobs",
+            ));
+            rep.checks.push(Check::new(
+                format!("doublet r = {r} a {name}: multiblob extrapolated"),
+                exact[axis],
+                extrapolated,
+                (f162 / exact[axis] - 1.0).abs().max(2e-4),
+                "must improve on 162 blobs (or be within 2e-4: the series' own accuracy)",
+            ));
+        }
+    }
+    // chains: the force-torque-level models against the extrapolated multiblob reference
+    let counts: &[usize] = if effort == Effort::Quick { &[3] } else { &[3, 5, 10] };
+    let mut table = vec![
+        "| chain | direction | rpy | rpy+lubrication | multiblob 42 | multiblob 162 | reference (extrapolated) |"
+            .to_string(),
+        "|---|---|---|---|---|---|---|".to_string(),
+    ];
+    for &n in counts {
+        let x = chain(n);
+        for (axis, name) in [(0, "along"), (1, "across")] {
+            let [f42, f162, reference] = multiblob(&x, axis);
+            let rpy = rigid_drag(Model::Rpy, &x, axis);
+            let lub = rigid_drag(Model::RpyLubrication, &x, axis);
+            rep.checks.push(Check::new(
+                format!("chain of {n} {name}: multiblob 42 against the extrapolated reference"),
+                reference,
+                f42,
+                5e-3,
+                "target of 0.5 % at 42 blobs (issue #13)",
+            ));
+            if axis == 0 {
+                // the documented defect that stresslet-level Stokesian dynamics removes (issue #13)
+                rep.checks.push(Check::at_least(
+                    format!("chain of {n} along: rpy+lubrication overshoots the drag (negative case)"),
+                    0.03,
+                    lub / reference - 1.0,
+                    "force-torque-level SD with pairwise corrections overshoots touching chains by 5-20 % \
+                     (Durlofsky, Brady & Bossis 1987): must stay visible",
+                ));
+            }
+            let err = |f: f64| format!("{f:.4} ({:+.1} %)", 100.0 * (f / reference - 1.0));
+            table.push(format!(
+                "| {n} | {name} | {} | {} | {} | {} | {reference:.4} |",
+                err(rpy),
+                err(lub),
+                err(f42),
+                err(f162)
+            ));
+        }
+    }
+    rep.notes.push(format!(
+        "Drag per sphere of rigidly translating straight chains of touching spheres, in units of 6 pi mu a U \
+         (error against the extrapolated multiblob reference):\n\n{}",
+        table.join("\n")
+    ));
+    rep
+}
