@@ -50,7 +50,9 @@ impl Scalars {
 /// Names of the scalars in [`Scalars::to_array`] order.
 pub const NAMES: [&str; 10] = ["XA11", "XA12", "YA11", "YA12", "YB11", "YB12", "XC11", "XC12", "YC11", "YC12"];
 
-/// The lambda-independent coefficient tables, computed once (0.8 s on 2 cores).
+/// The lambda-independent coefficient tables of the recurrences. Computing them takes about 1.1 s on 2 cores
+/// (O(ORDER^4)); they are committed in `coefficients.bin`, generated from [`Tables::compute`] and checked
+/// against it bit for bit by a test, so that a near-field run starts at once.
 pub struct Tables {
     xa: Series,
     ya: Series,
@@ -60,16 +62,61 @@ pub struct Tables {
     yc: Series,
 }
 
-pub fn tables() -> &'static Tables {
-    static T: OnceLock<Tables> = OnceLock::new();
-    T.get_or_init(|| {
+/// The committed tables: a header (`MAGIC`, then `ORDER` as a little-endian u64) and the coefficients `c[k][q]`,
+/// `k = 0..=ORDER`, `q = 0..=k`, of X^A, Y^A, Y^B, X^C_11, X^C_12 and Y^C as little-endian f64.
+const COMMITTED: &[u8] = include_bytes!("coefficients.bin");
+const MAGIC: &[u8; 8] = b"dhd-2b\0\x01";
+
+impl Tables {
+    /// From the recurrences (docs/physics.md §3).
+    pub fn compute() -> Tables {
         // the four recurrences are independent: compute them side by side
         let ((xa, (ya, yb)), ((xc11, xc12), yc)) = rayon::join(
             || rayon::join(|| recurrence::xa(ORDER), || recurrence::ya_yb(ORDER)),
             || rayon::join(|| recurrence::xc(ORDER), || recurrence::yc(ORDER)),
         );
         Tables { xa, ya, yb, xc11, xc12, yc }
-    })
+    }
+
+    fn series(&self) -> [&Series; 6] {
+        [&self.xa, &self.ya, &self.yb, &self.xc11, &self.xc12, &self.yc]
+    }
+
+    /// The committed form (see [`COMMITTED`]).
+    pub fn encode(&self) -> Vec<u8> {
+        let mut out = MAGIC.to_vec();
+        out.extend_from_slice(&(ORDER as u64).to_le_bytes());
+        for s in self.series() {
+            for row in &s.c {
+                row.iter().for_each(|c| out.extend_from_slice(&c.to_le_bytes()));
+            }
+        }
+        out
+    }
+
+    /// Reads [`encode`](Self::encode)'s form; `None` if the header, the order or the length differ.
+    pub fn decode(bytes: &[u8]) -> Option<Tables> {
+        let per_series = (ORDER + 1) * (ORDER + 2) / 2;
+        if bytes.len() != 16 + 6 * 8 * per_series
+            || &bytes[..8] != MAGIC
+            || bytes[8..16] != (ORDER as u64).to_le_bytes()
+        {
+            return None;
+        }
+        let mut values = bytes[16..].chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().expect("8 bytes")));
+        let mut series = |odd_lambda: bool| Series {
+            c: (0..=ORDER).map(|k| values.by_ref().take(k + 1).collect()).collect(),
+            odd_lambda,
+        };
+        let (xa, ya, yb, xc11, xc12) = (series(false), series(false), series(false), series(false), series(false));
+        Some(Tables { xa, ya, yb, xc11, xc12, yc: series(true) })
+    }
+}
+
+/// The tables: the committed ones, or (if that file does not match this build's order) from the recurrences.
+pub fn tables() -> &'static Tables {
+    static T: OnceLock<Tables> = OnceLock::new();
+    T.get_or_init(|| Tables::decode(COMMITTED).unwrap_or_else(Tables::compute))
 }
 
 /// Near-contact coefficients of (B1, B2, B3) for each scalar, Kim & Karrila scaling (docs/physics.md §3.1).
@@ -251,5 +298,24 @@ impl AtRatio {
     /// Size of the last remainder coefficients, a bound on the truncation error at contact.
     pub fn tail(&self) -> [f64; 10] {
         std::array::from_fn(|f| self.rem[f][ORDER - 1].abs().max(self.rem[f][ORDER].abs()) * ORDER as f64 / 2.0)
+    }
+}
+
+#[cfg(test)]
+mod committed {
+    use super::*;
+
+    /// The committed coefficients are the recurrences' output, bit for bit. After a change to the
+    /// recurrences or to `ORDER`, regenerate them with
+    /// `DHD_WRITE_COEFFICIENTS=1 cargo test --release -p dhd-core committed_coefficients`.
+    #[test]
+    fn committed_coefficients_are_the_recurrences() {
+        let computed = Tables::compute().encode();
+        if std::env::var_os("DHD_WRITE_COEFFICIENTS").is_some() {
+            let path = concat!(env!("CARGO_MANIFEST_DIR"), "/src/hydro/twobody/coefficients.bin");
+            std::fs::write(path, &computed).expect("write coefficients.bin");
+        }
+        assert!(Tables::decode(COMMITTED).is_some(), "coefficients.bin is not for ORDER = {ORDER}; regenerate it");
+        assert!(computed == COMMITTED, "coefficients.bin differs from the recurrences; regenerate it");
     }
 }
