@@ -125,10 +125,14 @@ fn dense_steps_do_not_allocate() {
 }
 
 #[test]
-fn near_field_and_contact_steps_do_not_allocate() {
+fn near_field_contact_and_multiblob_steps_do_not_allocate() {
     for (model, contact) in [(Model::RpyLubrication, false), (Model::RpyLubrication, true), (Model::FreeDraining, true)]
     {
         let (allocs, bytes) = count_with(model, "drag-implicit", 80, 298.15, 5, contact, 2);
         assert_eq!(allocs, 0, "{model:?} contact {contact}: {allocs} allocations ({bytes} bytes) in 5 steps");
     }
+    // the multiblob model forms R in buffers it keeps (8 spheres: a 1008 x 1008 blob mobility)
+    let model = Model::Multiblob(dhd::hydro::multiblob::Shell::B42);
+    let (allocs, bytes) = count_with(model, "drag-implicit", 8, 298.15, 3, false, 2);
+    assert_eq!(allocs, 0, "multiblob: {allocs} allocations ({bytes} bytes) in 3 steps");
 }

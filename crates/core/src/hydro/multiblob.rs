@@ -97,12 +97,14 @@ struct Work {
     mobility: Mat<f64>,
     /// `K` (`3 B x 6 N`), then `L^-1 K`.
     k: Mat<f64>,
+    /// Blob centres and radii.
+    blobs: Vec<(Vector3<f64>, f64)>,
     stack: Option<MemBuffer>,
 }
 
 impl Default for Work {
     fn default() -> Self {
-        Work { mobility: Mat::zeros(0, 0), k: Mat::zeros(0, 0), stack: None }
+        Work { mobility: Mat::zeros(0, 0), k: Mat::zeros(0, 0), blobs: Vec::new(), stack: None }
     }
 }
 
@@ -175,20 +177,19 @@ impl Multiblob {
         8 * (b * b + b * 6 * n as u64)
     }
 
+    /// The blobs of every sphere into `blobs`, and the lower triangle of their mobility into `m`.
     fn assemble(
         &self,
         m: &mut Mat<f64>,
+        blobs: &mut Vec<(Vector3<f64>, f64)>,
         positions: &[Vector3<f64>],
         radii: &[f64],
         mu: f64,
-    ) -> Vec<(Vector3<f64>, f64)> {
-        let blobs: Vec<(Vector3<f64>, f64)> = positions
-            .iter()
-            .zip(radii)
-            .flat_map(|(x, &a)| {
-                self.directions.iter().map(move |d| (x + d * (a * self.shell_radius), a * self.blob_radius))
-            })
-            .collect();
+    ) {
+        blobs.clear();
+        blobs.extend(positions.iter().zip(radii).flat_map(|(x, &a)| {
+            self.directions.iter().map(move |d| (x + d * (a * self.shell_radius), a * self.blob_radius))
+        }));
         let nb = blobs.len();
         for q in 0..nb {
             let (xq, bq) = blobs[q];
@@ -212,7 +213,6 @@ impl Multiblob {
                 }
             }
         }
-        blobs
     }
 }
 
@@ -237,7 +237,7 @@ impl FarResistance for Multiblob {
             w.k = Mat::zeros(nb, 6 * n);
             w.stack = Some(dense::scratch(nb));
         }
-        let blobs = self.assemble(&mut w.mobility, positions, radii, mu);
+        self.assemble(&mut w.mobility, &mut w.blobs, positions, radii, mu);
         let stack = w.stack.as_mut().expect("sized above");
         dense::cholesky(w.mobility.as_mut(), stack).map_err(|pivot| NotPositiveDefinite {
             matrix: "M_blob",
@@ -245,7 +245,7 @@ impl FarResistance for Multiblob {
         })?;
         // K: u_blob = U_i - [r]x W_i, r from the centre of sphere i to the blob
         w.k.fill(0.0);
-        for (p, (x, _)) in blobs.iter().enumerate() {
+        for (p, (x, _)) in w.blobs.iter().enumerate() {
             let i = p / self.directions.len();
             let arm = -cross_matrix(&(x - positions[i]));
             for k in 0..3 {
@@ -353,6 +353,28 @@ mod tests {
             // target for 42 blobs is 0.5 %
             assert!(errors[0] < 5e-3, "({ai}, {aj}, gap {gap}): 42 blobs off by {:.2e}", errors[0]);
             assert!(errors[1] < errors[0], "({ai}, {aj}, gap {gap}): errors {errors:?} do not fall with refinement");
+        }
+    }
+
+    /// Every scheme runs Brownian steps with the model; it is configuration dependent, so the schemes
+    /// that step over `tau` build their drift corrections.
+    #[test]
+    fn every_scheme_steps_with_multiblob() {
+        use crate::integrate::Scheme;
+        use crate::simulation::Simulation;
+        use crate::system::{Fluid, Particle, System};
+        let fluid = Fluid { viscosity: 1e-3, density: 1000.0, temperature: 298.15 };
+        let x = vec![Vector3::zeros(), Vector3::new(2.2e-6, 0.0, 0.0), Vector3::new(1.1e-6, 2.0e-6, 0.0)];
+        for scheme in Scheme::ALL {
+            let system = System::at_rest(fluid.clone(), vec![Particle::sphere(1e-6, 1050.0); 3], x.clone());
+            let model = crate::hydro::Model::Multiblob(Shell::B42);
+            // explicit needs dt below 2 tau_min (7e-8 s); the others take dt > tau
+            let dt = if scheme == Scheme::Explicit { 1e-8 } else { 1e-6 };
+            let mut sim = Simulation::new(system, model, Default::default(), Vec::new(), scheme.build(), dt, 3);
+            assert!(sim.hydro.has_divergence());
+            for _ in 0..3 {
+                sim.step().unwrap_or_else(|e| panic!("{scheme}: {e}"));
+            }
         }
     }
 }
