@@ -401,6 +401,57 @@ pub fn lubrication_table(rows: &[LubricationRow], phi: f64) -> String {
     s
 }
 
+/// One Brownian drag-implicit step of `multiblob` against `rpy+lubrication` on the same lattice.
+#[derive(Clone, Debug)]
+pub struct MultiblobRow {
+    pub n: usize,
+    pub blobs: usize,
+    pub multiblob: f64,
+    pub lubrication: f64,
+    /// GFLOP/s of the step counted as its blob Cholesky factorisations alone, `(3 N n_b)^3 / 3` each, two
+    /// per step (the midpoint's update).
+    pub gflops: f64,
+}
+
+/// Times the step of both models at `n` spheres (`shell` blobs per sphere).
+pub fn measure_multiblob(n: usize, shell: crate::hydro::multiblob::Shell) -> MultiblobRow {
+    let time = |model: Model| {
+        let sys = lattice_system(n, 298.15);
+        let forces = forces::for_system(&sys);
+        let mut sim = Simulation::new(sys, model, Default::default(), forces, Scheme::DragImplicit.build(), 1e-6, 1);
+        sim.step().expect("benchmark step");
+        best(2, || sim.step().expect("benchmark step"))
+    };
+    let multiblob = time(Model::Multiblob(shell));
+    let lubrication = time(Model::RpyLubrication);
+    let b = (3 * n * shell.blobs()) as f64;
+    MultiblobRow { n, blobs: shell.blobs(), multiblob, lubrication, gflops: 2.0 * b.powi(3) / 3.0 / multiblob / 1e9 }
+}
+
+pub fn multiblob_table(rows: &[MultiblobRow], peak: f64) -> String {
+    let mut s = format!(
+        "Multiblob against rpy+lubrication: one Brownian drag-implicit step (with the midpoint: two hydrodynamic \
+         updates) on the lattice of spacing 3 radii. GFLOP/s counts only the two blob Cholesky factorisations, \
+         against the matmul peak {peak:.1} GFLOP/s.\n\n\
+         | N | blobs per sphere | blob matrix | multiblob step (s) | rpy+lubrication step (s) | ratio | GFLOP/s (% of peak) |\n\
+         |---|---|---|---|---|---|---|\n"
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "| {} | {} | {} | {:.3e} | {:.3e} | {:.0} | {:.1} ({:.0} %) |\n",
+            r.n,
+            r.blobs,
+            3 * r.n * r.blobs,
+            r.multiblob,
+            r.lubrication,
+            r.multiblob / r.lubrication,
+            r.gflops,
+            100.0 * r.gflops / peak
+        ));
+    }
+    s
+}
+
 /// Reusing the hydrodynamics across steps (`hydrodynamics.reuse_distance`): cost and error.
 #[derive(Clone, Debug)]
 pub struct ReuseRow {

@@ -221,6 +221,13 @@ fn cmd_bench(sizes: &[usize], out: &Path) -> Result<(), String> {
         t.push('\n');
         t.push_str(&bench::lubrication_table(&lub, phi));
     }
+    let mut blob_rows = Vec::new();
+    for n in [10, 20, 40] {
+        eprintln!("multiblob, N = {n}...");
+        blob_rows.push(bench::measure_multiblob(n, dhd::hydro::multiblob::Shell::B42));
+    }
+    t.push('\n');
+    t.push_str(&bench::multiblob_table(&blob_rows, peak));
     let nr = 100.min(*sizes.iter().max().unwrap_or(&100));
     eprintln!("reuse across steps, N = {nr}...");
     t.push('\n');
