@@ -37,6 +37,40 @@ pub fn rigid_drag(model: Model, positions: &[Vector3<f64>], axis: usize) -> f64 
     (0..n).map(|i| f[6 * i + axis]).sum::<f64>() / (n as f64 * 6.0 * PI * MU * A)
 }
 
+/// Mean settling velocity, in units of the isolated sphere's, of free spheres at `positions` under equal
+/// forces along `axis` with `model` (`U = R^-1 F`, rotations free).
+pub fn free_settling(model: Model, positions: &[Vector3<f64>], axis: usize) -> f64 {
+    let fluid = Fluid { viscosity: MU, density: 1000.0, temperature: 0.0 };
+    let n = positions.len();
+    let system = System::at_rest(fluid, vec![Particle::sphere(A, 1000.0); n], positions.to_vec());
+    let mut hydro = Hydrodynamics::new(model, &system, true, Default::default());
+    hydro.update(&system).expect("a cluster's resistance is positive definite");
+    let zeta = 6.0 * PI * MU * A;
+    let mut u = vec![0.0; 6 * n];
+    for i in 0..n {
+        u[6 * i + axis] = zeta; // F = zeta: the isolated sphere's velocity is 1
+    }
+    hydro.solve_resistance(&mut u);
+    (0..n).map(|i| u[6 * i + axis]).sum::<f64>() / n as f64
+}
+
+/// `count` spheres placed at random (seeded) in a ball whose volume fraction they fill to `phi`, no two
+/// centres closer than `2.1 a` (gaps of at least a tenth of a radius, which the shells resolve).
+pub fn random_cluster(count: usize, phi: f64, seed: u64) -> Vec<Vector3<f64>> {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let radius = A * (count as f64 / phi).cbrt();
+    let mut x: Vec<Vector3<f64>> = Vec::new();
+    while x.len() < count {
+        let p = Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+        let p = p * (radius - A);
+        if p.norm() <= radius - A && x.iter().all(|q| (q - p).norm() >= 2.1 * A) {
+            x.push(p);
+        }
+    }
+    x
+}
+
 /// `count` touching spheres in a line along x.
 pub fn chain(count: usize) -> Vec<Vector3<f64>> {
     (0..count).map(|i| Vector3::new(2.0 * A * i as f64, 0.0, 0.0)).collect()
@@ -132,6 +166,31 @@ pub fn clusters(effort: Effort, _out: Option<&Path>) -> Report {
             ));
         }
     }
+    // a random cluster of free spheres settling under equal forces: the aggregate case of issue #13
+    let count = if effort == Effort::Quick { 10 } else { 20 };
+    let x = random_cluster(count, 0.15, 7);
+    let f42 = free_settling(Model::Multiblob(Shell::B42), &x, 2);
+    let f162 = free_settling(Model::Multiblob(Shell::B162), &x, 2);
+    let reference = (162.0 * f162 - 42.0 * f42) / 120.0;
+    let rpy = free_settling(Model::Rpy, &x, 2);
+    let lub = free_settling(Model::RpyLubrication, &x, 2);
+    rep.checks.push(Check::new(
+        format!("random cluster of {count} (phi 0.15) settling: multiblob 42 against the extrapolated reference"),
+        reference,
+        f42,
+        5e-3,
+        "target of 0.5 % at 42 blobs (issue #13)",
+    ));
+    let pct = |f: f64| format!("{f:.4} ({:+.1} %)", 100.0 * (f / reference - 1.0));
+    rep.notes.push(format!(
+        "Random cluster of {count} free spheres (volume fraction 0.15, gaps >= 0.1 a, seed 7) settling under equal \
+         forces, mean velocity over the isolated sphere's: rpy {}, rpy+lubrication {}, multiblob 42 {}, \
+         multiblob 162 {}, reference (extrapolated) {reference:.4}",
+        pct(rpy),
+        pct(lub),
+        pct(f42),
+        pct(f162)
+    ));
     rep.notes.push(format!(
         "Drag per sphere of rigidly translating straight chains of touching spheres, in units of 6 pi mu a U \
          (error against the extrapolated multiblob reference):\n\n{}",
