@@ -53,7 +53,7 @@ pub fn plan(scene: &Scene) -> Vec<String> {
     let scheme = scene.integrator.scheme.build();
     if scene.fluid.temperature == 0.0 {
         p.push("temperature = 0: no Brownian force, no factor of R".into());
-    } else if model.configuration_dependent() {
+    } else if model.near_field() {
         match scheme.drift_method() {
             None => p.push("drift kT div M (docs/physics.md §5.5): none needed (the scheme resolves tau)".into()),
             Some(m) if scene.integrator.drift_correction => {
@@ -87,7 +87,7 @@ pub fn matrix_bytes(scene: &Scene) -> u64 {
     let brownian = scene.fluid.temperature > 0.0;
     let fixed = scene.particles.iter().any(|p| p.fixed);
     let mut count = Hydrodynamics::dense_matrices(model, brownian || scheme.solves_with_resistance(), fixed);
-    if model.configuration_dependent() && brownian && scene.integrator.drift_correction {
+    if model.near_field() && brownian && scene.integrator.drift_correction {
         if let Some(m) = scheme.drift_method() {
             count += m.copies as u64 * Hydrodynamics::dense_matrices(model, m.copies_factor_r, fixed);
         }

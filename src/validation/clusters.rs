@@ -7,10 +7,10 @@
 //! `1/n_b` (the blob spacing squared), so `f_inf = (162 f_162 - 42 f_42) / 120`. The extrapolation is checked on
 //! the doublets, where the exact answer is known.
 
-use super::nearfield::stimson_jeffery;
+use super::nearfield::{brenner, stimson_jeffery};
 use super::{Check, Effort, Report};
 use crate::hydro::lubrication::{exact_pair, ScalarCache};
-use crate::hydro::multiblob::Shell;
+use crate::hydro::multiblob::{Multiblob, Shell};
 use crate::hydro::{Hydrodynamics, Model};
 use crate::system::{Fluid, Particle, System};
 use nalgebra::Vector3;
@@ -35,6 +35,20 @@ pub fn rigid_drag(model: Model, positions: &[Vector3<f64>], axis: usize) -> f64 
     let mut f = vec![0.0; 6 * n];
     hydro.resistance_mul(&u, &mut f);
     (0..n).map(|i| f[6 * i + axis]).sum::<f64>() / (n as f64 * 6.0 * PI * MU * A)
+}
+
+/// Force on sphere 0, in units of `6 pi mu a U`, when two spheres at `positions` approach each other along x
+/// with velocities `+U` and `-U` (the squeeze flow), with `model`.
+pub fn squeeze_drag(model: Model, positions: &[Vector3<f64>]) -> f64 {
+    let fluid = Fluid { viscosity: MU, density: 1000.0, temperature: 0.0 };
+    let system = System::at_rest(fluid, vec![Particle::sphere(A, 1000.0); 2], positions.to_vec());
+    let mut hydro = Hydrodynamics::new(model, &system, false, Default::default());
+    hydro.update(&system).expect("a pair's resistance is positive definite");
+    let mut u = vec![0.0; 12];
+    (u[0], u[6]) = (1.0, -1.0);
+    let mut f = vec![0.0; 12];
+    hydro.resistance_mul(&u, &mut f);
+    f[0] / (6.0 * PI * MU * A)
 }
 
 /// Mean settling velocity, in units of the isolated sphere's, of free spheres at `positions` under equal
@@ -76,10 +90,37 @@ pub fn chain(count: usize) -> Vec<Vector3<f64>> {
     (0..count).map(|i| Vector3::new(2.0 * A * i as f64, 0.0, 0.0)).collect()
 }
 
-/// The multiblob drags at 42 and 162 blobs and their extrapolation to an infinitely fine shell.
-fn multiblob(positions: &[Vector3<f64>], axis: usize) -> [f64; 3] {
-    let f42 = rigid_drag(Model::Multiblob(Shell::B42), positions, axis);
-    let f162 = rigid_drag(Model::Multiblob(Shell::B162), positions, axis);
+/// [`rigid_drag`] of the bare shells of blobs (the multiblob far field without its near-field correction).
+pub fn shells_drag(shell: Shell, positions: &[Vector3<f64>], axis: usize) -> f64 {
+    use crate::hydro::FarResistance;
+    let n = positions.len();
+    let mut r = faer::Mat::<f64>::zeros(6 * n, 6 * n);
+    Multiblob::new(shell).resistance_lower(r.as_mut(), positions, &vec![A; n], MU).expect("shells are spd");
+    let mut u = vec![0.0; 6 * n];
+    (0..n).for_each(|i| u[6 * i + axis] = 1.0);
+    let mut f = vec![0.0; 6 * n];
+    crate::dense::symmetric_lower_mul(r.as_ref(), &u, &mut f);
+    (0..n).map(|i| f[6 * i + axis]).sum::<f64>() / (n as f64 * 6.0 * PI * MU * A)
+}
+
+/// [`free_settling`] of the bare shells.
+pub fn shells_settling(shell: Shell, positions: &[Vector3<f64>], axis: usize) -> f64 {
+    use crate::hydro::FarResistance;
+    use faer::prelude::Solve;
+    let n = positions.len();
+    let mut r = faer::Mat::<f64>::zeros(6 * n, 6 * n);
+    Multiblob::new(shell).resistance_lower(r.as_mut(), positions, &vec![A; n], MU).expect("shells are spd");
+    let llt = crate::dense::symmetrized(r.as_ref()).llt(faer::Side::Lower).expect("shells are spd");
+    let mut f = faer::Mat::<f64>::zeros(6 * n, 1);
+    (0..n).for_each(|i| f[(6 * i + axis, 0)] = 6.0 * PI * MU * A);
+    let u = llt.solve(&f);
+    (0..n).map(|i| u[(6 * i + axis, 0)]).sum::<f64>() / n as f64
+}
+
+/// The bare shells' drags at 42 and 162 blobs and their extrapolation to an infinitely fine shell.
+fn shells(positions: &[Vector3<f64>], axis: usize) -> [f64; 3] {
+    let f42 = shells_drag(Shell::B42, positions, axis);
+    let f162 = shells_drag(Shell::B162, positions, axis);
     [f42, f162, (162.0 * f162 - 42.0 * f42) / 120.0]
 }
 
@@ -87,9 +128,10 @@ pub fn clusters(effort: Effort, _out: Option<&Path>) -> Report {
     let mut rep = Report::new("clusters");
     let cache = ScalarCache::default();
     // doublets: exact along (two series) and across (Jeffrey-Onishi) the line of centres
-    for r in [2.05, 2.5, 4.0] {
+    for r in [2.0, 2.05, 2.5, 4.0] {
         let x = [Vector3::zeros(), Vector3::new(r * A, 0.0, 0.0)];
-        let s = exact_pair(&cache, 1.0, 1.0, &Vector3::new(r, 0.0, 0.0), r - 2.0, 1.0);
+        // the gap floored at the default roughness, as the models do
+        let s = exact_pair(&cache, 1.0, 1.0, &Vector3::new(r, 0.0, 0.0), (r - 2.0).max(1e-3), 1.0);
         let norm = 6.0 * PI;
         let exact = [(s[(0, 0)] + s[(0, 6)]) / norm, (s[(1, 1)] + s[(1, 7)]) / norm];
         if r > 2.0 {
@@ -101,24 +143,42 @@ pub fn clusters(effort: Effort, _out: Option<&Path>) -> Report {
                 "series truncation of the resistance functions (1e-4 near contact, §3)",
             ));
         }
-        for (axis, name) in [(0, "along"), (1, "across")] {
-            let [f42, f162, extrapolated] = multiblob(&x, axis);
+        if r > 2.0 {
+            // approaching spheres (x[1] is at +x: sphere 0 moves toward it)
+            let toward = [Vector3::zeros(), Vector3::new(r * A, 0.0, 0.0)];
+            let model = squeeze_drag(Model::Multiblob(Shell::B42), &toward);
+            // within two blob spacings (relative gap 0.97 at 42 blobs) the model is the exact pair
+            let (tolerance, basis) = if r - 2.0 < 4.0 * Multiblob::new(Shell::B42).blob_radius() {
+                (1e-4, "series truncation (1e-4 near contact, §3): the near field makes the pair exact")
+            } else {
+                (5e-3, "bare shells beyond the near field's reach: target of 0.5 % at 42 blobs (issue #13)")
+            };
             rep.checks.push(Check::new(
-                format!("doublet r = {r} a {name}: multiblob 42"),
+                format!("doublet r = {r} a approaching: multiblob 42 against Brenner"),
+                brenner(r),
+                model,
+                tolerance,
+                basis,
+            ));
+        }
+        for (axis, name) in [(0, "along"), (1, "across")] {
+            let [f42, f162, extrapolated] = shells(&x, axis);
+            rep.checks.push(Check::new(
+                format!("doublet r = {r} a {name}: bare shells of 42"),
                 exact[axis],
                 f42,
                 5e-3,
                 "target of 0.5 % at 42 blobs (issue #13)",
             ));
             rep.checks.push(Check::new(
-                format!("doublet r = {r} a {name}: multiblob 162"),
+                format!("doublet r = {r} a {name}: bare shells of 162"),
                 exact[axis],
                 f162,
                 (f42 / exact[axis] - 1.0).abs(),
                 "must improve on 42 blobs",
             ));
             rep.checks.push(Check::new(
-                format!("doublet r = {r} a {name}: multiblob extrapolated"),
+                format!("doublet r = {r} a {name}: bare shells extrapolated"),
                 exact[axis],
                 extrapolated,
                 (f162 / exact[axis] - 1.0).abs().max(2e-4),
@@ -129,20 +189,20 @@ pub fn clusters(effort: Effort, _out: Option<&Path>) -> Report {
     // chains: the force-torque-level models against the extrapolated multiblob reference
     let counts: &[usize] = if effort == Effort::Quick { &[3] } else { &[3, 5, 10] };
     let mut table = vec![
-        "| chain | direction | rpy | rpy+lubrication | multiblob 42 | multiblob 162 | reference (extrapolated) |"
-            .to_string(),
-        "|---|---|---|---|---|---|---|".to_string(),
+        "| chain | direction | rpy | rpy+lubrication | multiblob 42 | shells 42 | shells 162 | reference |".to_string(),
+        "|---|---|---|---|---|---|---|---|".to_string(),
     ];
     for &n in counts {
         let x = chain(n);
         for (axis, name) in [(0, "along"), (1, "across")] {
-            let [f42, f162, reference] = multiblob(&x, axis);
+            let [s42, s162, reference] = shells(&x, axis);
             let rpy = rigid_drag(Model::Rpy, &x, axis);
             let lub = rigid_drag(Model::RpyLubrication, &x, axis);
+            let model = rigid_drag(Model::Multiblob(Shell::B42), &x, axis);
             rep.checks.push(Check::new(
-                format!("chain of {n} {name}: multiblob 42 against the extrapolated reference"),
+                format!("chain of {n} {name}: multiblob 42 against the extrapolated shells"),
                 reference,
-                f42,
+                model,
                 5e-3,
                 "target of 0.5 % at 42 blobs (issue #13)",
             ));
@@ -158,26 +218,28 @@ pub fn clusters(effort: Effort, _out: Option<&Path>) -> Report {
             }
             let err = |f: f64| format!("{f:.4} ({:+.1} %)", 100.0 * (f / reference - 1.0));
             table.push(format!(
-                "| {n} | {name} | {} | {} | {} | {} | {reference:.4} |",
+                "| {n} | {name} | {} | {} | {} | {} | {} | {reference:.4} |",
                 err(rpy),
                 err(lub),
-                err(f42),
-                err(f162)
+                err(model),
+                err(s42),
+                err(s162)
             ));
         }
     }
     // a random cluster of free spheres settling under equal forces: the aggregate case of issue #13
     let count = if effort == Effort::Quick { 10 } else { 20 };
     let x = random_cluster(count, 0.15, 7);
-    let f42 = free_settling(Model::Multiblob(Shell::B42), &x, 2);
-    let f162 = free_settling(Model::Multiblob(Shell::B162), &x, 2);
-    let reference = (162.0 * f162 - 42.0 * f42) / 120.0;
+    let s42 = shells_settling(Shell::B42, &x, 2);
+    let s162 = shells_settling(Shell::B162, &x, 2);
+    let reference = (162.0 * s162 - 42.0 * s42) / 120.0;
     let rpy = free_settling(Model::Rpy, &x, 2);
     let lub = free_settling(Model::RpyLubrication, &x, 2);
+    let model = free_settling(Model::Multiblob(Shell::B42), &x, 2);
     rep.checks.push(Check::new(
-        format!("random cluster of {count} (phi 0.15) settling: multiblob 42 against the extrapolated reference"),
+        format!("random cluster of {count} (phi 0.15) settling: multiblob 42 against the extrapolated shells"),
         reference,
-        f42,
+        model,
         5e-3,
         "target of 0.5 % at 42 blobs (issue #13)",
     ));
@@ -185,11 +247,12 @@ pub fn clusters(effort: Effort, _out: Option<&Path>) -> Report {
     rep.notes.push(format!(
         "Random cluster of {count} free spheres (volume fraction 0.15, gaps >= 0.1 a, seed 7) settling under equal \
          forces, mean velocity over the isolated sphere's: rpy {}, rpy+lubrication {}, multiblob 42 {}, \
-         multiblob 162 {}, reference (extrapolated) {reference:.4}",
+         bare shells of 42 {}, of 162 {}, reference (shells extrapolated) {reference:.4}",
         pct(rpy),
         pct(lub),
-        pct(f42),
-        pct(f162)
+        pct(model),
+        pct(s42),
+        pct(s162)
     ));
     rep.notes.push(format!(
         "Drag per sphere of rigidly translating straight chains of touching spheres, in units of 6 pi mu a U \

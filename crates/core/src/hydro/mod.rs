@@ -8,6 +8,7 @@ pub mod lubrication;
 pub mod mobility;
 pub mod multiblob;
 pub mod rpy;
+pub mod shell_lubrication;
 pub mod stokes;
 pub mod twobody;
 
@@ -69,14 +70,9 @@ impl Model {
     pub fn far_field(self) -> bool {
         matches!(self, Model::Rpy | Model::RpyLubrication | Model::Multiblob(_))
     }
-    /// Whether the model adds near-field pair corrections.
+    /// Whether the model adds near-field pair corrections (the exact two-sphere resistance).
     pub fn near_field(self) -> bool {
-        matches!(self, Model::RpyLubrication | Model::Lubrication)
-    }
-    /// Whether the mobility of this preset has a divergence (`kT div M != 0`), known before building it (the
-    /// memory plan); a built [`Hydrodynamics::has_divergence`] asks its parts and is the one that decides.
-    pub fn configuration_dependent(self) -> bool {
-        self.near_field() || matches!(self, Model::Multiblob(_))
+        matches!(self, Model::RpyLubrication | Model::Lubrication | Model::Multiblob(_))
     }
 }
 
@@ -208,7 +204,11 @@ impl Hydrodynamics {
         }
         let far_field = match model {
             Model::Rpy | Model::RpyLubrication => Some(Far::Mobility(Arc::new(far_field::Rpy))),
-            Model::Multiblob(shell) => Some(Far::Resistance(Arc::new(multiblob::Multiblob::new(shell)))),
+            Model::Multiblob(shell) => {
+                let shells = Arc::new(multiblob::Multiblob::new(shell));
+                corrections.pairs.push(Arc::new(shell_lubrication::ShellLubrication::new(shells.clone(), lub)));
+                Some(Far::Resistance(shells))
+            }
             _ => None,
         };
         Hydrodynamics::build(model, system, brownian, lub, far_field, corrections)

@@ -100,11 +100,13 @@ struct Work {
     /// Blob centres and radii.
     blobs: Vec<(Vector3<f64>, f64)>,
     stack: Option<MemBuffer>,
+    /// The 12x12 result of [`Multiblob::pair_resistance`].
+    pair: Mat<f64>,
 }
 
 impl Default for Work {
     fn default() -> Self {
-        Work { mobility: Mat::zeros(0, 0), k: Mat::zeros(0, 0), blobs: Vec::new(), stack: None }
+        Work { mobility: Mat::zeros(0, 0), k: Mat::zeros(0, 0), blobs: Vec::new(), stack: None, pair: Mat::zeros(0, 0) }
     }
 }
 
@@ -126,6 +128,8 @@ pub struct Multiblob {
     /// Blob radius, per sphere radius.
     blob_radius: f64,
     work: Mutex<Work>,
+    /// Buffers of [`Multiblob::pair_resistance`] (the near-contact corrections), apart from the cluster's.
+    pair_work: Mutex<Work>,
 }
 
 impl Multiblob {
@@ -140,8 +144,14 @@ impl Multiblob {
                 .fold(f64::MAX, f64::min)
         };
         let spacing = (0..directions.len()).map(nearest).sum::<f64>() / directions.len() as f64;
-        let mut m =
-            Multiblob { shell, directions, shell_radius: 1.0, blob_radius: 0.5 * spacing, work: Default::default() };
+        let mut m = Multiblob {
+            shell,
+            directions,
+            shell_radius: 1.0,
+            blob_radius: 0.5 * spacing,
+            work: Default::default(),
+            pair_work: Default::default(),
+        };
         // the drag scales with the length of the shell: rescale it so the hydrodynamic radius is 1
         let r = m.single(1.0);
         let hydrodynamic = r[(0, 0)] / (6.0 * PI);
@@ -216,13 +226,11 @@ impl Multiblob {
     }
 }
 
-impl FarResistance for Multiblob {
-    fn name(&self) -> &'static str {
-        "multiblob"
-    }
-
-    fn resistance_lower(
+impl Multiblob {
+    /// `R = K^T M_blob^-1 K` (lower triangle) in the buffers `w`.
+    fn resistance_with(
         &self,
+        w: &mut Work,
         mut r: MatMut<'_, f64>,
         positions: &[Vector3<f64>],
         radii: &[f64],
@@ -230,8 +238,6 @@ impl FarResistance for Multiblob {
     ) -> Result<(), NotPositiveDefinite> {
         let n = positions.len();
         let nb = 3 * n * self.directions.len();
-        let mut guard = self.work.lock().unwrap_or_else(|e| e.into_inner());
-        let w = &mut *guard;
         if w.mobility.nrows() != nb {
             w.mobility = Mat::zeros(nb, nb);
             w.k = Mat::zeros(nb, 6 * n);
@@ -258,6 +264,38 @@ impl FarResistance for Multiblob {
         dense::lower_solve_columns(w.mobility.as_ref(), w.k.as_mut());
         dense::gram_lower(r.as_mut(), w.k.as_ref());
         Ok(())
+    }
+
+    /// The 12x12 resistance of spheres `i` (radius `ai`, at `rij` from `j`) and `j` (radius `aj`) alone,
+    /// rows `(F_i, T_i, F_j, T_j)`, full (both triangles), in buffers of its own.
+    pub fn pair_resistance(&self, ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> [[f64; 12]; 12] {
+        let mut w = self.pair_work.lock().unwrap_or_else(|e| e.into_inner());
+        let mut r = std::mem::replace(&mut w.pair, Mat::zeros(0, 0));
+        if r.nrows() != 12 {
+            r = Mat::zeros(12, 12);
+        }
+        self.resistance_with(&mut w, r.as_mut(), &[*rij, Vector3::zeros()], &[ai, aj], mu)
+            .expect("two shells are positive definite");
+        let out = std::array::from_fn(|k| std::array::from_fn(|l| if k >= l { r[(k, l)] } else { r[(l, k)] }));
+        w.pair = r;
+        out
+    }
+}
+
+impl FarResistance for Multiblob {
+    fn name(&self) -> &'static str {
+        "multiblob"
+    }
+
+    fn resistance_lower(
+        &self,
+        r: MatMut<'_, f64>,
+        positions: &[Vector3<f64>],
+        radii: &[f64],
+        mu: f64,
+    ) -> Result<(), NotPositiveDefinite> {
+        let mut w = self.work.lock().unwrap_or_else(|e| e.into_inner());
+        self.resistance_with(&mut w, r, positions, radii, mu)
     }
 
     fn divergence_free(&self) -> bool {

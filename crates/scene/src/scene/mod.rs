@@ -436,7 +436,7 @@ impl Scene {
         // free-sphere estimate; near-field hydrodynamics is stiffer (schemes measure lambda_max themselves)
         let tau_min = stokes::tau_min(&sys);
         let dt = self.integrator.dt;
-        if self.model().configuration_dependent() && self.fluid.temperature > 0.0 {
+        if self.model().near_field() && self.fluid.temperature > 0.0 {
             if self.hydrodynamics.reuse_distance > 0.0 {
                 w.push(format!(
                     "hydrodynamics.reuse_distance = {} holds R across steps in a Brownian near-field scene: the drift kT div M is lost and the equilibrium is biased; set 0",
