@@ -127,4 +127,31 @@ mod tests {
             assert!((g / form(&exact, &rigid) - 1.0).abs() < 1.5e-3, "gap {gap}: bare shells near the exact pair");
         }
     }
+
+    /// The corrected resistance stays positive definite for close clusters: 200 random configurations of
+    /// three unequal spheres with gaps from 1e-3 to one radius (the Cholesky of `R` would report a pivot).
+    #[test]
+    fn close_clusters_stay_positive_definite() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let fluid = Fluid { viscosity: 1e-3, density: 1000.0, temperature: 300.0 };
+        for _ in 0..200 {
+            let a: Vec<f64> = (0..3).map(|_| rng.random_range(0.5e-6..2.0e-6)).collect();
+            let mut x = vec![Vector3::zeros()];
+            while x.len() < 3 {
+                let k = rng.random_range(0..x.len());
+                let dir =
+                    Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+                let gap = 10f64.powf(rng.random_range(-3.0..0.0)) * a[x.len()];
+                let p = x[k] + dir.normalize() * (a[k] + a[x.len()] + gap);
+                if x.iter().enumerate().all(|(j, q)| (p - q).norm() > a[j] + a[x.len()]) {
+                    x.push(p);
+                }
+            }
+            let spheres = a.iter().map(|&r| Particle::sphere(r, 1000.0)).collect();
+            let system = System::at_rest(fluid.clone(), spheres, x.clone());
+            let mut h = Hydrodynamics::new(Model::Multiblob(Shell::B42), &system, true, Default::default());
+            h.update(&system).unwrap_or_else(|e| panic!("{x:?} {a:?}: {e}"));
+        }
+    }
 }
