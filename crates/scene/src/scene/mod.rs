@@ -447,29 +447,6 @@ impl Scene {
                 w.push("integrator.drift_correction = false: with lubrication and dt > tau the pair distribution is wrong (8x too much time at contact in pair_equilibrium)".into());
             }
         }
-        if let Model::Multiblob(shell) = self.model() {
-            // shells resolve gaps down to about their blob spacing; closer, the squeeze flow is missed
-            let closest = (0..sys.len())
-                .flat_map(|i| (0..i).map(move |j| (i, j)))
-                .map(|(i, j)| {
-                    let (ai, aj) = (sys.particles[i].radius, sys.particles[j].radius);
-                    let gap = (sys.state.positions[i] - sys.state.positions[j]).norm() - ai - aj;
-                    (2.0 * gap / (ai + aj), i, j)
-                })
-                .fold((f64::INFINITY, 0, 0), |m, g| if g.0 < m.0 { g } else { m });
-            if closest.0 < 0.1 {
-                w.push(format!(
-                    "multiblob: particles {} and {} start at a relative gap 2h/(a_i + a_j) = {:.3}; below 0.1 the \
-                     {}-blob shells do not resolve the squeeze flow between them (relative motion along their line \
-                     of centres is too easy; their rigid motion is still right, to 0.13 % for a doublet at gap 0.05 a, \
-                     docs/physics.md §2.2)",
-                    closest.1,
-                    closest.2,
-                    closest.0,
-                    shell.blobs()
-                ));
-            }
-        }
         let range = self.integrator.scheme.build().range();
         let scheme = self.integrator.scheme;
         if self.model() != Model::None && mu > 0.0 {

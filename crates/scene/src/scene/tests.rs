@@ -59,10 +59,6 @@ fn multiblob_shells_round_trip() {
     assert_eq!(s.model(), Model::Multiblob(Shell::B162));
     let again = Scene::parse(&s.to_toml(), "resolved.toml", &[]).expect("resolved scene parses");
     assert_eq!(s, again);
-    assert!(s.warnings().iter().all(|w| !w.contains("multiblob")), "a gap of one radius is resolved");
-    let close = text.replace("position = [3.0e-6, 0.0, 0.0]", "position = [2.02e-6, 0.0, 0.0]");
-    let w = Scene::parse(&close, "scene.toml", &[]).expect("valid").warnings();
-    assert!(w.iter().any(|w| w.contains("multiblob: particles 1 and 0") && w.contains("0.020")), "{w:?}");
 }
 
 #[test]
