@@ -1,21 +1,29 @@
-//! Chart of hydrodynamic models (`free-draining`, `rpy`, `rpy+lubrication`, `lubrication`): error in the
-//! settling velocity of rigid-looking clusters against cost per step (docs/physics.md §2, §3).
+//! Chart of hydrodynamic models (`free-draining`, `rpy`, `rpy+lubrication`, `lubrication`, `multiblob`):
+//! error in the settling velocity of clusters of free spheres against cost per step (docs/physics.md §2,
+//! §2.2, §3).
 //!
 //! Clusters of equal spheres (radius 10 um, density 2500 kg/m^3 in water, kT = 0) with gaps of 1 % of a
 //! radius: a vertical doublet, a horizontal equilateral triplet, and a 13-sphere cuboctahedron (a centre
 //! and its 12 close-packed neighbours). The quantity is the mean vertical velocity `M F` over the
 //! cluster's spheres. Reference: for the doublet, the exact two-sphere solution (`rpy+lubrication` with
 //! two spheres is the exact two-body resistance, validated in `two_spheres`); for the triplet and the
-//! 13-cluster no exact solution is at hand, and `rpy+lubrication` (Stokesian dynamics at the force-torque
-//! level) serves as the reference: the chart then shows how far the cheaper models are from it.
+//! 13-cluster, `multiblob` with 162 blobs per sphere (shells within 3e-4 of converged on the `clusters`
+//! validation, with the exact near field for close pairs' relative motion).
 
 use crate::plot::{xy_chart, Axes, Series, Style};
 use crate::scene::Scene;
 use std::path::Path;
 use std::time::Instant;
 
-pub const MODELS: [&str; 4] = ["free-draining", "rpy", "rpy+lubrication", "lubrication"];
-const REFERENCE: &str = "rpy+lubrication";
+pub const MODELS: [&str; 5] = ["free-draining", "rpy", "rpy+lubrication", "lubrication", "multiblob"];
+/// The reference of each cluster: the exact pair for the doublet, fine shells for the others.
+fn reference(cluster_size: usize) -> (&'static str, &'static str) {
+    if cluster_size == 2 {
+        ("rpy+lubrication", "")
+    } else {
+        ("multiblob", "blobs_per_sphere = 162\n")
+    }
+}
 const A: f64 = 1e-5;
 
 /// Centres of the clusters, in radii (neighbours `2.02` radii apart).
@@ -52,9 +60,9 @@ pub struct ModelPoint {
     pub cost: f64,
 }
 
-fn scene(model: &str, centres: &[[f64; 3]]) -> Scene {
+fn scene(model: &str, extra: &str, centres: &[[f64; 3]]) -> Scene {
     let mut text = format!(
-        "[fluid]\nviscosity = 1e-3\ndensity = 1000.0\n[gravity]\nacceleration = [0.0, 0.0, -9.81]\n[hydrodynamics]\nmodel = \"{model}\"\n\
+        "[fluid]\nviscosity = 1e-3\ndensity = 1000.0\n[gravity]\nacceleration = [0.0, 0.0, -9.81]\n[hydrodynamics]\nmodel = \"{model}\"\n{extra}\
          [integrator]\nscheme = \"overdamped\"\ndt = 1e-3\nsteps = 1\n"
     );
     for c in centres {
@@ -70,8 +78,8 @@ fn scene(model: &str, centres: &[[f64; 3]]) -> Scene {
 
 /// Mean settling velocity (one overdamped step at kT = 0: the velocity is `M F`) and the cost of the
 /// following steps (best of 20; the first step also fills the lubrication tables).
-fn settle(model: &str, centres: &[[f64; 3]]) -> (f64, f64) {
-    let mut sim = scene(model, centres).simulation();
+fn settle(model: &str, extra: &str, centres: &[[f64; 3]]) -> (f64, f64) {
+    let mut sim = scene(model, extra, centres).simulation();
     sim.step().expect("models chart step");
     let n = sim.system.len();
     let velocity = -(0..n).map(|i| sim.system.state.velocity[6 * i + 2]).sum::<f64>() / n as f64;
@@ -87,9 +95,10 @@ fn settle(model: &str, centres: &[[f64; 3]]) -> (f64, f64) {
 pub fn run() -> Vec<ModelPoint> {
     let mut out = Vec::new();
     for (cluster, centres) in clusters() {
-        let (reference, _) = settle(REFERENCE, &centres);
+        let (model, extra) = reference(centres.len());
+        let (reference, _) = settle(model, extra, &centres);
         for model in MODELS {
-            let (velocity, cost) = settle(model, &centres);
+            let (velocity, cost) = settle(model, "", &centres);
             out.push(ModelPoint { cluster, model, velocity, error: (velocity - reference).abs() / reference, cost });
         }
     }
@@ -103,13 +112,17 @@ pub fn write(points: &[ModelPoint], dir: &Path) -> Result<Vec<String>, String> {
         csv.push_str(&format!("{},{},{:e},{:e},{:e}\n", p.cluster, p.model, p.velocity, p.error, p.cost));
     }
     crate::io::write_text(&dir.join("models.csv"), &csv).map_err(|e| e.to_string())?;
-    // the reference model has no error to plot on a log axis: it is drawn at 1e-6 and said so
+    // the doublet's reference (rpy+lubrication) has no error to plot on a log axis: drawn at 1e-6, and said so
     let floor = 1e-6;
     let series: Vec<Series> = MODELS
         .iter()
         .map(|m| {
             let pts = points.iter().filter(|p| p.model == *m).map(|p| (p.cost, p.error.max(floor))).collect();
-            let name = if *m == REFERENCE { format!("{m} (the reference: drawn at 1e-6)") } else { m.to_string() };
+            let name = match *m {
+                "rpy+lubrication" => format!("{m} (exact for the doublet: drawn at 1e-6)"),
+                "multiblob" => "multiblob, 42 blobs (reference: 162 blobs)".to_string(),
+                _ => m.to_string(),
+            };
             Series::new(name, pts, Style::Points)
         })
         .collect();
