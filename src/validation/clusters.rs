@@ -20,14 +20,22 @@ use std::path::Path;
 const MU: f64 = 1e-3;
 const A: f64 = 1e-6;
 
-/// Drag per sphere, in units of `6 pi mu a U`, of spheres at `positions` translating rigidly (no rotation)
-/// along `axis` with `model`: `sum_i (R U)_i . axis / (N 6 pi mu a U)`.
-pub fn rigid_drag(model: Model, positions: &[Vector3<f64>], axis: usize) -> f64 {
+/// The hydrodynamics of equal spheres (radius `A`) at `positions` with `model`, updated (`factor`: with the
+/// Cholesky factor of `R`, for solves).
+fn hydrodynamics(model: Model, positions: &[Vector3<f64>], factor: bool) -> Hydrodynamics {
     let fluid = Fluid { viscosity: MU, density: 1000.0, temperature: 0.0 };
     let n = positions.len();
     let system = System::at_rest(fluid, vec![Particle::sphere(A, 1000.0); n], positions.to_vec());
-    let mut hydro = Hydrodynamics::new(model, &system, false, Default::default());
-    hydro.update(&system).expect("a rigid cluster's resistance is positive definite");
+    let mut hydro = Hydrodynamics::new(model, &system, factor, Default::default());
+    hydro.update(&system).expect("a cluster's resistance is positive definite");
+    hydro
+}
+
+/// Drag per sphere, in units of `6 pi mu a U`, of spheres at `positions` translating rigidly (no rotation)
+/// along `axis` with `model`: `sum_i (R U)_i . axis / (N 6 pi mu a U)`.
+pub fn rigid_drag(model: Model, positions: &[Vector3<f64>], axis: usize) -> f64 {
+    let n = positions.len();
+    let hydro = hydrodynamics(model, positions, false);
     let mut u = vec![0.0; 6 * n];
     for i in 0..n {
         u[6 * i + axis] = 1.0;
@@ -40,10 +48,7 @@ pub fn rigid_drag(model: Model, positions: &[Vector3<f64>], axis: usize) -> f64 
 /// Force on sphere 0, in units of `6 pi mu a U`, when two spheres at `positions` approach each other along x
 /// with velocities `+U` and `-U` (the squeeze flow), with `model`.
 pub fn squeeze_drag(model: Model, positions: &[Vector3<f64>]) -> f64 {
-    let fluid = Fluid { viscosity: MU, density: 1000.0, temperature: 0.0 };
-    let system = System::at_rest(fluid, vec![Particle::sphere(A, 1000.0); 2], positions.to_vec());
-    let mut hydro = Hydrodynamics::new(model, &system, false, Default::default());
-    hydro.update(&system).expect("a pair's resistance is positive definite");
+    let hydro = hydrodynamics(model, positions, false);
     let mut u = vec![0.0; 12];
     (u[0], u[6]) = (1.0, -1.0);
     let mut f = vec![0.0; 12];
@@ -54,11 +59,8 @@ pub fn squeeze_drag(model: Model, positions: &[Vector3<f64>]) -> f64 {
 /// Mean settling velocity, in units of the isolated sphere's, of free spheres at `positions` under equal
 /// forces along `axis` with `model` (`U = R^-1 F`, rotations free).
 pub fn free_settling(model: Model, positions: &[Vector3<f64>], axis: usize) -> f64 {
-    let fluid = Fluid { viscosity: MU, density: 1000.0, temperature: 0.0 };
     let n = positions.len();
-    let system = System::at_rest(fluid, vec![Particle::sphere(A, 1000.0); n], positions.to_vec());
-    let mut hydro = Hydrodynamics::new(model, &system, true, Default::default());
-    hydro.update(&system).expect("a cluster's resistance is positive definite");
+    let mut hydro = hydrodynamics(model, positions, true);
     let zeta = 6.0 * PI * MU * A;
     let mut u = vec![0.0; 6 * n];
     for i in 0..n {

@@ -103,18 +103,20 @@ pub fn lower_t_solve(l: MatRef<'_, f64>, x: &mut [f64]) {
 
 /// Lower triangle of `W^T W` for lower-triangular `W` (a triangular product, `n^3 / 3` flops).
 pub fn lower_gram(out: MatMut<'_, f64>, w: MatRef<'_, f64>) {
+    use faer::linalg::matmul::triangular::BlockStructure;
+    gram(out, w, BlockStructure::TriangularUpper, BlockStructure::TriangularLower)
+}
+
+/// Lower triangle of `Y^T Y`, `Y^T` and `Y` of the given structures.
+fn gram(
+    out: MatMut<'_, f64>,
+    y: MatRef<'_, f64>,
+    left: faer::linalg::matmul::triangular::BlockStructure,
+    right: faer::linalg::matmul::triangular::BlockStructure,
+) {
     use faer::linalg::matmul::triangular::{matmul, BlockStructure};
-    matmul(
-        out,
-        BlockStructure::TriangularLower,
-        faer::Accum::Replace,
-        w.transpose(),
-        BlockStructure::TriangularUpper,
-        w,
-        BlockStructure::TriangularLower,
-        1.0,
-        par_for(w.nrows()),
-    );
+    let par = par_for(y.nrows());
+    matmul(out, BlockStructure::TriangularLower, faer::Accum::Replace, y.transpose(), left, y, right, 1.0, par);
 }
 
 /// Solves `L X = B` in place for lower-triangular `l` (only its lower triangle is read), `x` holding `B`.
@@ -124,18 +126,8 @@ pub fn lower_solve_columns(l: MatRef<'_, f64>, x: MatMut<'_, f64>) {
 
 /// Lower triangle of `Y^T Y` for a rectangular `y` (`out` is `y.ncols()` square).
 pub fn gram_lower(out: MatMut<'_, f64>, y: MatRef<'_, f64>) {
-    use faer::linalg::matmul::triangular::{matmul, BlockStructure};
-    matmul(
-        out,
-        BlockStructure::TriangularLower,
-        faer::Accum::Replace,
-        y.transpose(),
-        BlockStructure::Rectangular,
-        y,
-        BlockStructure::Rectangular,
-        1.0,
-        par_for(y.nrows()),
-    );
+    use faer::linalg::matmul::triangular::BlockStructure;
+    gram(out, y, BlockStructure::Rectangular, BlockStructure::Rectangular)
 }
 
 /// Copies the lower triangle (with diagonal) of `src` into `dst`.
