@@ -37,6 +37,11 @@ pub fn plan(scene: &Scene) -> Vec<String> {
             "rpy+lubrication: dense {0} x {0} mobility, Cholesky + SPD inverse + near field each step ({mb:.1} MB of matrices)",
             6 * n
         )),
+        Model::Stokesian => p.push(format!(
+            "stokesian: RPY at the stresslet level, Cholesky of the {0} x {0} strain block and of the {1} x {1} Schur complement, SPD inverse + near field each step ({mb:.1} MB of matrices)",
+            5 * n,
+            6 * n
+        )),
         Model::Multiblob(shell) => p.push(format!(
             "multiblob: {} blobs per sphere, Cholesky of the {1} x {1} blob mobility and a triangular solve each update ({mb:.1} MB of matrices)",
             shell.blobs(),

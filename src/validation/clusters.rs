@@ -191,8 +191,9 @@ pub fn clusters(effort: Effort, _out: Option<&Path>) -> Report {
     // chains: the force-torque-level models against the extrapolated multiblob reference
     let counts: &[usize] = if effort == Effort::Quick { &[3] } else { &[3, 5, 10] };
     let mut table = vec![
-        "| chain | direction | rpy | rpy+lubrication | multiblob 42 | shells 42 | shells 162 | reference |".to_string(),
-        "|---|---|---|---|---|---|---|---|".to_string(),
+        "| chain | direction | rpy | rpy+lubrication | stokesian | multiblob 42 | shells 42 | shells 162 | reference |"
+            .to_string(),
+        "|---|---|---|---|---|---|---|---|---|".to_string(),
     ];
     for &n in counts {
         let x = chain(n);
@@ -200,7 +201,15 @@ pub fn clusters(effort: Effort, _out: Option<&Path>) -> Report {
             let [s42, s162, reference] = shells(&x, axis);
             let rpy = rigid_drag(Model::Rpy, &x, axis);
             let lub = rigid_drag(Model::RpyLubrication, &x, axis);
+            let sd = rigid_drag(Model::Stokesian, &x, axis);
             let model = rigid_drag(Model::Multiblob(Shell::B42), &x, axis);
+            rep.checks.push(Check::new(
+                format!("chain of {n} {name}: stokesian against the extrapolated shells"),
+                reference,
+                sd,
+                2e-2,
+                "target of 2 % for stresslet-level Stokesian dynamics (issue #13)",
+            ));
             rep.checks.push(Check::new(
                 format!("chain of {n} {name}: multiblob 42 against the extrapolated shells"),
                 reference,
@@ -220,9 +229,10 @@ pub fn clusters(effort: Effort, _out: Option<&Path>) -> Report {
             }
             let err = |f: f64| format!("{f:.4} ({:+.1} %)", 100.0 * (f / reference - 1.0));
             table.push(format!(
-                "| {n} | {name} | {} | {} | {} | {} | {} | {reference:.4} |",
+                "| {n} | {name} | {} | {} | {} | {} | {} | {} | {reference:.4} |",
                 err(rpy),
                 err(lub),
+                err(sd),
                 err(model),
                 err(s42),
                 err(s162)
@@ -237,7 +247,18 @@ pub fn clusters(effort: Effort, _out: Option<&Path>) -> Report {
     let reference = (162.0 * s162 - 42.0 * s42) / 120.0;
     let rpy = free_settling(Model::Rpy, &x, 2);
     let lub = free_settling(Model::RpyLubrication, &x, 2);
+    let sd = free_settling(Model::Stokesian, &x, 2);
     let model = free_settling(Model::Multiblob(Shell::B42), &x, 2);
+    // Not within the 2 % target: the pair corrections at moderate gaps add unscreened to a cluster whose
+    // drag per sphere is screened to a fifth of Stokes drag (docs/physics.md §2.3). It must stay at least
+    // three times better than the force-torque level.
+    rep.checks.push(Check::at_least(
+        format!("random cluster of {count} (phi 0.15) settling: stokesian error 3x below rpy+lubrication's"),
+        3.0,
+        (lub / reference - 1.0).abs() / (sd / reference - 1.0).abs(),
+        "the stresslet level removes most of the pairwise overshoot (issue #13); the rest is the \
+         unscreened pair corrections, as in Python Stokesian Dynamics (about 5 % off on this cluster)",
+    ));
     rep.checks.push(Check::new(
         format!("random cluster of {count} (phi 0.15) settling: multiblob 42 against the extrapolated shells"),
         reference,
@@ -248,10 +269,11 @@ pub fn clusters(effort: Effort, _out: Option<&Path>) -> Report {
     let pct = |f: f64| format!("{f:.4} ({:+.1} %)", 100.0 * (f / reference - 1.0));
     rep.notes.push(format!(
         "Random cluster of {count} free spheres (volume fraction 0.15, gaps >= 0.1 a, seed 7) settling under equal \
-         forces, mean velocity over the isolated sphere's: rpy {}, rpy+lubrication {}, multiblob 42 {}, \
+         forces, mean velocity over the isolated sphere's: rpy {}, rpy+lubrication {}, stokesian {}, multiblob 42 {}, \
          bare shells of 42 {}, of 162 {}, reference (shells extrapolated) {reference:.4}",
         pct(rpy),
         pct(lub),
+        pct(sd),
         pct(model),
         pct(s42),
         pct(s162)

@@ -104,7 +104,7 @@ pub fn lower_t_solve(l: MatRef<'_, f64>, x: &mut [f64]) {
 /// Lower triangle of `W^T W` for lower-triangular `W` (a triangular product, `n^3 / 3` flops).
 pub fn lower_gram(out: MatMut<'_, f64>, w: MatRef<'_, f64>) {
     use faer::linalg::matmul::triangular::BlockStructure;
-    gram(out, w, BlockStructure::TriangularUpper, BlockStructure::TriangularLower)
+    gram(out, w, BlockStructure::TriangularUpper, BlockStructure::TriangularLower, faer::Accum::Replace, 1.0)
 }
 
 /// Lower triangle of `Y^T Y`, `Y^T` and `Y` of the given structures.
@@ -113,10 +113,12 @@ fn gram(
     y: MatRef<'_, f64>,
     left: faer::linalg::matmul::triangular::BlockStructure,
     right: faer::linalg::matmul::triangular::BlockStructure,
+    accum: faer::Accum,
+    alpha: f64,
 ) {
     use faer::linalg::matmul::triangular::{matmul, BlockStructure};
     let par = par_for(y.nrows());
-    matmul(out, BlockStructure::TriangularLower, faer::Accum::Replace, y.transpose(), left, y, right, 1.0, par);
+    matmul(out, BlockStructure::TriangularLower, accum, y.transpose(), left, y, right, alpha, par);
 }
 
 /// Solves `L X = B` in place for lower-triangular `l` (only its lower triangle is read), `x` holding `B`.
@@ -127,7 +129,14 @@ pub fn lower_solve_columns(l: MatRef<'_, f64>, x: MatMut<'_, f64>) {
 /// Lower triangle of `Y^T Y` for a rectangular `y` (`out` is `y.ncols()` square).
 pub fn gram_lower(out: MatMut<'_, f64>, y: MatRef<'_, f64>) {
     use faer::linalg::matmul::triangular::BlockStructure;
-    gram(out, y, BlockStructure::Rectangular, BlockStructure::Rectangular)
+    gram(out, y, BlockStructure::Rectangular, BlockStructure::Rectangular, faer::Accum::Replace, 1.0)
+}
+
+/// Subtracts the lower triangle of `Y^T Y` from that of `out` (a Schur complement `A - B D^-1 B^T` with
+/// `Y = L_D^-1 B^T`).
+pub fn sub_gram_lower(out: MatMut<'_, f64>, y: MatRef<'_, f64>) {
+    use faer::linalg::matmul::triangular::BlockStructure;
+    gram(out, y, BlockStructure::Rectangular, BlockStructure::Rectangular, faer::Accum::Add, -1.0)
 }
 
 /// Copies the lower triangle (with diagonal) of `src` into `dst`.

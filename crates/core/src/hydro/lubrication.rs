@@ -18,6 +18,9 @@ pub enum Baseline {
     /// `R2B_exact - R2B_inf`, the inverse of the pair's RPY mobility subtracted so that no far-field
     /// part is counted twice (`rpy+lubrication`).
     RpyPair,
+    /// `R2B_exact - R2B_inf` with `R2B_inf` the force-torque friction of the pair's stresslet-level grand
+    /// mobility ([`super::stokesian::pair_far_resistance`]), for `stokesian`.
+    FtsPair,
     /// Only the singular near-contact terms (`1/xi` squeeze, `log(1/xi)` shear and rotation), added to the
     /// isolated spheres' Stokes drag, as in Ball & Melrose (1997) and LF-DEM (Mari et al. 2014): the
     /// `lubrication` model, an approximation for dense non-Brownian packings. Each pair's matrix is positive
@@ -255,6 +258,9 @@ impl PairCorrection for Lubrication {
                 let (ri, rj) = rpy_pair_scalars(ai, aj, r, mu)?;
                 let (ei, ej) = (self.cache.scalars(aj / ai, xi), self.cache.scalars(ai / aj, xi));
                 assemble(ai, aj, rij, &minus(&ei, &ri), &minus(&ej, &rj), mu)
+            }
+            Baseline::FtsPair => {
+                exact_pair(&self.cache, ai, aj, rij, xi, mu) - super::stokesian::pair_far_resistance(ai, aj, rij, mu)?
             }
             Baseline::SelfOnly => {
                 let c = self.params.cutoff;

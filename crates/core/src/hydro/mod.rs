@@ -10,6 +10,8 @@ pub mod multiblob;
 pub mod rpy;
 pub mod shell_lubrication;
 pub mod stokes;
+pub mod stokesian;
+pub mod stresslet;
 pub mod twobody;
 
 use crate::dense;
@@ -39,17 +41,21 @@ pub enum Model {
     Lubrication,
     /// Each sphere a rigid shell of RPY blobs (§2.2): converges to exact Stokes flow as the shell is refined.
     Multiblob(multiblob::Shell),
+    /// Stokesian dynamics at the stresslet level (§2.3): the far field of rigid spheres from the
+    /// force-torque-stresslet RPY mobility, plus the exact two-sphere near field.
+    Stokesian,
 }
 
 impl Model {
-    pub const NAMES: [&'static str; 6] =
-        ["none", "free-draining", "rpy", "rpy+lubrication", "lubrication", "multiblob"];
-    const ALL: [Model; 6] = [
+    pub const NAMES: [&'static str; 7] =
+        ["none", "free-draining", "rpy", "rpy+lubrication", "lubrication", "stokesian", "multiblob"];
+    const ALL: [Model; 7] = [
         Model::None,
         Model::FreeDraining,
         Model::Rpy,
         Model::RpyLubrication,
         Model::Lubrication,
+        Model::Stokesian,
         Model::Multiblob(multiblob::Shell::B42),
     ];
     /// The model of a scene name (`multiblob` with its default shell of 42 blobs).
@@ -68,11 +74,11 @@ impl Model {
     }
     /// Whether the model has a many-body far field (a mobility it inverts, or a resistance it forms).
     pub fn far_field(self) -> bool {
-        matches!(self, Model::Rpy | Model::RpyLubrication | Model::Multiblob(_))
+        matches!(self, Model::Rpy | Model::RpyLubrication | Model::Stokesian | Model::Multiblob(_))
     }
     /// Whether the model adds near-field pair corrections (the exact two-sphere resistance).
     pub fn near_field(self) -> bool {
-        matches!(self, Model::RpyLubrication | Model::Lubrication | Model::Multiblob(_))
+        matches!(self, Model::RpyLubrication | Model::Lubrication | Model::Stokesian | Model::Multiblob(_))
     }
 }
 
@@ -200,10 +206,14 @@ impl Hydrodynamics {
             Model::Lubrication => {
                 corrections.pairs.push(Arc::new(lubrication::Lubrication::new(lub, lubrication::Baseline::SelfOnly)))
             }
+            Model::Stokesian => {
+                corrections.pairs.push(Arc::new(lubrication::Lubrication::new(lub, lubrication::Baseline::FtsPair)))
+            }
             _ => {}
         }
         let far_field = match model {
             Model::Rpy | Model::RpyLubrication => Some(Far::Mobility(Arc::new(far_field::Rpy))),
+            Model::Stokesian => Some(Far::Resistance(Arc::new(stokesian::Stokesian::default()))),
             Model::Multiblob(shell) => {
                 let shells = Arc::new(multiblob::Multiblob::new(shell));
                 corrections.pairs.push(Arc::new(shell_lubrication::ShellLubrication::new(shells.clone(), lub)));
@@ -317,7 +327,7 @@ impl Hydrodynamics {
             Model::RpyLubrication => 3 + factor_r as u64,
             Model::Lubrication => 2 + factor_r as u64,
             // R, L_R, the shifted factor (the blob matrices: [`Hydrodynamics::far_field_bytes`])
-            Model::Multiblob(_) => 2 + factor_r as u64,
+            Model::Multiblob(_) | Model::Stokesian => 2 + factor_r as u64,
         }
     }
 
@@ -326,6 +336,7 @@ impl Hydrodynamics {
     pub fn far_field_bytes(model: Model, n: usize) -> u64 {
         match model {
             Model::Multiblob(shell) => multiblob::Multiblob::bytes(shell, n),
+            Model::Stokesian => stokesian::Stokesian::bytes(n),
             _ => 0,
         }
     }

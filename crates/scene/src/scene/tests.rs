@@ -93,7 +93,7 @@ fn bad_scenes_give_one_line_errors() {
     let wrong_type = BASE.replace("viscosity = 1.0e-3", "viscosity = \"thick\"");
     let unknown = BASE.replace("viscosity = 1.0e-3", "viscosity = 1.0e-3\nviscosty = 2.0");
     let unknown_table = format!("{BASE}\n[fluidd]\nx = 1\n");
-    let model = BASE.replace("model = \"rpy\"", "model = \"stokesian\"");
+    let model = BASE.replace("model = \"rpy\"", "model = \"boundary-integral\"");
     let scheme = BASE.replace("scheme = \"drag-implicit\"", "scheme = \"leapfrog\"");
     let empty = BASE.split("[[particles]]").next().expect("head").to_string();
     let overlap = BASE.replace("position = [3.0e-6, 0.0, 0.0]", "position = [1.0e-6, 0.0, 0.0]");
@@ -119,7 +119,7 @@ fn bad_scenes_give_one_line_errors() {
         ("wrong type", &wrong_type, vec![], vec!["fluid.viscosity", "\"thick\"", "expected a number", "a string"]),
         ("unknown key", &unknown, vec![], vec!["fluid.viscosty", "did you mean `fluid.viscosity`"]),
         ("unknown table", &unknown_table, vec![], vec!["fluidd", "did you mean `fluid`"]),
-        ("unknown model", &model, vec![], vec!["hydrodynamics.model", "stokesian", "free-draining, rpy"]),
+        ("unknown model", &model, vec![], vec!["hydrodynamics.model", "boundary-integral", "free-draining, rpy"]),
         ("unknown scheme", &scheme, vec![], vec!["integrator.scheme", "leapfrog", "drag-implicit"]),
         ("no particles", &empty, vec![], vec!["particles", "no particles"]),
         ("overlap", &overlap, vec![], vec!["particles 0 and 1 overlap", "move them apart"]),

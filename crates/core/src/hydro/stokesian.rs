@@ -1,0 +1,279 @@
+//! Stokesian dynamics at the stresslet level, `stokesian` (docs/physics.md §2.3): the far-field friction of
+//! rigid spheres from the force-torque-stresslet grand mobility, without the 11N inverse.
+//!
+//! With `M = [[A, B], [B^T, D]]` (`A` the 6N RPY block of `stresslet`'s generalised velocities against forces
+//! and torques, `B` the 6N x 5N stresslet couplings, `D` the 5N strain block), rigid spheres have `E = 0`, so
+//! the force-torque block of `M^-1` is their friction: `R_FU = (A - B D^-1 B^T)^-1`, the inverse of a Schur
+//! complement. It is formed as `Y = L_D^-1 B^T`, `A - Y^T Y`, a Cholesky factor and an inverse from it; the
+//! near field adds `R2B_exact - R2B_inf` with `R2B_inf` the same Schur complement of the isolated pair
+//! ([`pair_far_resistance`]), so that two spheres are exact.
+
+use super::mobility::assemble_rpy_lower;
+use super::rpy::{pair_blocks, self_mobility};
+use super::stresslet::{self_strain_mobility, strain_blocks, Mat5};
+use super::{FarResistance, NotPositiveDefinite};
+use crate::dense;
+use faer::dyn_stack::MemBuffer;
+use faer::{Mat, MatMut};
+use nalgebra::{Matrix3, SMatrix, Vector3};
+use std::sync::Mutex;
+
+type Mat12 = SMatrix<f64, 12, 12>;
+
+/// The `stokesian` far field: the Schur complement of the stresslet level, in buffers of its own.
+#[derive(Default)]
+pub struct Stokesian {
+    work: Mutex<Work>,
+}
+
+struct Work {
+    /// `A`, then `A - Y^T Y` and its factor (6N).
+    schur: Mat<f64>,
+    /// `B^T` (5N x 6N), then `Y = L_D^-1 B^T`.
+    bt: Mat<f64>,
+    /// `D` and its factor (5N).
+    d: Mat<f64>,
+    stack: Option<MemBuffer>,
+}
+
+impl Default for Work {
+    fn default() -> Self {
+        Work { schur: Mat::zeros(0, 0), bt: Mat::zeros(0, 0), d: Mat::zeros(0, 0), stack: None }
+    }
+}
+
+impl Stokesian {
+    /// Bytes of the buffers for `n` spheres: `(36 + 30 + 25) n^2` doubles.
+    pub fn bytes(n: usize) -> u64 {
+        8 * 91 * (n * n) as u64
+    }
+}
+
+/// Writes `B^T` (5N x 6N: row `5j + m` the stresslet component `m` of sphere `j`, column `6i + k` the velocity
+/// component `k` of sphere `i`) and the lower triangle of `D` (5N x 5N).
+pub fn assemble_strain(
+    mut bt: MatMut<'_, f64>,
+    mut d: MatMut<'_, f64>,
+    positions: &[Vector3<f64>],
+    radii: &[f64],
+    mu: f64,
+) {
+    let n = positions.len();
+    for j in 0..n {
+        for m in 0..5 {
+            for k in 0..6 {
+                bt[(5 * j + m, 6 * j + k)] = 0.0;
+            }
+            for l in 0..5 {
+                d[(5 * j + m, 5 * j + l)] = if m == l { self_strain_mobility(radii[j], mu) } else { 0.0 };
+            }
+        }
+        for i in 0..n {
+            if i == j {
+                continue;
+            }
+            let b = strain_blocks(radii[i], radii[j], &(positions[i] - positions[j]), mu);
+            for m in 0..5 {
+                for k in 0..3 {
+                    bt[(5 * j + m, 6 * i + k)] = b.us[(k, m)];
+                    bt[(5 * j + m, 6 * i + 3 + k)] = b.ws[(k, m)];
+                }
+                if i > j {
+                    for l in 0..5 {
+                        d[(5 * i + l, 5 * j + m)] = b.es[(l, m)];
+                    }
+                }
+            }
+        }
+    }
+}
+
+impl FarResistance for Stokesian {
+    fn name(&self) -> &'static str {
+        "stokesian"
+    }
+
+    fn resistance_lower(
+        &self,
+        r: MatMut<'_, f64>,
+        positions: &[Vector3<f64>],
+        radii: &[f64],
+        mu: f64,
+    ) -> Result<(), NotPositiveDefinite> {
+        let n = positions.len();
+        let mut w = self.work.lock().unwrap_or_else(|e| e.into_inner());
+        let w = &mut *w;
+        if w.schur.nrows() != 6 * n {
+            w.schur = Mat::zeros(6 * n, 6 * n);
+            w.bt = Mat::zeros(5 * n, 6 * n);
+            w.d = Mat::zeros(5 * n, 5 * n);
+            w.stack = Some(dense::scratch(6 * n));
+        }
+        let stack = w.stack.as_mut().expect("sized above");
+        assemble_rpy_lower(w.schur.as_mut(), positions, radii, mu);
+        assemble_strain(w.bt.as_mut(), w.d.as_mut(), positions, radii, mu);
+        dense::cholesky(w.d.as_mut(), stack)
+            .map_err(|pivot| NotPositiveDefinite { matrix: "M_SS", pivot: pivot / 5 * 6 })?;
+        dense::lower_solve_columns(w.d.as_ref(), w.bt.as_mut());
+        dense::sub_gram_lower(w.schur.as_mut(), w.bt.as_ref());
+        dense::cholesky(w.schur.as_mut(), stack)
+            .map_err(|pivot| NotPositiveDefinite { matrix: "M_FU - M_FS M_SS^-1 M_SF", pivot })?;
+        dense::spd_inverse(r, w.schur.as_ref(), stack);
+        Ok(())
+    }
+
+    /// The stresslet blocks vary with the configuration like the RPY ones, but their Schur complement is
+    /// not divergence-free.
+    fn divergence_free(&self) -> bool {
+        false
+    }
+}
+
+/// The far-field resistance of an isolated pair at the stresslet level, `(A - B D^-1 B^T)^-1` of its 22x22
+/// grand mobility, rows `(F_i, T_i, F_j, T_j)`, columns `(U_i, W_i, U_j, W_j)`, `rij = x_i - x_j`. `None` if
+/// the pair's grand mobility is singular.
+pub fn pair_far_resistance(ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> Option<Mat12> {
+    let mut a = Mat12::zeros();
+    let (ti, ri) = self_mobility(ai, mu);
+    let (tj, rj) = self_mobility(aj, mu);
+    let id = Matrix3::identity();
+    let put = |m: &mut Mat12, r: usize, c: usize, b: &Matrix3<f64>| m.fixed_view_mut::<3, 3>(r, c).copy_from(b);
+    put(&mut a, 0, 0, &(id * ti));
+    put(&mut a, 3, 3, &(id * ri));
+    put(&mut a, 6, 6, &(id * tj));
+    put(&mut a, 9, 9, &(id * rj));
+    let ij = pair_blocks(ai, aj, rij, mu);
+    for (r, c, b) in [(0, 6, ij.tt), (0, 9, ij.tr), (3, 6, ij.rt), (3, 9, ij.rr)] {
+        put(&mut a, r, c, &b);
+        put(&mut a, c, r, &b.transpose());
+    }
+    // B (12 x 10): velocities of i and j against the stresslets of i and j
+    let mut b = SMatrix::<f64, 12, 10>::zeros();
+    let sij = strain_blocks(ai, aj, rij, mu);
+    let sji = strain_blocks(aj, ai, &-rij, mu);
+    b.fixed_view_mut::<3, 5>(0, 5).copy_from(&sij.us);
+    b.fixed_view_mut::<3, 5>(3, 5).copy_from(&sij.ws);
+    b.fixed_view_mut::<3, 5>(6, 0).copy_from(&sji.us);
+    b.fixed_view_mut::<3, 5>(9, 0).copy_from(&sji.ws);
+    let mut d = SMatrix::<f64, 10, 10>::zeros();
+    d.fixed_view_mut::<5, 5>(0, 0).copy_from(&(Mat5::identity() * self_strain_mobility(ai, mu)));
+    d.fixed_view_mut::<5, 5>(5, 5).copy_from(&(Mat5::identity() * self_strain_mobility(aj, mu)));
+    d.fixed_view_mut::<5, 5>(0, 5).copy_from(&sij.es);
+    d.fixed_view_mut::<5, 5>(5, 0).copy_from(&sji.es);
+    let schur = a - b * d.cholesky()?.solve(&b.transpose());
+    schur.cholesky().map(|c| c.inverse())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hydro::lubrication::{exact_pair, rpy_pair_mobility, ScalarCache};
+    use crate::hydro::{Hydrodynamics, Model};
+    use crate::system::{Fluid, Particle, System};
+    use std::f64::consts::PI;
+
+    fn fluid(temperature: f64) -> Fluid {
+        Fluid { viscosity: 1e-3, density: 1000.0, temperature }
+    }
+
+    fn full(lower: faer::MatRef<'_, f64>) -> faer::Mat<f64> {
+        faer::Mat::from_fn(lower.nrows(), lower.nrows(), |k, l| if k >= l { lower[(k, l)] } else { lower[(l, k)] })
+    }
+
+    /// An isolated sphere has its Stokes drag and torque: its stresslet couples to nothing.
+    #[test]
+    fn an_isolated_sphere_has_stokes_drag() {
+        let (a, mu) = (2e-6, 1e-3);
+        let mut r = Mat::zeros(6, 6);
+        Stokesian::default().resistance_lower(r.as_mut(), &[Vector3::new(1e-6, 0.0, 0.0)], &[a], mu).expect("spd");
+        for k in 0..6 {
+            let want = if k < 3 { 6.0 * PI * mu * a } else { 8.0 * PI * mu * a.powi(3) };
+            assert!((r[(k, k)] / want - 1.0).abs() < 1e-14);
+        }
+    }
+
+    /// The dense Schur complement of a pair is the 12x12 one, and with the near field two spheres are exact
+    /// (docs/physics.md §3: `R = R2B_exact` for N = 2), for unequal spheres, near and far.
+    #[test]
+    fn two_spheres_are_exact() {
+        let cache = ScalarCache::default();
+        let (ai, aj) = (1e-6, 1.7e-6);
+        for gap in [1e-3, 0.05, 0.5, 2.0] {
+            let rij = Vector3::new(0.3, -0.4, 0.5).normalize() * (ai + aj + gap * 0.5 * (ai + aj));
+            let system = System::at_rest(
+                fluid(0.0),
+                vec![Particle::sphere(ai, 1000.0), Particle::sphere(aj, 1000.0)],
+                vec![rij, Vector3::zeros()],
+            );
+            let mut far = Mat::zeros(12, 12);
+            Stokesian::default().resistance_lower(far.as_mut(), &system.state.positions, &[ai, aj], 1e-3).expect("spd");
+            let pair = pair_far_resistance(ai, aj, &rij, 1e-3).expect("spd");
+            let far = full(far.as_ref());
+            let scale = pair.abs().max();
+            for k in 0..12 {
+                for l in 0..12 {
+                    assert!((far[(k, l)] - pair[(k, l)]).abs() < 1e-10 * scale, "gap {gap} ({k}, {l})");
+                }
+            }
+            let mut h = Hydrodynamics::new(Model::Stokesian, &system, false, Default::default());
+            h.update(&system).expect("spd");
+            let got = full(h.dense_resistance().expect("dense"));
+            let exact = exact_pair(&cache, ai, aj, &rij, gap.max(1e-3), 1e-3);
+            let scale = exact.abs().max();
+            for k in 0..12 {
+                for l in 0..12 {
+                    assert!((got[(k, l)] - exact[(k, l)]).abs() < 1e-9 * scale, "gap {gap} ({k}, {l})");
+                }
+            }
+        }
+    }
+
+    /// The stresslet level is what the force-torque RPY misses: far apart, the exact pair resistance is 20
+    /// times closer to the stresslet-level far field than to the inverse RPY pair mobility at r = 6a, 60 times
+    /// at r = 10a: the FT error falls like r^-4 (measured 3.4e-3 and 4.0e-4 of the Stokes drag), the FTS one
+    /// like r^-6 (1.6e-4 and 6.8e-6), the next order of reflections.
+    #[test]
+    fn the_stresslet_level_is_closer_to_the_exact_pair() {
+        let cache = ScalarCache::default();
+        let err = |xi: f64| {
+            let rij = Vector3::new(2.0 + xi, 0.0, 0.0);
+            let exact = exact_pair(&cache, 1.0, 1.0, &rij, xi, 1.0);
+            let ft = rpy_pair_mobility(1.0, 1.0, &rij, 1.0).try_inverse().expect("inv");
+            let fts = pair_far_resistance(1.0, 1.0, &rij, 1.0).expect("spd");
+            ((exact - ft).abs().max() / (6.0 * PI), (exact - fts).abs().max() / (6.0 * PI))
+        };
+        let (ft4, fts4) = err(4.0);
+        let (ft8, fts8) = err(8.0);
+        let power = |a: f64, b: f64| (b / a).ln() / (6.0f64 / 10.0).ln();
+        let (p_ft, p_fts) = (power(ft4, ft8), power(fts4, fts8));
+        assert!((3.5..4.5).contains(&p_ft), "FT error falls like r^-{p_ft}");
+        assert!((5.5..6.8).contains(&p_fts), "FTS error falls like r^-{p_fts}");
+        assert!(fts4 < 0.1 * ft4, "at r = 6a: FT {ft4:e}, FTS {fts4:e}");
+    }
+
+    /// The far field and the corrected resistance stay positive definite for close clusters of unequal
+    /// spheres: 200 random configurations of four spheres with gaps from 1e-3 to one radius, and touching.
+    #[test]
+    fn close_clusters_stay_positive_definite() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        for trial in 0..200 {
+            let a: Vec<f64> = (0..4).map(|_| rng.random_range(0.5e-6..2.0e-6)).collect();
+            let mut x = vec![Vector3::zeros()];
+            while x.len() < 4 {
+                let k = rng.random_range(0..x.len());
+                let dir =
+                    Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+                let gap = if trial % 4 == 0 { 0.0 } else { 10f64.powf(rng.random_range(-3.0..0.0)) * a[x.len()] };
+                let p = x[k] + dir.normalize() * (a[k] + a[x.len()] + gap);
+                if x.iter().enumerate().all(|(j, q)| (p - q).norm() >= (a[j] + a[x.len()]) * (1.0 - 1e-12)) {
+                    x.push(p);
+                }
+            }
+            let spheres = a.iter().map(|&r| Particle::sphere(r, 1000.0)).collect();
+            let system = System::at_rest(fluid(300.0), spheres, x.clone());
+            let mut h = Hydrodynamics::new(Model::Stokesian, &system, true, Default::default());
+            h.update(&system).unwrap_or_else(|e| panic!("{x:?} {a:?}: {e}"));
+        }
+    }
+}
