@@ -228,6 +228,15 @@ fn cmd_bench(sizes: &[usize], out: &Path) -> Result<(), String> {
     }
     t.push('\n');
     t.push_str(&bench::multiblob_table(&blob_rows, peak));
+    let mut sd_rows = Vec::new();
+    for n in [100, 300, 1000].into_iter().filter(|n| sizes.iter().any(|s| s >= n)) {
+        eprintln!("stokesian, N = {n}...");
+        sd_rows.push(bench::measure_stokesian(n));
+    }
+    if !sd_rows.is_empty() {
+        t.push('\n');
+        t.push_str(&bench::stokesian_table(&sd_rows, peak));
+    }
     let nr = 100.min(*sizes.iter().max().unwrap_or(&100));
     eprintln!("reuse across steps, N = {nr}...");
     t.push('\n');

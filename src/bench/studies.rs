@@ -199,3 +199,70 @@ pub fn reuse_table(rows: &[ReuseRow], n: usize) -> String {
     }
     s
 }
+
+/// The `stokesian` update against `rpy+lubrication`'s (both non-Brownian, one hydrodynamic update).
+#[derive(Clone, Debug)]
+pub struct StokesianRow {
+    pub n: usize,
+    /// Filling the stresslet blocks `B^T` and `D`, s.
+    pub assembly: f64,
+    /// The far-field friction `(A - B D^-1 B^T)^-1`, s (assembly included).
+    pub far: f64,
+    /// The whole update (far field and near field), s.
+    pub update: f64,
+    /// `rpy+lubrication`'s whole update, s.
+    pub lubrication: f64,
+    /// GFLOP/s of the far field's dense kernels, counted as `Chol(5N) + trsm + syrk + Chol(6N) + inverse(6N)`
+    /// `= (125/3 + 150 + 180 + 72 + 144) N^3` flops, over `far - assembly`.
+    pub gflops: f64,
+}
+
+/// Times the pieces of the `stokesian` update for `n` spheres of a random suspension at volume fraction 0.2.
+pub fn measure_stokesian(n: usize) -> StokesianRow {
+    use crate::hydro::stokesian::{assemble_strain, Stokesian};
+    use crate::hydro::{FarResistance, Hydrodynamics};
+    let reps = if n <= 100 { 5 } else { 2 };
+    let update = |model: &str| {
+        let scene = suspension(n, 0.2, model);
+        let sim = scene.simulation();
+        let mut h = Hydrodynamics::new(scene.model(), &sim.system, false, scene.lubrication());
+        h.update(&sim.system).expect("benchmark update");
+        (best(reps, || h.update(&sim.system).expect("benchmark update")), sim)
+    };
+    let (update_sd, sim) = update("stokesian");
+    let (lubrication, _) = update("rpy+lubrication");
+    let (x, radii, mu) = (&sim.system.state.positions, sim.system.radii(), sim.system.fluid.viscosity);
+    let (mut bt, mut d) = (Mat::<f64>::zeros(5 * n, 6 * n), Mat::<f64>::zeros(5 * n, 5 * n));
+    let assembly = best(reps, || assemble_strain(bt.as_mut(), d.as_mut(), x, &radii, mu));
+    let (far_field, mut r) = (Stokesian::default(), Mat::<f64>::zeros(6 * n, 6 * n));
+    far_field.resistance_lower(r.as_mut(), x, &radii, mu).expect("spd");
+    let far = best(reps, || far_field.resistance_lower(r.as_mut(), x, &radii, mu).expect("spd"));
+    let flops = (125.0 / 3.0 + 150.0 + 180.0 + 72.0 + 144.0) * (n as f64).powi(3);
+    StokesianRow { n, assembly, far, update: update_sd, lubrication, gflops: flops / (far - assembly) / 1e9 }
+}
+
+pub fn stokesian_table(rows: &[StokesianRow], peak: f64) -> String {
+    let mut s = format!(
+        "The `stokesian` update (stresslet-level far field by its Schur complement, and the near field) against \
+         `rpy+lubrication`'s, one non-Brownian update of a random suspension at volume fraction 0.2. GFLOP/s of the \
+         far field's dense kernels (Cholesky of the 5N strain block, triangular solve, `Y^T Y`, Cholesky and inverse \
+         of the 6N Schur complement) against the matmul peak {peak:.1} GFLOP/s.\n\n\
+         | N | stresslet assembly (s) | far field (s) | stokesian update (s) | rpy+lubrication update (s) | ratio | \
+         dense GFLOP/s (% of peak) | extra memory (MB) |\n|---|---|---|---|---|---|---|---|\n"
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "| {} | {:.3e} | {:.3e} | {:.3e} | {:.3e} | {:.2} | {:.1} ({:.0} %) | {:.0} |\n",
+            r.n,
+            r.assembly,
+            r.far,
+            r.update,
+            r.lubrication,
+            r.update / r.lubrication,
+            r.gflops,
+            100.0 * r.gflops / peak,
+            crate::hydro::stokesian::Stokesian::bytes(r.n) as f64 / 1e6
+        ));
+    }
+    s
+}

@@ -1,4 +1,5 @@
-//! Chart of hydrodynamic models (`free-draining`, `rpy`, `rpy+lubrication`, `lubrication`, `multiblob`):
+//! Chart of hydrodynamic models (`free-draining`, `rpy`, `rpy+lubrication`, `lubrication`, `stokesian`,
+//! `multiblob`):
 //! error in the settling velocity of clusters of free spheres against cost per step (docs/physics.md §2,
 //! §2.2, §3).
 //!
@@ -15,7 +16,7 @@ use crate::scene::Scene;
 use std::path::Path;
 use std::time::Instant;
 
-pub const MODELS: [&str; 5] = ["free-draining", "rpy", "rpy+lubrication", "lubrication", "multiblob"];
+pub const MODELS: [&str; 6] = ["free-draining", "rpy", "rpy+lubrication", "lubrication", "stokesian", "multiblob"];
 /// The reference of each cluster: the exact pair for the doublet, fine shells for the others.
 fn reference(cluster_size: usize) -> (&'static str, &'static str) {
     if cluster_size == 2 {
@@ -119,7 +120,7 @@ pub fn write(points: &[ModelPoint], dir: &Path) -> Result<Vec<String>, String> {
         .map(|m| {
             let pts = points.iter().filter(|p| p.model == *m).map(|p| (p.cost, p.error.max(floor))).collect();
             let name = match *m {
-                "rpy+lubrication" => format!("{m} (exact for the doublet: drawn at 1e-6)"),
+                "rpy+lubrication" | "stokesian" => format!("{m} (exact for the doublet: drawn at 1e-6)"),
                 "multiblob" => "multiblob, 42 blobs (reference: 162 blobs)".to_string(),
                 _ => m.to_string(),
             };

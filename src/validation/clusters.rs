@@ -71,19 +71,37 @@ pub fn free_settling(model: Model, positions: &[Vector3<f64>], axis: usize) -> f
 }
 
 /// `count` spheres placed at random (seeded) in a ball whose volume fraction they fill to `phi`, no two
-/// centres closer than `2.1 a` (gaps of at least a tenth of a radius, which the shells resolve).
+/// centres closer than `2.1 a` (gaps of at least a tenth of a radius, which the shells resolve). Random
+/// sequential addition jams near `phi = 0.3` for 30 spheres: it gives up after 10^7 tries.
 pub fn random_cluster(count: usize, phi: f64, seed: u64) -> Vec<Vector3<f64>> {
     use rand::{Rng, SeedableRng};
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let radius = A * (count as f64 / phi).cbrt();
     let mut x: Vec<Vector3<f64>> = Vec::new();
-    while x.len() < count {
+    for tries in 0.. {
+        if x.len() == count {
+            break;
+        }
+        assert!(tries < 10_000_000, "random_cluster: {count} spheres do not fit at volume fraction {phi}");
         let p = Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
         let p = p * (radius - A);
         if p.norm() <= radius - A && x.iter().all(|q| (q - p).norm() >= 2.1 * A) {
             x.push(p);
         }
     }
+    x
+}
+
+/// Three touching spheres at the corners of an equilateral triangle in the x-y plane.
+pub fn triangle() -> Vec<Vector3<f64>> {
+    let h = 3f64.sqrt() * A;
+    vec![Vector3::zeros(), Vector3::new(2.0 * A, 0.0, 0.0), Vector3::new(A, h, 0.0)]
+}
+
+/// Four touching spheres at the corners of a regular tetrahedron (one face in the x-y plane).
+pub fn tetrahedron() -> Vec<Vector3<f64>> {
+    let mut x = triangle();
+    x.push(Vector3::new(A, A / 3f64.sqrt(), 2.0 * A * (2.0f64 / 3.0).sqrt()));
     x
 }
 
@@ -239,44 +257,57 @@ pub fn clusters(effort: Effort, _out: Option<&Path>) -> Report {
             ));
         }
     }
-    // a random cluster of free spheres settling under equal forces: the aggregate case of issue #13
-    let count = if effort == Effort::Quick { 10 } else { 20 };
-    let x = random_cluster(count, 0.15, 7);
-    let s42 = shells_settling(Shell::B42, &x, 2);
-    let s162 = shells_settling(Shell::B162, &x, 2);
-    let reference = (162.0 * s162 - 42.0 * s42) / 120.0;
-    let rpy = free_settling(Model::Rpy, &x, 2);
-    let lub = free_settling(Model::RpyLubrication, &x, 2);
-    let sd = free_settling(Model::Stokesian, &x, 2);
-    let model = free_settling(Model::Multiblob(Shell::B42), &x, 2);
-    // Not within the 2 % target: the pair corrections at moderate gaps add unscreened to a cluster whose
-    // drag per sphere is screened to a fifth of Stokes drag (docs/physics.md §2.3). It must stay at least
-    // three times better than the force-torque level.
-    rep.checks.push(Check::at_least(
-        format!("random cluster of {count} (phi 0.15) settling: stokesian error 3x below rpy+lubrication's"),
-        3.0,
-        (lub / reference - 1.0).abs() / (sd / reference - 1.0).abs(),
-        "the stresslet level removes most of the pairwise overshoot (issue #13); the rest is the \
-         unscreened pair corrections, as in Python Stokesian Dynamics (about 5 % off on this cluster)",
-    ));
-    rep.checks.push(Check::new(
-        format!("random cluster of {count} (phi 0.15) settling: multiblob 42 against the extrapolated shells"),
-        reference,
-        model,
-        5e-3,
-        "target of 0.5 % at 42 blobs (issue #13)",
-    ));
-    let pct = |f: f64| format!("{f:.4} ({:+.1} %)", 100.0 * (f / reference - 1.0));
+    // clusters of free spheres settling under equal forces: the aggregate case of issue #13
+    let mut settling = vec![
+        "| cluster | rpy | rpy+lubrication | stokesian | multiblob 42 | multiblob 162 | bare shells 162 | reference |"
+            .to_string(),
+        "|---|---|---|---|---|---|---|---|".to_string(),
+    ];
+    let mut cases = vec![("touching triangle".to_string(), triangle()), ("touching tetrahedron".into(), tetrahedron())];
+    let randoms: &[(usize, f64)] = if effort == Effort::Quick { &[(10, 0.15)] } else { &[(20, 0.15), (30, 0.25)] };
+    for &(count, phi) in randoms {
+        cases.push((format!("random cluster of {count} (phi {phi})"), random_cluster(count, phi, 7)));
+    }
+    for (name, x) in &cases {
+        // free spheres turn and roll against each other: the reference is the whole multiblob model (its near
+        // field carries the exact lubrication of touching pairs, which bare shells miss), extrapolated
+        let model = free_settling(Model::Multiblob(Shell::B42), x, 2);
+        let m162 = free_settling(Model::Multiblob(Shell::B162), x, 2);
+        let reference = (162.0 * m162 - 42.0 * model) / 120.0;
+        let s162 = shells_settling(Shell::B162, x, 2);
+        let rpy = free_settling(Model::Rpy, x, 2);
+        let lub = free_settling(Model::RpyLubrication, x, 2);
+        let sd = free_settling(Model::Stokesian, x, 2);
+        rep.checks.push(Check::new(
+            format!("{name} settling: stokesian against the extrapolated multiblob"),
+            reference,
+            sd,
+            2e-2,
+            "target of 2 % for stresslet-level Stokesian dynamics (issue #13)",
+        ));
+        rep.checks.push(Check::new(
+            format!("{name} settling: multiblob 42 against the extrapolated multiblob"),
+            reference,
+            model,
+            5e-3,
+            "target of 0.5 % at 42 blobs (issue #13)",
+        ));
+        let pct = |f: f64| format!("{f:.4} ({:+.1} %)", 100.0 * (f / reference - 1.0));
+        settling.push(format!(
+            "| {name} | {} | {} | {} | {} | {} | {} | {reference:.4} |",
+            pct(rpy),
+            pct(lub),
+            pct(sd),
+            pct(model),
+            pct(m162),
+            pct(s162)
+        ));
+    }
     rep.notes.push(format!(
-        "Random cluster of {count} free spheres (volume fraction 0.15, gaps >= 0.1 a, seed 7) settling under equal \
-         forces, mean velocity over the isolated sphere's: rpy {}, rpy+lubrication {}, stokesian {}, multiblob 42 {}, \
-         bare shells of 42 {}, of 162 {}, reference (shells extrapolated) {reference:.4}",
-        pct(rpy),
-        pct(lub),
-        pct(sd),
-        pct(model),
-        pct(s42),
-        pct(s162)
+        "Clusters of free spheres settling under equal forces (random clusters: gaps >= 0.1 a, seed 7), mean \
+         velocity over the isolated sphere's (error against the multiblob model, near field included, extrapolated \
+         from 42 and 162 blobs; bare shells have no lubrication between touching spheres):\n\n{}",
+        settling.join("\n")
     ));
     rep.notes.push(format!(
         "Drag per sphere of rigidly translating straight chains of touching spheres, in units of 6 pi mu a U \

@@ -18,8 +18,10 @@ pub enum Baseline {
     /// `R2B_exact - R2B_inf`, the inverse of the pair's RPY mobility subtracted so that no far-field
     /// part is counted twice (`rpy+lubrication`).
     RpyPair,
-    /// `R2B_exact - R2B_inf` with `R2B_inf` the force-torque friction of the pair's stresslet-level grand
-    /// mobility ([`super::stokesian::pair_far_resistance`]), for `stokesian`.
+    /// The relative part ([`relative_part`]) of `R2B_exact - R2B_inf` with `R2B_inf` the force-torque friction
+    /// of the pair's stresslet-level grand mobility ([`super::stokesian::pair_far_resistance`]), for
+    /// `stokesian`: the pair's relative motions are exact, its rigid motions are the far field's (docs/physics.md
+    /// §2.3: added pairwise, their correction overshoots compact clusters by 5-11 %).
     FtsPair,
     /// Only the singular near-contact terms (`1/xi` squeeze, `log(1/xi)` shear and rotation), added to the
     /// isolated spheres' Stokes drag, as in Ball & Melrose (1997) and LF-DEM (Mari et al. 2014): the
@@ -220,6 +222,36 @@ fn minus(a: &Scalars, b: &Scalars) -> Scalars {
     Scalars::from_array(std::array::from_fn(|k| x[k] - y[k]))
 }
 
+/// `P C P`, `P` the projector off the six rigid motions of the pair (translations, and rotations about the
+/// midpoint of the centres), in coordinates where angular velocities are scaled by the mean radius `a` (so
+/// that the projector is orthogonal in units of velocity). For every relative motion `v`,
+/// `v^T (P C P) v = v^T C v`; for every rigid motion it is zero. Symmetric if `C` is.
+pub fn relative_part(c: &Mat12, ai: f64, aj: f64, rij: &Vector3<f64>) -> Mat12 {
+    let a = 0.5 * (ai + aj);
+    // scaled coordinates: v_s = S^-1 v, S = diag(1, 1, 1, 1/a, 1/a, 1/a, ...)
+    let s = |k: usize| if (3..6).contains(&k) || (9..12).contains(&k) { 1.0 / a } else { 1.0 };
+    // rigid modes in scaled coordinates: translation e_m; rotation w_m about the midpoint
+    let mut q = SMatrix::<f64, 12, 6>::zeros();
+    let (xi, xj) = (0.5 * rij, -0.5 * rij);
+    for m in 0..3 {
+        q[(m, m)] = 1.0;
+        q[(6 + m, m)] = 1.0;
+        let w = Vector3::ith(m, 1.0);
+        let (ui, uj) = (w.cross(&xi), w.cross(&xj));
+        for k in 0..3 {
+            q[(k, 3 + m)] = ui[k];
+            q[(6 + k, 3 + m)] = uj[k];
+        }
+        q[(3 + m, 3 + m)] = a; // W' = a W
+        q[(9 + m, 3 + m)] = a;
+    }
+    let basis = q.qr().q();
+    let p = Mat12::identity() - basis * basis.transpose();
+    let scaled = Mat12::from_fn(|k, l| s(k) * c[(k, l)] * s(l));
+    let projected = p * scaled * p;
+    Mat12::from_fn(|k, l| projected[(k, l)] / (s(k) * s(l)))
+}
+
 /// The lubrication pair correction, registered as a [`PairCorrection`].
 pub struct Lubrication {
     pub params: LubricationParams,
@@ -260,7 +292,8 @@ impl PairCorrection for Lubrication {
                 assemble(ai, aj, rij, &minus(&ei, &ri), &minus(&ej, &rj), mu)
             }
             Baseline::FtsPair => {
-                exact_pair(&self.cache, ai, aj, rij, xi, mu) - super::stokesian::pair_far_resistance(ai, aj, rij, mu)?
+                let far = super::stokesian::pair_far_resistance(ai, aj, rij, mu)?;
+                relative_part(&(exact_pair(&self.cache, ai, aj, rij, xi, mu) - far), ai, aj, rij)
             }
             Baseline::SelfOnly => {
                 let c = self.params.cutoff;

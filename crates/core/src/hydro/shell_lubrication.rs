@@ -6,10 +6,10 @@
 //! a touching chain of 10); the relative motions (squeeze, shear, rolling) are where the shells fail by orders
 //! of magnitude near contact, and there the exact pair takes over.
 
-use super::lubrication::{exact_pair, Lubrication, LubricationParams, Mat12};
+use super::lubrication::{exact_pair, relative_part, Lubrication, LubricationParams, Mat12};
 use super::multiblob::Multiblob;
 use super::PairCorrection;
-use nalgebra::{SMatrix, Vector3};
+use nalgebra::Vector3;
 use std::sync::Arc;
 
 /// The relative part of `R2B_exact - R2B_shells` for pairs closer than two blob spacings: relative gap
@@ -52,42 +52,13 @@ impl PairCorrection for ShellLubrication {
     }
 }
 
-/// `P C P`, `P` the projector off the six rigid motions of the pair (translations, and rotations about the
-/// midpoint of the centres), in coordinates where angular velocities are scaled by the mean radius `a` (so
-/// that the projector is orthogonal in units of velocity). For every relative motion `v`,
-/// `v^T (P C P) v = v^T C v`; for every rigid motion it is zero. Symmetric if `C` is.
-pub fn relative_part(c: &Mat12, ai: f64, aj: f64, rij: &Vector3<f64>) -> Mat12 {
-    let a = 0.5 * (ai + aj);
-    // scaled coordinates: v_s = S^-1 v, S = diag(1, 1, 1, 1/a, 1/a, 1/a, ...)
-    let s = |k: usize| if (3..6).contains(&k) || (9..12).contains(&k) { 1.0 / a } else { 1.0 };
-    // rigid modes in scaled coordinates: translation e_m; rotation w_m about the midpoint
-    let mut q = SMatrix::<f64, 12, 6>::zeros();
-    let (xi, xj) = (0.5 * rij, -0.5 * rij);
-    for m in 0..3 {
-        q[(m, m)] = 1.0;
-        q[(6 + m, m)] = 1.0;
-        let w = Vector3::ith(m, 1.0);
-        let (ui, uj) = (w.cross(&xi), w.cross(&xj));
-        for k in 0..3 {
-            q[(k, 3 + m)] = ui[k];
-            q[(6 + k, 3 + m)] = uj[k];
-        }
-        q[(3 + m, 3 + m)] = a; // W' = a W
-        q[(9 + m, 3 + m)] = a;
-    }
-    let basis = q.qr().q();
-    let p = Mat12::identity() - basis * basis.transpose();
-    let scaled = Mat12::from_fn(|k, l| s(k) * c[(k, l)] * s(l));
-    let projected = p * scaled * p;
-    Mat12::from_fn(|k, l| projected[(k, l)] / (s(k) * s(l)))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::hydro::multiblob::Shell;
     use crate::hydro::{Hydrodynamics, Model};
     use crate::system::{Fluid, Particle, System};
+    use nalgebra::SMatrix;
 
     /// Two spheres closer than two blob spacings: for relative motions (squeeze, counter-rotation) the model is
     /// the exact pair, which the bare shells miss by orders of magnitude near contact; for the pair moving
