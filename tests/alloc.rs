@@ -126,8 +126,12 @@ fn dense_steps_do_not_allocate() {
 
 #[test]
 fn near_field_contact_and_multiblob_steps_do_not_allocate() {
-    for (model, contact) in [(Model::RpyLubrication, false), (Model::RpyLubrication, true), (Model::FreeDraining, true)]
-    {
+    for (model, contact) in [
+        (Model::RpyLubrication, false),
+        (Model::RpyLubrication, true),
+        (Model::FreeDraining, true),
+        (Model::Stokesian, true),
+    ] {
         let (allocs, bytes) = count_with(model, "drag-implicit", 80, 298.15, 5, contact, 2);
         assert_eq!(allocs, 0, "{model:?} contact {contact}: {allocs} allocations ({bytes} bytes) in 5 steps");
     }

@@ -1,7 +1,7 @@
 //! The far field: what [`super::Hydrodynamics`] builds the friction from before the near-field corrections
 //! are added (docs/physics.md §2-§3). Either a grand mobility `M_inf` of the spheres, which it factors and
 //! inverts ([`FarField`]: free-space RPY; a wall-corrected mobility next), or a resistance the model forms
-//! itself ([`FarResistance`]: the multiblob model; a stresslet-level Schur complement next). A new one is a
+//! itself ([`FarResistance`]: the multiblob model, the stresslet-level Schur complement of `stokesian`). A new one is a
 //! new implementation, with no change to the hydrodynamics or the integrators.
 
 use super::NotPositiveDefinite;
