@@ -146,7 +146,7 @@ pub fn two_spheres(effort: Effort, out: Option<&Path>) -> Report {
             let rij = Vector3::new(-r, 0.0, 0.0); // sphere 0 at origin, sphere 1 at +x: d = +x
             let m = exact_pair(&cache, A, lambda * A, &rij, s - 2.0, MU);
             let got = scalars_of(&m, A).to_array();
-            let want = exact.series(s, 150).to_array();
+            let want = exact.series(s, 150);
             let worst = (0..10).map(|k| (got[k] - want[k]).abs() / want[k].abs().max(1e-2)).fold(0.0, f64::max);
             rep.checks.push(Check::new(
                 format!("lambda = {lambda}, s = {s}: max rel. deviation of the 10 scalars from the raw JO series"),

@@ -4,5 +4,5 @@ pub mod functions;
 pub mod recurrence;
 pub mod table;
 
-pub use functions::{AtRatio, Scalars};
+pub use functions::{AtRatio, Scalars, StrainScalars};
 pub use table::PairTable;

@@ -95,13 +95,15 @@ fn table(order: usize, f: impl Fn(usize, usize) -> f64) -> Vec<Vec<f64>> {
     (0..=order).map(|k| (0..=k).map(|q| f(k - q, q)).collect()).collect()
 }
 
-/// X^A: squeeze along the line of centres (JO §3; Townsend eqs. 5-9). `e_k = sum P(1, k-q, q) ...`.
-pub fn xa(order: usize) -> Series {
+/// The axisymmetric recurrences (JO §3; Townsend eqs. 5-9), started from `P = V = delta_{start, n}`: a sphere
+/// translating along the line of centres (`start = 1`) or in axisymmetric straining flow (`start = 2`,
+/// Jeffrey 1992). Returns the `P` coefficients.
+fn axial(order: usize, start: usize) -> Cube {
     let b = Binomial::new(2 * order + 4);
     let mut p = Cube::new(order);
     let mut v = Cube::new(order);
-    p.set(1, 0, 0, 1.0);
-    v.set(1, 0, 0, 1.0);
+    p.set(start, 0, 0, 1.0);
+    v.set(start, 0, 0, 1.0);
     for m in 1..=order {
         for pp in 0..=m {
             let qq = m - pp;
@@ -128,21 +130,54 @@ pub fn xa(order: usize) -> Series {
             }
         }
     }
-    Series { c: table(order, |pp, qq| p.get(1, pp as i64, qq as i64)), odd_lambda: false }
+    p
 }
 
-/// The coupled P, Q, V recurrences of the transverse problems (JO §4 and §7; Townsend eq. 18),
-/// started from `P = V = delta_1n` (translation, Y^A and Y^B) or `Q = delta_1n` (rotation, Y^C).
-fn transverse(order: usize, rotation: bool) -> (Cube, Cube) {
+/// The series `scale * P(n, k-q, q)` of a coefficient cube.
+fn series(p: &Cube, n: i64, scale: f64, order: usize, odd_lambda: bool) -> Series {
+    Series { c: table(order, |pp, qq| scale * p.get(n, pp as i64, qq as i64)), odd_lambda }
+}
+
+/// X^A (squeeze along the line of centres, `P(1)`) and X^G (the stresslet that motion induces, `3/4 P(2)`;
+/// Ichiki et al. 2013 eq. 94) from the translation problem.
+pub fn xa_xg(order: usize) -> (Series, Series) {
+    let p = axial(order, 1);
+    (series(&p, 1, 1.0, order, false), series(&p, 2, 0.75, order, false))
+}
+
+/// X^M: axisymmetric straining flow (Jeffrey 1992; Ichiki et al. eq. 105): `P(2)` of the problem started at
+/// `n = 2`, with the factor `lambda^(k mod 2)`.
+pub fn xm(order: usize) -> Series {
+    series(&axial(order, 2), 2, 1.0, order, true)
+}
+
+/// How a transverse problem starts.
+#[derive(Clone, Copy, PartialEq)]
+enum Start {
+    /// `P = V = delta_1n`: translation across the line of centres (Y^A, Y^B, Y^G).
+    Translation,
+    /// `Q = delta_1n`: rotation about an axis across it (Y^C, Y^H).
+    Rotation,
+    /// `P = V = delta_2n`: straining flow of azimuthal order 1 (Y^M; Jeffrey 1992).
+    Strain,
+}
+
+/// The coupled P, Q, V recurrences of the transverse problems (JO §4 and §7; Townsend eq. 18).
+fn transverse(order: usize, start: Start) -> (Cube, Cube) {
     let b = Binomial::new(2 * order + 4);
     let mut p = Cube::new(order);
     let mut q = Cube::new(order);
     let mut v = Cube::new(order);
-    if rotation {
-        q.set(1, 0, 0, 1.0);
-    } else {
-        p.set(1, 0, 0, 1.0);
-        v.set(1, 0, 0, 1.0);
+    match start {
+        Start::Rotation => q.set(1, 0, 0, 1.0),
+        Start::Translation => {
+            p.set(1, 0, 0, 1.0);
+            v.set(1, 0, 0, 1.0);
+        }
+        Start::Strain => {
+            p.set(2, 0, 0, 1.0);
+            v.set(2, 0, 0, 1.0);
+        }
     }
     for m in 1..=order {
         for pp in 0..=m {
@@ -178,19 +213,69 @@ fn transverse(order: usize, rotation: bool) -> (Cube, Cube) {
     (p, q)
 }
 
-/// Y^A and Y^B: translation perpendicular to the line of centres (JO §4, §5).
-pub fn ya_yb(order: usize) -> (Series, Series) {
-    let (p, q) = transverse(order, false);
-    (
-        Series { c: table(order, |pp, qq| p.get(1, pp as i64, qq as i64)), odd_lambda: false },
-        Series { c: table(order, |pp, qq| 2.0 * q.get(1, pp as i64, qq as i64)), odd_lambda: false },
-    )
+/// Y^A, Y^B (`2 Q(1)`) and Y^G (`3/4 P(2)`; Ichiki et al. eq. 115): translation across the line of centres
+/// (JO §4, §5).
+pub fn ya_yb_yg(order: usize) -> (Series, Series, Series) {
+    let (p, q) = transverse(order, Start::Translation);
+    (series(&p, 1, 1.0, order, false), series(&q, 1, 2.0, order, false), series(&p, 2, 0.75, order, false))
 }
 
-/// Y^C: rotation perpendicular to the line of centres (JO §7).
-pub fn yc(order: usize) -> Series {
-    let (_, q) = transverse(order, true);
-    Series { c: table(order, |pp, qq| q.get(1, pp as i64, qq as i64)), odd_lambda: true }
+/// Y^C (`Q(1)`) and Y^H (`-3/8 P(2)`; Ichiki et al. eq. 120), both with `lambda^(k mod 2)`: rotation about an
+/// axis across the line of centres (JO §7).
+pub fn yc_yh(order: usize) -> (Series, Series) {
+    let (p, q) = transverse(order, Start::Rotation);
+    (series(&q, 1, 1.0, order, true), series(&p, 2, -0.375, order, true))
+}
+
+/// Y^M (`P(2)`, with `lambda^(k mod 2)`; Jeffrey 1992, Ichiki et al. eq. 125).
+pub fn ym(order: usize) -> Series {
+    let (p, _) = transverse(order, Start::Strain);
+    series(&p, 2, 1.0, order, true)
+}
+
+/// Z^M: straining flow of azimuthal order 2 (Jeffrey 1992 eqs. 73-76, Townsend's corrections), started from
+/// `P = V = delta_2n`; `P(2)` with `lambda^(k mod 2)` (Ichiki et al. eq. 131). Harmonics start at `n = 2`.
+pub fn zm(order: usize) -> Series {
+    let b = Binomial::new(2 * order + 4);
+    let mut p = Cube::new(order);
+    let mut q = Cube::new(order);
+    let mut v = Cube::new(order);
+    p.set(2, 0, 0, 1.0);
+    v.set(2, 0, 0, 1.0);
+    for m in 1..=order {
+        for pp in 0..=m {
+            let qq = m - pp;
+            let (pi, qi) = (pp as i64, qq as i64);
+            for n in 2..=order.min(pp + 1) {
+                let nf = n as f64;
+                let ni = n as i64;
+                let (mut sp, mut sq, mut sv) = (0.0, 0.0, 0.0);
+                for s in 2..=qq {
+                    let (sf, si) = (s as f64, s as i64);
+                    let c = b.c(ni + si, ni + 2);
+                    sp += c
+                        * (-2.0 * (2.0 * nf + 1.0) * (2.0 * nf - 1.0) / (nf + 1.0)
+                            * q.get(si, qi - si - 1, pi - ni + 1)
+                            + nf * (2.0 * nf + 1.0) * (2.0 * nf - 1.0) / (2.0 * (nf + 1.0) * (2.0 * sf + 1.0))
+                                * v.get(si, qi - si - 2, pi - ni + 1)
+                            + (2.0 * nf + 1.0) / (nf + 1.0)
+                                * (nf * sf * (nf + sf - 2.0 * nf * sf - 2.0)
+                                    - 4.0 * (2.0 * nf * sf - 4.0 * sf - 4.0 * nf + 2.0))
+                                / (2.0 * sf * (nf + sf) * (2.0 * sf - 1.0))
+                                * p.get(si, qi - si, pi - ni + 1)
+                            + nf * (2.0 * nf - 1.0) / (2.0 * (nf + 1.0)) * p.get(si, qi - si, pi - ni - 1));
+                    sq += c
+                        * (sf / (nf + 1.0) * q.get(si, qi - si - 1, pi - ni)
+                            - 2.0 / (nf * sf * (nf + 1.0)) * p.get(si, qi - si, pi - ni));
+                    sv += c * p.get(si, qi - si, pi - ni - 1);
+                }
+                p.set(n, pp, qq, sp);
+                q.set(n, pp, qq, sq);
+                v.set(n, pp, qq, sp + 2.0 * nf / ((nf + 1.0) * (2.0 * nf + 3.0)) * sv);
+            }
+        }
+    }
+    series(&p, 2, 1.0, order, true)
 }
 
 /// X^C: rotation about the line of centres (JO §6). The flow is a pure swirl, `v_phi ~ r^-(n+1) P_n^1`,
@@ -223,10 +308,7 @@ pub fn xc(order: usize) -> (Series, Series) {
             }
         }
     }
-    (
-        Series { c: table(order, |pp, qq| alpha.get(1, pp as i64, qq as i64)), odd_lambda: false },
-        Series { c: table(order, |pp, qq| beta.get(1, pp as i64, qq as i64)), odd_lambda: false },
-    )
+    (series(&alpha, 1, 1.0, order, false), series(&beta, 1, 1.0, order, false))
 }
 
 #[cfg(test)]
@@ -238,11 +320,42 @@ mod tests {
         series.coefficients(lambda)[k] * (2.0 * (1.0 + lambda)).powi(k as i32)
     }
 
+    /// The strain problems' polynomials f_k(lambda) as tabulated by Ichiki et al. (2013; in libstokes), with
+    /// Jeffrey's (1992) factor lambda^(k mod 2) where it applies.
+    #[test]
+    fn strain_low_orders_match_the_tables() {
+        let (_, xg) = xa_xg(8);
+        let (_, _, yg) = ya_yb_yg(8);
+        let (_, yh) = yc_yh(8);
+        let (xm, ym, zm) = (xm(8), ym(8), zm(8));
+        for l in [0.5f64, 1.0, 2.0] {
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
+            let p = |k: i32| l.powi(k);
+            assert!(close(f(&xg, 2, l), 15.0 * l));
+            assert!(close(f(&xg, 3, l), 45.0 * l));
+            assert!(close(f(&xg, 4, l), -36.0 * l + 135.0 * p(2) - 60.0 * p(3)));
+            assert!(close(f(&xg, 6, l), 216.0 * p(2) + 1215.0 * p(3) + 900.0 * p(4)));
+            assert!(close(f(&yg, 4, l), 12.0 * l + 20.0 * p(3)));
+            assert!(close(f(&yg, 5, l), 18.0 * l + 90.0 * p(3)));
+            assert!(close(f(&yh, 3, l), 10.0 * p(3)));
+            assert!(close(f(&yh, 4, l), 0.0));
+            assert!(close(f(&xm, 0, l), 1.0));
+            assert!(close(f(&xm, 3, l), 40.0 * p(3)));
+            assert!(close(f(&xm, 4, l), 60.0 * l));
+            assert!(close(f(&xm, 5, l), -192.0 * p(3) + 180.0 * p(4) - 192.0 * p(5)));
+            assert!(close(f(&ym, 3, l), -20.0 * p(3)));
+            assert!(close(f(&ym, 5, l), 128.0 * p(3) + 128.0 * p(5)));
+            assert!(close(f(&zm, 0, l), 1.0));
+            assert!(close(f(&zm, 4, l), 0.0));
+            assert!(close(f(&zm, 5, l), 32.0 * p(3) + 32.0 * p(5)));
+        }
+    }
+
     /// Polynomials f_k(lambda) as tabulated by Jeffrey & Onishi (1984), Tables 1 and 3 (also in Ichiki's libstokes).
     #[test]
     fn low_orders_match_jeffrey_onishi() {
-        let xa = xa(12);
-        let (ya, _) = ya_yb(12);
+        let (xa, _) = xa_xg(12);
+        let (ya, _, _) = ya_yb_yg(12);
         let (xc11, _) = xc(12);
         for l in [0.5, 1.0, 2.0] {
             let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);

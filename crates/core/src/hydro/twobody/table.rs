@@ -1,10 +1,11 @@
 //! Tabulated resistance scalars for one size ratio: the singular closed forms are evaluated exactly and
 //! only the smooth series remainder is interpolated, on a uniform grid in `u = ln xi` (where it is smooth
-//! down to contact), with 4-point Lagrange (cubic) interpolation. A lookup of all ten scalars costs
-//! about 0.1-0.2 us; the interpolation error is below 1e-7 of the value (tested against direct sums), far below the
-//! 5e-5 truncation error of the series near contact.
+//! down to contact), with 4-point Lagrange (cubic) interpolation. A lookup of the ten force-torque scalars
+//! costs about 0.1-0.2 us (the twelve strain scalars are a lookup of their own); the interpolation error is
+//! below 1e-7 of the value (2e-7 for the strain scalars; tested against direct sums), far below the 5e-5
+//! truncation error of the series near contact.
 
-use super::functions::{AtRatio, Scalars};
+use super::functions::{AtRatio, Scalars, StrainScalars, FORCE, STRAIN};
 
 /// Smallest tabulated gap `xi = 2 h / (a1 + a2)`: below it the roughness regularisation applies.
 pub const XI_MIN: f64 = 1e-7;
@@ -16,8 +17,8 @@ pub struct PairTable {
     exact: AtRatio,
     u0: f64,
     h: f64,
-    /// remainder of each scalar at each node
-    rem: Vec<[f64; 10]>,
+    /// remainder of each of the 22 scalars at each node
+    rem: Vec<[f64; 22]>,
 }
 
 impl PairTable {
@@ -29,7 +30,7 @@ impl PairTable {
         let rem = (0..NODES + 4)
             .map(|k| {
                 let xi = (u0 + (k as f64 - 2.0) * h).exp();
-                exact.remainder_sums(2.0 + xi)
+                exact.remainder_sums(2.0 + xi, 0)
             })
             .collect();
         PairTable { exact, u0, h, rem }
@@ -39,8 +40,17 @@ impl PairTable {
         self.exact.lambda
     }
 
-    /// All ten scalars at gap `xi` (clamped to the table's range).
+    /// The ten force-torque scalars at gap `xi` (clamped to the table's range).
     pub fn at(&self, xi: f64) -> Scalars {
+        Scalars::from_array(self.interpolate(xi, FORCE.start))
+    }
+
+    /// The twelve strain scalars at gap `xi` (clamped to the table's range).
+    pub fn strain_at(&self, xi: f64) -> StrainScalars {
+        StrainScalars::from_array(self.interpolate(xi, STRAIN.start))
+    }
+
+    fn interpolate<const N: usize>(&self, xi: f64, first: usize) -> [f64; N] {
         let xi = xi.clamp(XI_MIN, XI_MAX);
         let x = (xi.ln() - self.u0) / self.h + 2.0;
         let i = (x.floor() as usize).clamp(1, NODES + 1);
@@ -52,15 +62,15 @@ impl PairTable {
             -(t + 1.0) * t * (t - 2.0) / 2.0,
             (t + 1.0) * t * (t - 1.0) / 6.0,
         ];
-        let mut r = [0.0; 10];
+        let mut r = [0.0; N];
         for (k, wk) in w.iter().enumerate() {
             let row = &self.rem[i - 1 + k];
-            for f in 0..10 {
-                r[f] += wk * row[f];
+            for f in 0..N {
+                r[f] += wk * row[first + f];
             }
         }
-        let sing = self.exact.singular_sums(2.0 + xi);
-        Scalars::from_array(std::array::from_fn(|f| sing[f] + r[f]))
+        let sing: [f64; N] = self.exact.singular_sums(2.0 + xi, first);
+        std::array::from_fn(|f| sing[f] + r[f])
     }
 }
 
@@ -72,17 +82,25 @@ mod tests {
     fn interpolation_matches_direct_sums() {
         for lambda in [1.0, 0.3, 4.0] {
             let t = PairTable::new(lambda);
-            let mut worst = 0.0f64;
+            // (worst error, scalar, gap) of the force-torque and of the strain scalars
+            let mut worst = [(0.0f64, 0, 0.0); 2];
             for k in 0..200 {
                 let xi = (XI_MIN.ln() + (XI_MAX / XI_MIN).ln() * (k as f64 + 0.37) / 200.0).exp();
-                let a = t.at(xi).to_array();
-                let b = t.exact.at(2.0 + xi).to_array();
-                for f in 0..10 {
+                let a: Vec<f64> = t.at(xi).to_array().into_iter().chain(t.strain_at(xi).to_array()).collect();
+                let b: Vec<f64> =
+                    t.exact.at(2.0 + xi).to_array().into_iter().chain(t.exact.strain_at(2.0 + xi).to_array()).collect();
+                for f in 0..22 {
                     // relative, with the O(1) scale of the self terms as floor for the small coupling scalars
-                    worst = worst.max((a[f] - b[f]).abs() / b[f].abs().max(1e-2));
+                    let e = (a[f] - b[f]).abs() / b[f].abs().max(1e-2);
+                    let w = &mut worst[(f >= 10) as usize];
+                    if e > w.0 {
+                        *w = (e, f, xi);
+                    }
                 }
             }
-            assert!(worst < 1e-7, "lambda {lambda}: interpolation error {worst:e}");
+            for (w, bound) in worst.iter().zip([1e-7, 2e-7]) {
+                assert!(w.0 < bound, "lambda {lambda}: interpolation error {:e} (scalar {}, xi {:e})", w.0, w.1, w.2);
+            }
         }
     }
 }
