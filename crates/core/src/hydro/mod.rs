@@ -11,6 +11,7 @@ pub mod rpy;
 pub mod shell_lubrication;
 pub mod stokes;
 pub mod stokesian;
+pub mod strain_pair;
 pub mod stresslet;
 pub mod twobody;
 

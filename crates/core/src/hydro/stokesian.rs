@@ -19,6 +19,7 @@ use nalgebra::{Matrix3, SMatrix, Vector3};
 use std::sync::Mutex;
 
 type Mat12 = SMatrix<f64, 12, 12>;
+pub type Mat22 = SMatrix<f64, 22, 22>;
 
 /// The `stokesian` far field: the Schur complement of the stresslet level, in buffers of its own.
 #[derive(Default)]
@@ -129,37 +130,43 @@ impl FarResistance for Stokesian {
     }
 }
 
-/// The far-field resistance of an isolated pair at the stresslet level, `(A - B D^-1 B^T)^-1` of its 22x22
-/// grand mobility, rows `(F_i, T_i, F_j, T_j)`, columns `(U_i, W_i, U_j, W_j)`, `rij = x_i - x_j`. `None` if
-/// the pair's grand mobility is singular.
-pub fn pair_far_resistance(ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> Option<Mat12> {
-    let mut a = Mat12::zeros();
+/// The 22x22 grand mobility of an isolated pair, rows (velocities) `(U_i, W_i, U_j, W_j, E_i, E_j)` against
+/// columns (forces on the fluid) `(F_i, T_i, F_j, T_j, S_i, S_j)`, `rij = x_i - x_j`.
+pub fn pair_grand_mobility(ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> Mat22 {
+    let mut m = Mat22::zeros();
     let (ti, ri) = self_mobility(ai, mu);
     let (tj, rj) = self_mobility(aj, mu);
     let id = Matrix3::identity();
-    let put = |m: &mut Mat12, r: usize, c: usize, b: &Matrix3<f64>| m.fixed_view_mut::<3, 3>(r, c).copy_from(b);
-    put(&mut a, 0, 0, &(id * ti));
-    put(&mut a, 3, 3, &(id * ri));
-    put(&mut a, 6, 6, &(id * tj));
-    put(&mut a, 9, 9, &(id * rj));
+    for (k, v) in [(0, ti), (3, ri), (6, tj), (9, rj)] {
+        m.fixed_view_mut::<3, 3>(k, k).copy_from(&(id * v));
+    }
     let ij = pair_blocks(ai, aj, rij, mu);
     for (r, c, b) in [(0, 6, ij.tt), (0, 9, ij.tr), (3, 6, ij.rt), (3, 9, ij.rr)] {
-        put(&mut a, r, c, &b);
-        put(&mut a, c, r, &b.transpose());
+        m.fixed_view_mut::<3, 3>(r, c).copy_from(&b);
+        m.fixed_view_mut::<3, 3>(c, r).copy_from(&b.transpose());
     }
-    // B (12 x 10): velocities of i and j against the stresslets of i and j
-    let mut b = SMatrix::<f64, 12, 10>::zeros();
     let sij = strain_blocks(ai, aj, rij, mu);
     let sji = strain_blocks(aj, ai, &-rij, mu);
-    b.fixed_view_mut::<3, 5>(0, 5).copy_from(&sij.us);
-    b.fixed_view_mut::<3, 5>(3, 5).copy_from(&sij.ws);
-    b.fixed_view_mut::<3, 5>(6, 0).copy_from(&sji.us);
-    b.fixed_view_mut::<3, 5>(9, 0).copy_from(&sji.ws);
-    let mut d = SMatrix::<f64, 10, 10>::zeros();
-    d.fixed_view_mut::<5, 5>(0, 0).copy_from(&(Mat5::identity() * self_strain_mobility(ai, mu)));
-    d.fixed_view_mut::<5, 5>(5, 5).copy_from(&(Mat5::identity() * self_strain_mobility(aj, mu)));
-    d.fixed_view_mut::<5, 5>(0, 5).copy_from(&sij.es);
-    d.fixed_view_mut::<5, 5>(5, 0).copy_from(&sji.es);
+    // B: velocities of i against the stresslet of j and vice versa (an isolated sphere's stresslet moves it not)
+    for (r, c, b) in [(0, 17, sij.us), (3, 17, sij.ws), (6, 12, sji.us), (9, 12, sji.ws)] {
+        m.fixed_view_mut::<3, 5>(r, c).copy_from(&b);
+        m.fixed_view_mut::<5, 3>(c, r).copy_from(&b.transpose());
+    }
+    m.fixed_view_mut::<5, 5>(12, 12).copy_from(&(Mat5::identity() * self_strain_mobility(ai, mu)));
+    m.fixed_view_mut::<5, 5>(17, 17).copy_from(&(Mat5::identity() * self_strain_mobility(aj, mu)));
+    m.fixed_view_mut::<5, 5>(12, 17).copy_from(&sij.es);
+    m.fixed_view_mut::<5, 5>(17, 12).copy_from(&sji.es);
+    m
+}
+
+/// The far-field resistance of an isolated pair at the stresslet level, `(A - B D^-1 B^T)^-1` of its
+/// [`pair_grand_mobility`], rows `(F_i, T_i, F_j, T_j)`, columns `(U_i, W_i, U_j, W_j)`, `rij = x_i - x_j`.
+/// `None` if the pair's grand mobility is not positive definite.
+pub fn pair_far_resistance(ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> Option<Mat12> {
+    let m = pair_grand_mobility(ai, aj, rij, mu);
+    let a: Mat12 = m.fixed_view::<12, 12>(0, 0).into_owned();
+    let b: SMatrix<f64, 12, 10> = m.fixed_view::<12, 10>(0, 12).into_owned();
+    let d: SMatrix<f64, 10, 10> = m.fixed_view::<10, 10>(12, 12).into_owned();
     let schur = a - b * d.cholesky()?.solve(&b.transpose());
     schur.cholesky().map(|c| c.inverse())
 }

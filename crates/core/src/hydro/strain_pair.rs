@@ -1,0 +1,159 @@
+//! The exact two-sphere resistance at the stresslet level (docs/physics.md §3.2): the force-torque blocks of
+//! §3 and the strain blocks `G, H, M` from the twelve strain scalars, in Kim & Karrila's form (ch. 11):
+//!
+//! - `G_ijk = 4 pi mu a_1^2 [X^G (d_i d_j - delta_ij/3) d_k + Y^G (d_i delta_jk + d_j delta_ik - 2 d_i d_j d_k)]`
+//!   (the stresslet `S_ij` of a sphere moving at `U_k`);
+//! - `H_ijk = 8 pi mu a_1^3 Y^H (eps_ikl d_l d_j + eps_jkl d_l d_i)` (the stresslet of a rotating sphere);
+//! - `M_ijkl = (20/3) pi mu a_1^3 [X^M d0 + Y^M d1 + Z^M d2]` (the stresslet in a straining flow), with the
+//!   three orthogonal tensors `d0, d1, d2` of the line of centres `d` (sphere 1 to 2).
+//!
+//! Stresslets and strains are 5-vectors in [`super::stresslet::basis`]. Rows are generalised forces on the fluid
+//! `(F_i, T_i, F_j, T_j, S_i, S_j)`, columns generalised velocities `(U_i, W_i, U_j, W_j, E_i, E_j)` relative to
+//! the ambient flow (`E` the sphere's own rate of strain), the layout of
+//! [`super::stokesian::pair_grand_mobility`]'s inverse.
+
+use super::lubrication::{exact_pair, ScalarCache};
+use super::stokesian::Mat22;
+use super::stresslet::basis;
+use super::twobody::StrainScalars;
+use nalgebra::{SMatrix, Vector3};
+use std::f64::consts::PI;
+
+type Mat5x3 = SMatrix<f64, 5, 3>;
+type Mat5 = SMatrix<f64, 5, 5>;
+
+fn delta(a: usize, b: usize) -> f64 {
+    (a == b) as u8 as f64
+}
+
+fn levi(a: usize, b: usize, c: usize) -> f64 {
+    ((a as i64 - b as i64) * (b as i64 - c as i64) * (c as i64 - a as i64)) as f64 / 2.0
+}
+
+/// The `G, H, M` blocks of sphere 1 (radius `a1`) with itself (`11`) and with sphere 2 (`12`), `d` the unit
+/// vector from 1 to 2, `s` the scalars of ratio `a2 / a1`: `(G11, G12, H11, H12, M11, M12)`.
+fn blocks(a1: f64, d: &Vector3<f64>, s: &StrainScalars, mu: f64) -> (Mat5x3, Mat5x3, Mat5x3, Mat5x3, Mat5, Mat5) {
+    let b = basis();
+    let (kg, kh, km) = (4.0 * PI * mu * a1 * a1, 8.0 * PI * mu * a1.powi(3), 20.0 / 3.0 * PI * mu * a1.powi(3));
+    let g = |x: f64, y: f64| {
+        Mat5x3::from_fn(|m, k| {
+            let mut v = 0.0;
+            for i in 0..3 {
+                for j in 0..3 {
+                    let t = x * (d[i] * d[j] - delta(i, j) / 3.0) * d[k]
+                        + y * (d[i] * delta(j, k) + d[j] * delta(i, k) - 2.0 * d[i] * d[j] * d[k]);
+                    v += b[m][(i, j)] * t;
+                }
+            }
+            kg * v
+        })
+    };
+    let h = |y: f64| {
+        Mat5x3::from_fn(|m, k| {
+            let mut v = 0.0;
+            for i in 0..3 {
+                for j in 0..3 {
+                    let t: f64 = (0..3).map(|l| levi(i, k, l) * d[l] * d[j] + levi(j, k, l) * d[l] * d[i]).sum();
+                    v += b[m][(i, j)] * t;
+                }
+            }
+            kh * y * v
+        })
+    };
+    let mm = |x: f64, y: f64, z: f64| {
+        Mat5::from_fn(|m, n| {
+            let mut v = 0.0;
+            for i in 0..3 {
+                for j in 0..3 {
+                    if b[m][(i, j)] == 0.0 {
+                        continue;
+                    }
+                    for k in 0..3 {
+                        for l in 0..3 {
+                            if b[n][(k, l)] == 0.0 {
+                                continue;
+                            }
+                            let (di, dj, dk, dl) = (d[i], d[j], d[k], d[l]);
+                            let d0 = 1.5 * (di * dj - delta(i, j) / 3.0) * (dk * dl - delta(k, l) / 3.0);
+                            let d1 = 0.5
+                                * (di * delta(j, l) * dk
+                                    + dj * delta(i, l) * dk
+                                    + di * delta(j, k) * dl
+                                    + dj * delta(i, k) * dl
+                                    - 4.0 * di * dj * dk * dl);
+                            let d2 = 0.5
+                                * (delta(i, k) * delta(j, l) + delta(j, k) * delta(i, l) - delta(i, j) * delta(k, l)
+                                    + di * dj * delta(k, l)
+                                    + delta(i, j) * dk * dl
+                                    - di * delta(j, l) * dk
+                                    - dj * delta(i, l) * dk
+                                    - di * delta(j, k) * dl
+                                    - dj * delta(i, k) * dl
+                                    + di * dj * dk * dl);
+                            v += b[m][(i, j)] * (x * d0 + y * d1 + z * d2) * b[n][(k, l)];
+                        }
+                    }
+                }
+            }
+            km * v
+        })
+    };
+    (g(s.xg11, s.yg11), g(s.xg12, s.yg12), h(s.yh11), h(s.yh12), mm(s.xm11, s.ym11, s.zm11), mm(s.xm12, s.ym12, s.zm12))
+}
+
+/// The exact 22x22 resistance of an isolated pair at regularised gap `xi` (layout of the module docs),
+/// `rij = x_i - x_j`.
+pub fn exact_pair_fts(cache: &ScalarCache, ai: f64, aj: f64, rij: &Vector3<f64>, xi: f64, mu: f64) -> Mat22 {
+    let mut r = Mat22::zeros();
+    r.fixed_view_mut::<12, 12>(0, 0).copy_from(&exact_pair(cache, ai, aj, rij, xi, mu));
+    let d = -rij.normalize();
+    let (si, sj) = (cache.table(aj / ai).strain_at(xi), cache.table(ai / aj).strain_at(xi));
+    let (g11, g12, h11, h12, m11, m12) = blocks(ai, &d, &si, mu);
+    let (g22, g21, h22, h21, m22, m21) = blocks(aj, &-d, &sj, mu);
+    // stresslets against velocities, and their transposes (forces against strains)
+    for (row, col, blk) in
+        [(12, 0, g11), (12, 3, h11), (12, 6, g12), (12, 9, h12), (17, 0, g21), (17, 3, h21), (17, 6, g22), (17, 9, h22)]
+    {
+        r.fixed_view_mut::<5, 3>(row, col).copy_from(&blk);
+        r.fixed_view_mut::<3, 5>(col, row).copy_from(&blk.transpose());
+    }
+    for (row, col, blk) in [(12, 12, m11), (12, 17, m12), (17, 12, m21), (17, 17, m22)] {
+        r.fixed_view_mut::<5, 5>(row, col).copy_from(&blk);
+    }
+    r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hydro::stokesian::pair_grand_mobility;
+
+    /// Far apart, the exact pair resistance at the stresslet level tends to the inverse of the pair's RPY grand
+    /// mobility in every block (the two agree to the order the RPY level resolves): this checks the strain
+    /// scalars' series, their scaling and signs, and the tensor forms, against the independently derived
+    /// stresslet blocks of `stresslet`.
+    #[test]
+    fn far_apart_the_exact_pair_is_the_inverse_grand_mobility() {
+        let cache = ScalarCache::default();
+        for (ai, aj) in [(1.0, 1.0), (1.0, 2.0), (1.5, 0.6)] {
+            let mut errors = Vec::new();
+            for s in [6.0, 12.0] {
+                let r = 0.5 * (ai + aj) * s;
+                let rij = Vector3::new(0.3, -0.5, 0.8).normalize() * r;
+                let exact = exact_pair_fts(&cache, ai, aj, &rij, s - 2.0, 1.0);
+                let far = pair_grand_mobility(ai, aj, &rij, 1.0).try_inverse().expect("invertible");
+                let asym = (exact - exact.transpose()).abs().max() / exact.abs().max();
+                assert!(asym < 1e-9, "({ai}, {aj}): exact pair not symmetric ({asym:e})");
+                // scale each entry by its diagonal: sqrt(R_kk R_ll)
+                let err = (0..22)
+                    .flat_map(|k| (0..22).map(move |l| (k, l)))
+                    .map(|(k, l)| (exact[(k, l)] - far[(k, l)]).abs() / (far[(k, k)] * far[(l, l)]).sqrt())
+                    .fold(0.0, f64::max);
+                errors.push(err);
+            }
+            // measured: 1.1e-4 .. 3.5e-4 at s = 6, 1.6e-6 .. 5.3e-6 at s = 12, the r^-6 of the next reflection
+            let power = (errors[0] / errors[1]).log2();
+            assert!(errors[0] < 1e-3 && (5.5..7.0).contains(&power), "({ai}, {aj}): {errors:?}, r^-{power}");
+        }
+    }
+}
