@@ -14,21 +14,13 @@
 
 use super::lubrication::{exact_pair, ScalarCache};
 use super::stokesian::Mat22;
-use super::stresslet::basis;
+use super::stresslet::{basis, delta, levi};
 use super::twobody::StrainScalars;
 use nalgebra::{SMatrix, Vector3};
 use std::f64::consts::PI;
 
 type Mat5x3 = SMatrix<f64, 5, 3>;
 type Mat5 = SMatrix<f64, 5, 5>;
-
-fn delta(a: usize, b: usize) -> f64 {
-    (a == b) as u8 as f64
-}
-
-fn levi(a: usize, b: usize, c: usize) -> f64 {
-    ((a as i64 - b as i64) * (b as i64 - c as i64) * (c as i64 - a as i64)) as f64 / 2.0
-}
 
 /// The `G, H, M` blocks of sphere 1 (radius `a1`) with itself (`11`) and with sphere 2 (`12`), `d` the unit
 /// vector from 1 to 2, `s` the scalars of ratio `a2 / a1`: `(G11, G12, H11, H12, M11, M12)`.

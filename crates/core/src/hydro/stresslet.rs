@@ -51,6 +51,16 @@ pub fn self_strain_mobility(a: f64, mu: f64) -> f64 {
     1.0 / (20.0 / 3.0 * PI * mu * a.powi(3))
 }
 
+/// Kronecker delta.
+pub(super) fn delta(a: usize, b: usize) -> f64 {
+    (a == b) as u8 as f64
+}
+
+/// Levi-Civita symbol.
+pub(super) fn levi(a: usize, b: usize, c: usize) -> f64 {
+    ((a as i64 - b as i64) * (b as i64 - c as i64) * (c as i64 - a as i64)) as f64 / 2.0
+}
+
 /// The blocks by which sphere `j`'s stresslet acts on sphere `i` (`rij = x_i - x_j`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StrainBlocks {
@@ -111,10 +121,6 @@ mod tests {
         }
         let t = Matrix3::new(1.0, 2.0, 3.0, 2.0, -4.0, 5.0, 3.0, 5.0, 3.0);
         assert_relative_eq!(to_tensor(&to_vector(&t)), t, epsilon = 1e-14);
-    }
-
-    fn delta(a: usize, b: usize) -> f64 {
-        (a == b) as u8 as f64
     }
 
     /// `d_c J_ab` of `J = I/r + x x^T / r^3`.
