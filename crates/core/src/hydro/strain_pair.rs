@@ -149,3 +149,55 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+mod pair_in_strain {
+    use super::*;
+    use crate::hydro::stresslet::to_vector;
+    use nalgebra::{Matrix3, SVector};
+
+    /// Relative velocity `V` of two equal force- and torque-free spheres at `r` (radii) along x in the straining
+    /// flow `e_inf`: `U - u_inf = R_FU^-1 R_FE e_inf` from the exact pair, `V = E r + (U_2 - U_1) - (u_2 - u_1)`.
+    fn relative_velocity(r: f64, e_inf: &Matrix3<f64>) -> Vector3<f64> {
+        let cache = ScalarCache::default();
+        // sphere i = 2 at +x, sphere j = 1 at the origin: rij = x_2 - x_1
+        let rij = Vector3::new(r, 0.0, 0.0);
+        let m = exact_pair_fts(&cache, 1.0, 1.0, &rij, (r - 2.0).max(1e-6), 1.0);
+        let rfu = m.fixed_view::<12, 12>(0, 0).into_owned();
+        let rfe = m.fixed_view::<12, 10>(0, 12).into_owned();
+        let e = SVector::<f64, 5>::from(to_vector(e_inf));
+        let e2 = SVector::<f64, 10>::from_iterator(e.iter().chain(e.iter()).copied());
+        let du = rfu.cholesky().expect("spd").solve(&(rfe * e2));
+        let (u2, u1) = (Vector3::new(du[0], du[1], du[2]), Vector3::new(du[6], du[7], du[8]));
+        e_inf * rij + u2 - u1
+    }
+
+    /// Batchelor & Green's (1972) relative velocity of two equal spheres in a straining flow,
+    /// `V = E r - [A e e + B (I - e e)] E r`: far apart `A = 5/r^3 - 8/r^5 + 25/r^6 - 35/r^8 + ...` and
+    /// `B = (16/r^5 + 10/r^8 - 36/r^10 ...)/3` (r in radii; their far-field series, truncated after r^-12), and at
+    /// contact `1 - A = 4.077 xi` (the spheres cannot approach). This checks `X^G, Y^G` against `X^A, Y^A, Y^B`
+    /// near and far, through the whole stresslet-level pair.
+    #[test]
+    fn batchelor_green_relative_velocity() {
+        let axial = Matrix3::new(1.0, 0.0, 0.0, 0.0, -0.5, 0.0, 0.0, 0.0, -0.5);
+        let shear = Matrix3::new(0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        for r in [6.0f64, 10.0] {
+            let a = 5.0 / r.powi(3) - 8.0 / r.powi(5) + 25.0 / r.powi(6) - 35.0 / r.powi(8) + 125.0 / r.powi(9)
+                - 102.0 / r.powi(10)
+                + 12.5 / r.powi(11)
+                + 430.0 / r.powi(12);
+            let b =
+                (16.0 / r.powi(5) + 10.0 / r.powi(8) - 36.0 / r.powi(10) - 25.0 / r.powi(11) - 36.0 / r.powi(12)) / 3.0;
+            let got_a = 1.0 - relative_velocity(r, &axial).x / r;
+            let got_b = 1.0 - relative_velocity(r, &shear).y / r;
+            // measured: A within 7.5e-7 (r = 6) and 9e-9 (r = 10) of the series, B within 8e-6 and 2e-7; the
+            // series' first omitted terms are O(r^-13) for A, O(r^-13) for B (2e-6 of B at r = 6)
+            assert!((got_a / a - 1.0).abs() < 2e-6, "A({r}) = {got_a:e}, series {a:e}");
+            assert!((got_b / b - 1.0).abs() < 2e-5, "B({r}) = {got_b:e}, series {b:e}");
+        }
+        // near contact 1 - A = 4.077 xi (Batchelor & Green 1972): the ratio of the 1/xi terms of X^G and X^A
+        let xi = 1e-5;
+        let a = 1.0 - relative_velocity(2.0 + xi, &axial).x / (2.0 + xi);
+        assert!(((1.0 - a) / xi / 4.077 - 1.0).abs() < 1e-3, "1 - A = {:e} at gap {xi}", 1.0 - a);
+    }
+}
