@@ -181,6 +181,7 @@ impl Simulation {
             first = false;
             self.forces_now();
             self.system.kinematics.gather(&self.qp, &mut self.qp_dof);
+            self.hydro.add_strain_force(&mut self.qp_dof);
             if self.system.flow.is_zero() {
                 self.u_inf_dof.fill(0.0);
             } else {

@@ -16,6 +16,20 @@ pub trait PairCorrection: Send + Sync {
     /// The 12x12 correction for the pair, rows and columns ordered `(F_i, T_i, F_j, T_j)`,
     /// with `rij = x_i - x_j`; `None` where it is negligible.
     fn correction(&self, ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> Option<[[f64; 12]; 12]>;
+    /// The force (12: `F_i, T_i, F_j, T_j`) the correction adds when the ambient flow strains at rates `ei`, `ej`
+    /// at the two spheres (5-vectors of `stresslet`); `None` for a force-torque-level correction or where it
+    /// is negligible.
+    fn strain_force(
+        &self,
+        _ai: f64,
+        _aj: f64,
+        _rij: &Vector3<f64>,
+        _mu: f64,
+        _ei: &[f64; 5],
+        _ej: &[f64; 5],
+    ) -> Option<[f64; 12]> {
+        None
+    }
 }
 
 /// A one-body correction (docs/physics.md §10: a sphere near a wall), added into the sphere's own 6x6 block of
@@ -103,6 +117,45 @@ fn pair_corrections<C: std::ops::Deref<Target = dyn PairCorrection>>(
                         r[(gi, gj)] += scale * v;
                     }
                 }
+            }
+        }
+    }
+}
+
+/// `R_FE e` of the far field and the pair corrections into `force` (6N), with the ambient strains of the
+/// system's flow at the spheres written into `strain` (5N); zero where the flow does not strain.
+pub(super) fn strain_force(
+    c: &Corrections,
+    far: Option<&super::Far>,
+    cells: &mut CellList,
+    strain: &mut [f64],
+    force: &mut [f64],
+    system: &System,
+) {
+    force.fill(0.0);
+    let x = &system.state.positions;
+    for (i, xi) in x.iter().enumerate() {
+        strain[5 * i..5 * i + 5].copy_from_slice(&super::stresslet::to_vector(&system.flow.strain_rate(xi)));
+    }
+    if strain.iter().all(|e| *e == 0.0) {
+        return;
+    }
+    if let Some(super::Far::Resistance(f)) = far {
+        f.add_strain_force(strain, force);
+    }
+    let mu = system.fluid.viscosity;
+    let a = |i: usize| system.particles[i].radius;
+    let amax = system.particles.iter().map(|p| p.radius).fold(0.0, f64::max);
+    let e = |i: usize| -> [f64; 5] { std::array::from_fn(|k| strain[5 * i + k]) };
+    for p in &c.pairs {
+        for &(i, j) in cells.pairs_within(x, p.cutoff(amax, amax), |i, j| p.cutoff(a(i), a(j))) {
+            if c.excludes(i, j) {
+                continue;
+            }
+            let Some(f) = p.strain_force(a(i), a(j), &(x[i] - x[j]), mu, &e(i), &e(j)) else { continue };
+            for k in 0..6 {
+                force[6 * i + k] += f[k];
+                force[6 * j + k] += f[6 + k];
             }
         }
     }

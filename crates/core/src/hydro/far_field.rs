@@ -45,6 +45,13 @@ pub trait FarResistance: Send + Sync {
     ) -> Result<(), NotPositiveDefinite>;
     /// Whether `div R^-1 = 0` for every configuration.
     fn divergence_free(&self) -> bool;
+    /// Adds the force a straining flow exerts on the spheres, `R_FE e` (6N), for the ambient rates of strain `e`
+    /// at the spheres (5N, the basis of `stresslet`), in the configuration of the last
+    /// [`resistance_lower`](Self::resistance_lower). Returns whether the far field couples strain to force
+    /// at all (a force-torque-level model does not).
+    fn add_strain_force(&self, _e: &[f64], _out: &mut [f64]) -> bool {
+        false
+    }
 }
 
 /// A far-field grand mobility of spheres.

@@ -222,14 +222,13 @@ fn minus(a: &Scalars, b: &Scalars) -> Scalars {
     Scalars::from_array(std::array::from_fn(|k| x[k] - y[k]))
 }
 
-/// `P C P`, `P` the projector off the six rigid motions of the pair (translations, and rotations about the
-/// midpoint of the centres), in coordinates where angular velocities are scaled by the mean radius `a` (so
-/// that the projector is orthogonal in units of velocity). For every relative motion `v`,
-/// `v^T (P C P) v = v^T C v`; for every rigid motion it is zero. Symmetric if `C` is.
-pub fn relative_part(c: &Mat12, ai: f64, aj: f64, rij: &Vector3<f64>) -> Mat12 {
+/// The projector `P` off the six rigid motions of the pair (translations, and rotations about the midpoint
+/// of the centres), in coordinates where angular velocities are scaled by the mean radius `a` (so that it
+/// is orthogonal in units of velocity), and that scaling `s_k` of each of the 12 coordinates.
+fn rigid_projector(ai: f64, aj: f64, rij: &Vector3<f64>) -> (Mat12, [f64; 12]) {
     let a = 0.5 * (ai + aj);
     // scaled coordinates: v_s = S^-1 v, S = diag(1, 1, 1, 1/a, 1/a, 1/a, ...)
-    let s = |k: usize| if (3..6).contains(&k) || (9..12).contains(&k) { 1.0 / a } else { 1.0 };
+    let s = std::array::from_fn(|k| if (3..6).contains(&k) || (9..12).contains(&k) { 1.0 / a } else { 1.0 });
     // rigid modes in scaled coordinates: translation e_m; rotation w_m about the midpoint
     let mut q = SMatrix::<f64, 12, 6>::zeros();
     let (xi, xj) = (0.5 * rij, -0.5 * rij);
@@ -246,10 +245,25 @@ pub fn relative_part(c: &Mat12, ai: f64, aj: f64, rij: &Vector3<f64>) -> Mat12 {
         q[(9 + m, 3 + m)] = a;
     }
     let basis = q.qr().q();
-    let p = Mat12::identity() - basis * basis.transpose();
-    let scaled = Mat12::from_fn(|k, l| s(k) * c[(k, l)] * s(l));
+    (Mat12::identity() - basis * basis.transpose(), s)
+}
+
+/// `P C P` with [`rigid_projector`]'s `P`, in unscaled coordinates. For every relative motion `v`,
+/// `v^T (P C P) v = v^T C v`; for every rigid motion it is zero. Symmetric if `C` is.
+pub fn relative_part(c: &Mat12, ai: f64, aj: f64, rij: &Vector3<f64>) -> Mat12 {
+    let (p, s) = rigid_projector(ai, aj, rij);
+    let scaled = Mat12::from_fn(|k, l| s[k] * c[(k, l)] * s[l]);
     let projected = p * scaled * p;
-    Mat12::from_fn(|k, l| projected[(k, l)] / (s(k) * s(l)))
+    Mat12::from_fn(|k, l| projected[(k, l)] / (s[k] * s[l]))
+}
+
+/// The generalised force `f` (12: `F_i, T_i, F_j, T_j`) without its rigid part, as [`relative_part`] leaves
+/// a matrix's rows: it does no work on any rigid motion of the pair.
+pub fn relative_force(f: &SMatrix<f64, 12, 1>, ai: f64, aj: f64, rij: &Vector3<f64>) -> SMatrix<f64, 12, 1> {
+    let (p, s) = rigid_projector(ai, aj, rij);
+    let scaled = SMatrix::<f64, 12, 1>::from_fn(|k, _| s[k] * f[k]);
+    let projected = p * scaled;
+    SMatrix::from_fn(|k, _| projected[k] / s[k])
 }
 
 /// The lubrication pair correction, registered as a [`PairCorrection`].
@@ -277,6 +291,25 @@ impl Lubrication {
 impl PairCorrection for Lubrication {
     fn cutoff(&self, ai: f64, aj: f64) -> f64 {
         0.5 * (ai + aj) * (2.0 + self.params.cutoff)
+    }
+
+    /// `stokesian` only: the relative part of `(R2B_exact - R2B_far)_FE [e_i; e_j]`, the stresslet-level
+    /// correction's force from the ambient strains, consistent with the relative-motion near field.
+    fn strain_force(&self, ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64, ei: &[f64; 5], ej: &[f64; 5]) -> Option<[f64; 12]> {
+        if self.baseline != Baseline::FtsPair {
+            return None;
+        }
+        let r = rij.norm();
+        let xi = self.gap(ai, aj, r);
+        if xi > self.params.cutoff || r == 0.0 {
+            return None;
+        }
+        let exact = super::strain_pair::exact_pair_fts(&self.cache, ai, aj, rij, xi, mu);
+        let far = super::stokesian::pair_grand_mobility(ai, aj, rij, mu).cholesky()?.inverse();
+        let c = (exact - far).fixed_view::<12, 10>(0, 12).into_owned();
+        let e = SMatrix::<f64, 10, 1>::from_iterator(ei.iter().chain(ej).copied());
+        let f = relative_force(&(c * e), ai, aj, rij);
+        Some(std::array::from_fn(|k| f[k]))
     }
 
     fn correction(&self, ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> Option<[[f64; 12]; 12]> {

@@ -22,7 +22,7 @@ use faer::dyn_stack::MemBuffer;
 use faer::Mat;
 use std::sync::Arc;
 
-use corrections::apply_corrections;
+use corrections::{apply_corrections, strain_force};
 pub use corrections::{add_corrections, Corrections, OneBodyCorrection, PairCorrection};
 pub use far_field::{Far, FarField, FarResistance};
 
@@ -152,6 +152,11 @@ struct DenseBuffers {
     shifted_dt: Option<f64>,
     /// A 6N vector of scratch.
     vec: Vec<f64>,
+    /// `stokesian` in a straining flow: the ambient strains at the spheres (5N) and the force they exert
+    /// through the hydrodynamics (6N, `R_FE e`), for the configuration of the last update; empty for the
+    /// force-torque-level models.
+    strain: Vec<f64>,
+    strain_force: Vec<f64>,
     /// Radii of the particles (refilled at each update).
     radii: Vec<f64>,
     /// Neighbour search for the pair corrections.
@@ -260,6 +265,8 @@ impl Hydrodynamics {
                     shifted: Mat::zeros(n, n),
                     shifted_dt: None,
                     vec: vec![0.0; n],
+                    strain: if model == Model::Stokesian { vec![0.0; 5 * n_spheres / 6] } else { Vec::new() },
+                    strain_force: if model == Model::Stokesian { vec![0.0; n_spheres] } else { Vec::new() },
                     radii: Vec::with_capacity(n_spheres / 6),
                     cells: crate::geometry::CellList::new(),
                     stack: dense::scratch(n_spheres),
@@ -571,6 +578,9 @@ impl Hydrodynamics {
                     }
                 }
                 apply_corrections(&self.corrections, &mut b.cells, target, system);
+                if !b.strain.is_empty() {
+                    strain_force(&self.corrections, self.far_field.as_ref(), &mut b.cells, &mut b.strain, &mut b.strain_force, system);
+                }
                 if let Some(s) = &b.spheres {
                     // K^T R K for a selection: the rows and columns of the free spheres
                     for (si, di) in self.kinematics.rows() {
@@ -591,6 +601,19 @@ impl Hydrodynamics {
             }
         }
         Ok(())
+    }
+
+    /// Adds to the forces on the degrees of freedom `qp` the force the ambient flow's rate of strain exerts
+    /// through the hydrodynamics (`R_FE e_inf`, `stokesian` only: docs/physics.md §2.3), for the configuration of
+    /// the last [`update`](Self::update). An isolated sphere feels none; between spheres it is what makes a
+    /// shear flow act on pairs.
+    pub fn add_strain_force(&mut self, qp: &mut [f64]) {
+        let Storage::Dense(b) = &mut self.storage else { return };
+        if b.strain.is_empty() {
+            return;
+        }
+        self.kinematics.gather(&b.strain_force, &mut b.vec);
+        qp.iter_mut().zip(&b.vec).for_each(|(q, f)| *q += f);
     }
 
     /// The background flow as the degrees of freedom see it, from the flow at every sphere `u_inf` (6N):

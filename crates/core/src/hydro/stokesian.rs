@@ -35,11 +35,14 @@ struct Work {
     /// `D` and its factor (5N).
     d: Mat<f64>,
     stack: Option<MemBuffer>,
+    /// Scratch for the strain force: `L_D^-1 e` (5N) and `Y^T L_D^-1 e` (6N).
+    z: Vec<f64>,
+    g: Vec<f64>,
 }
 
 impl Default for Work {
     fn default() -> Self {
-        Work { schur: Mat::zeros(0, 0), bt: Mat::zeros(0, 0), d: Mat::zeros(0, 0), stack: None }
+        Work { schur: Mat::zeros(0, 0), bt: Mat::zeros(0, 0), d: Mat::zeros(0, 0), stack: None, z: Vec::new(), g: Vec::new() }
     }
 }
 
@@ -109,6 +112,7 @@ impl FarResistance for Stokesian {
             w.bt = Mat::zeros(5 * n, 6 * n);
             w.d = Mat::zeros(5 * n, 5 * n);
             w.stack = Some(dense::scratch(6 * n));
+            (w.z, w.g) = (vec![0.0; 5 * n], vec![0.0; 6 * n]);
         }
         let stack = w.stack.as_mut().expect("sized above");
         assemble_rpy_lower(w.schur.as_mut(), positions, radii, mu);
@@ -127,6 +131,20 @@ impl FarResistance for Stokesian {
     /// not divergence-free.
     fn divergence_free(&self) -> bool {
         false
+    }
+
+    /// The far field's `R_FE e = -R_far B D^-1 e`: with `Y = L_D^-1 B^T` and `R_far = (L_S L_S^T)^-1` from the
+    /// last update, `-(L_S L_S^T)^-1 Y^T L_D^-1 e` (three triangular solves and one product, no allocation).
+    fn add_strain_force(&self, e: &[f64], out: &mut [f64]) -> bool {
+        let mut w = self.work.lock().unwrap_or_else(|e| e.into_inner());
+        let w = &mut *w;
+        w.z.copy_from_slice(e);
+        dense::lower_solve(w.d.as_ref(), &mut w.z);
+        dense::transpose_mul(w.bt.as_ref(), &w.z, &mut w.g);
+        dense::lower_solve(w.schur.as_ref(), &mut w.g);
+        dense::lower_t_solve(w.schur.as_ref(), &mut w.g);
+        out.iter_mut().zip(&w.g).for_each(|(o, g)| *o -= g);
+        true
     }
 }
 
@@ -293,6 +311,51 @@ mod tests {
             let system = System::at_rest(fluid(300.0), spheres, x.clone());
             let mut h = Hydrodynamics::new(Model::Stokesian, &system, true, Default::default());
             h.update(&system).unwrap_or_else(|e| panic!("{x:?} {a:?}: {e}"));
+        }
+    }
+
+    /// A force- and torque-free pair in simple shear: along the extensional axis the spheres separate at
+    /// exactly the rate of the exact stresslet-level pair (the squeeze mode is a relative motion, uncoupled
+    /// from the rigid ones by the pair's symmetry), near contact and far: the strain force of the far field
+    /// (`-R_far B D^-1 e`) and of the pair corrections together.
+    #[test]
+    fn a_sheared_pair_separates_as_the_exact_pair() {
+        use crate::flow::Shear;
+        use crate::hydro::strain_pair::exact_pair_fts;
+        use crate::hydro::stresslet::to_vector;
+        let (a, rate) = (1e-6, 10.0);
+        let shear = Shear {
+            rate,
+            velocity_direction: Vector3::x(),
+            gradient_direction: Vector3::y(),
+            origin: Vector3::zeros(),
+        };
+        let d = Vector3::new(1.0, 1.0, 0.0).normalize();
+        for gap in [1e-3, 0.1, 1.0] {
+            let rij = d * (2.0 + gap) * a;
+            let mut system = System::at_rest(
+                fluid(0.0),
+                vec![Particle::sphere(a, 1000.0); 2],
+                vec![rij * 0.5, -rij * 0.5],
+            );
+            system.flow = std::sync::Arc::new(shear.clone());
+            let mut h = Hydrodynamics::new(Model::Stokesian, &system, true, Default::default());
+            h.update(&system).expect("spd");
+            let mut f = vec![0.0; 12];
+            h.add_strain_force(&mut f);
+            h.solve_resistance(&mut f); // U - u_inf of the force-free pair
+            let radial = d.dot(&(Vector3::from_column_slice(&f[0..3]) - Vector3::from_column_slice(&f[6..9])));
+            // the exact pair: U - u_inf = R_FU^-1 R_FE e
+            let m = exact_pair_fts(&ScalarCache::default(), a, a, &rij, gap.max(1e-3), 1e-3);
+            let e = to_vector(&crate::flow::Flow::strain_rate(&shear, &Vector3::zeros()));
+            let e2 = SMatrix::<f64, 10, 1>::from_iterator(e.iter().chain(e.iter()).copied());
+            let rfu = m.fixed_view::<12, 12>(0, 0).into_owned();
+            let du = rfu.cholesky().expect("spd").solve(&(m.fixed_view::<12, 10>(0, 12) * e2));
+            let want = d.dot(&(Vector3::new(du[0], du[1], du[2]) - Vector3::new(du[6], du[7], du[8])));
+            // both: the hydrodynamics slows the separation E r by the fraction A (Batchelor & Green)
+            let a_bg = -want / (0.5 * rate * (2.0 + gap) * a);
+            assert!(a_bg > 0.0 && a_bg < 1.0, "gap {gap}: A = {a_bg}");
+            assert!((radial / want - 1.0).abs() < 1e-8, "gap {gap}: separation {radial:e}, exact {want:e}");
         }
     }
 }

@@ -464,12 +464,17 @@ impl Scene {
                 ));
             }
         }
-        if matches!(self.flow, Some(FlowSpec::Shear { .. })) && self.particles.len() > 1 && self.model().far_field() {
+        if matches!(self.flow, Some(FlowSpec::Shear { .. }))
+            && self.particles.len() > 1
+            && self.model().far_field()
+            && self.model() != Model::Stokesian
+        {
             w.push(
                 "a shear flow with the force-torque-level models: the resistance has no strain coupling (no \
                  stresslet), so u = u_inf(x) is an exact solution and spheres follow the streamlines without \
                  disturbing each other (a pair in shear passes through itself); only Brownian and external \
-                 forces make them interact (docs/physics.md §1)"
+                 forces make them interact (docs/physics.md §1); use \"stokesian\", whose strain force acts \
+                 between spheres (§2.3)"
                     .into(),
             );
         }
