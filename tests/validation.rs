@@ -61,6 +61,11 @@ fn clusters() {
 }
 
 #[test]
+fn shear_pair() {
+    case("shear_pair");
+}
+
+#[test]
 fn contact() {
     case("contact");
 }

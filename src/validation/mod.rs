@@ -10,6 +10,7 @@ mod equilibrium;
 mod nearfield;
 mod ou;
 mod pair;
+mod shear;
 
 pub use crate::problems::scene;
 pub use crate::problems::stats::mean_se;
@@ -88,7 +89,7 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 14] = [
+pub const CASES: [(&str, &str, CaseFn); 15] = [
     (
         "stokes_drag",
         "terminal velocity, angular velocity and settling of one sphere; discrete relaxation",
@@ -146,6 +147,11 @@ pub const CASES: [(&str, &str, CaseFn); 14] = [
         "clusters",
         "multiblob doublets against Stimson-Jeffery and Jeffrey-Onishi; touching chains: rpy, rpy+lubrication, multiblob",
         clusters::clusters,
+    ),
+    (
+        "shear_pair",
+        "stokesian pair passing in simple shear: fore-aft symmetry and reversibility, converging with dt",
+        shear::shear_pair,
     ),
 ];
 

@@ -295,7 +295,15 @@ impl PairCorrection for Lubrication {
 
     /// `stokesian` only: the relative part of `(R2B_exact - R2B_far)_FE [e_i; e_j]`, the stresslet-level
     /// correction's force from the ambient strains, consistent with the relative-motion near field.
-    fn strain_force(&self, ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64, ei: &[f64; 5], ej: &[f64; 5]) -> Option<[f64; 12]> {
+    fn strain_force(
+        &self,
+        ai: f64,
+        aj: f64,
+        rij: &Vector3<f64>,
+        mu: f64,
+        ei: &[f64; 5],
+        ej: &[f64; 5],
+    ) -> Option<[f64; 12]> {
         if self.baseline != Baseline::FtsPair {
             return None;
         }

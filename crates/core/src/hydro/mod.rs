@@ -22,8 +22,8 @@ use faer::dyn_stack::MemBuffer;
 use faer::Mat;
 use std::sync::Arc;
 
-use corrections::{apply_corrections, strain_force};
 pub use corrections::{add_corrections, Corrections, OneBodyCorrection, PairCorrection};
+use corrections::{apply_corrections, strain_force};
 pub use far_field::{Far, FarField, FarResistance};
 
 /// Which hydrodynamic model a scene uses (`hydrodynamics.model`).
@@ -579,7 +579,14 @@ impl Hydrodynamics {
                 }
                 apply_corrections(&self.corrections, &mut b.cells, target, system);
                 if !b.strain.is_empty() {
-                    strain_force(&self.corrections, self.far_field.as_ref(), &mut b.cells, &mut b.strain, &mut b.strain_force, system);
+                    strain_force(
+                        &self.corrections,
+                        self.far_field.as_ref(),
+                        &mut b.cells,
+                        &mut b.strain,
+                        &mut b.strain_force,
+                        system,
+                    );
                 }
                 if let Some(s) = &b.spheres {
                     // K^T R K for a selection: the rows and columns of the free spheres

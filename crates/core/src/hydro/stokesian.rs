@@ -42,7 +42,14 @@ struct Work {
 
 impl Default for Work {
     fn default() -> Self {
-        Work { schur: Mat::zeros(0, 0), bt: Mat::zeros(0, 0), d: Mat::zeros(0, 0), stack: None, z: Vec::new(), g: Vec::new() }
+        Work {
+            schur: Mat::zeros(0, 0),
+            bt: Mat::zeros(0, 0),
+            d: Mat::zeros(0, 0),
+            stack: None,
+            z: Vec::new(),
+            g: Vec::new(),
+        }
     }
 }
 
@@ -333,11 +340,8 @@ mod tests {
         let d = Vector3::new(1.0, 1.0, 0.0).normalize();
         for gap in [1e-3, 0.1, 1.0] {
             let rij = d * (2.0 + gap) * a;
-            let mut system = System::at_rest(
-                fluid(0.0),
-                vec![Particle::sphere(a, 1000.0); 2],
-                vec![rij * 0.5, -rij * 0.5],
-            );
+            let mut system =
+                System::at_rest(fluid(0.0), vec![Particle::sphere(a, 1000.0); 2], vec![rij * 0.5, -rij * 0.5]);
             system.flow = std::sync::Arc::new(shear.clone());
             let mut h = Hydrodynamics::new(Model::Stokesian, &system, true, Default::default());
             h.update(&system).expect("spd");
