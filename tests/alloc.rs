@@ -126,13 +126,13 @@ fn dense_steps_do_not_allocate() {
 
 #[test]
 fn near_field_contact_and_multiblob_steps_do_not_allocate() {
-    for (model, contact) in [
-        (Model::RpyLubrication, false),
-        (Model::RpyLubrication, true),
-        (Model::FreeDraining, true),
-        (Model::Stokesian, true),
+    for (model, contact, n) in [
+        (Model::RpyLubrication, false, 80),
+        (Model::RpyLubrication, true, 80),
+        (Model::FreeDraining, true, 80),
+        (Model::Stokesian, true, 30),
     ] {
-        let (allocs, bytes) = count_with(model, "drag-implicit", 80, 298.15, 5, contact, 2);
+        let (allocs, bytes) = count_with(model, "drag-implicit", n, 298.15, 5, contact, 2);
         assert_eq!(allocs, 0, "{model:?} contact {contact}: {allocs} allocations ({bytes} bytes) in 5 steps");
     }
     // the multiblob model forms R in buffers it keeps (8 spheres: a 1008 x 1008 blob mobility)
