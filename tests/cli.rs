@@ -327,3 +327,46 @@ fn an_empty_scene_file_is_an_error() {
         "{err}"
     );
 }
+
+/// `stokesian` writes each sphere's stresslet (trajectory.xyz) and the particle stress (observables.csv): a
+/// sphere alone in simple shear has Batchelor's `S_xy = (20/3) pi mu a^3 rate / 2`, and with `output.volume`
+/// the relative viscosity is Einstein's `1 + (5/2) phi` to round-off.
+#[test]
+fn stokesian_runs_write_stresslets_and_the_relative_viscosity() {
+    let (a, mu, rate, volume): (f64, f64, f64, f64) = (1e-6, 1e-3, 10.0, 1e-15);
+    let text = format!(
+        "[fluid]\nviscosity = {mu:e}\n[flow]\nkind = \"shear\"\nrate = {rate}\n[hydrodynamics]\nmodel = \"stokesian\"\n\
+         [integrator]\nscheme = \"overdamped\"\ndt = 1e-4\nsteps = 4\n[output]\nevery = 2\nvolume = {volume:e}\n\
+         [[particles]]\nposition = [0.0, 1e-6, 0.0]\nradius = {a:e}\ndensity = 1000.0\n"
+    );
+    let (dir, scene) = scene_file("stresslets", "one.toml", &text);
+    let out = dir.join("out");
+    let (ok, _, err) = run(&["run", scene.to_str().expect("utf8"), "--out", out.to_str().expect("utf8")]);
+    assert!(ok, "{err}");
+    let frames = read_xyz(&out.join("trajectory.xyz"));
+    assert!(frames[0].0.contains(":stresslet:R:6"), "{}", frames[0].0);
+    let want = 20.0 / 3.0 * std::f64::consts::PI * mu * a.powi(3) * rate / 2.0;
+    for (_, rows) in &frames {
+        let s = &rows[0][rows[0].len() - 6..];
+        assert!((s[3] / want - 1.0).abs() < 1e-12, "S_xy = {} against {want}", s[3]);
+        assert!(s.iter().enumerate().all(|(k, v)| k == 3 || v.abs() < 1e-12 * want), "{s:?}");
+    }
+    let csv = std::fs::read_to_string(out.join("observables.csv")).expect("csv");
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no column {name}"));
+    let phi = 4.0 / 3.0 * std::f64::consts::PI * a.powi(3) / volume;
+    for line in csv.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().expect("number")).collect();
+        assert!((v[col("intrinsic_viscosity")] - 2.5).abs() < 1e-12);
+        assert!((v[col("relative_viscosity")] - (1.0 + 2.5 * phi)).abs() < 1e-12);
+        assert!((v[col("stresslet_xy")] / want - 1.0).abs() < 1e-12);
+    }
+    // the force-torque-level models have no stresslets: no such columns
+    let plain = text.replace("stokesian", "rpy").replace("volume = 1e-15\n", "");
+    let (dir, scene) = scene_file("no-stresslets", "one.toml", &plain);
+    let out = dir.join("out");
+    let (ok, _, err) = run(&["run", scene.to_str().expect("utf8"), "--out", out.to_str().expect("utf8")]);
+    assert!(ok, "{err}");
+    assert!(!std::fs::read_to_string(out.join("observables.csv")).expect("csv").contains("stresslet"));
+    assert!(!read_xyz(&out.join("trajectory.xyz"))[0].0.contains("stresslet"));
+}

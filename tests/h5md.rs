@@ -103,3 +103,46 @@ print("ok")
         .expect("python3");
     assert!(o.status.success(), "{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
 }
+
+/// With `stokesian` the H5MD file holds each sphere's stresslet, `(xx, yy, zz, xy, xz, yz)` in N m, equal to
+/// the XYZ trajectory's `stresslet` column.
+#[test]
+fn h5md_holds_the_stresslets_of_stokesian() {
+    let dir = std::env::temp_dir().join(format!("dhd-h5md-stresslet-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("dir");
+    let scene = dir.join("pair.toml");
+    std::fs::write(
+        &scene,
+        "[fluid]\nviscosity = 1e-3\n[flow]\nkind = \"shear\"\nrate = 10.0\n[hydrodynamics]\nmodel = \"stokesian\"\n\
+         [integrator]\nscheme = \"overdamped\"\ndt = 1e-3\nsteps = 4\n[output]\nevery = 2\nformat = [\"xyz\", \"h5md\"]\n\
+         [[particles]]\nposition = [0.0, 0.0, 0.0]\nradius = 1e-6\ndensity = 1000.0\n\
+         [[particles]]\nposition = [1.5e-6, 1.6e-6, 0.0]\nradius = 1e-6\ndensity = 1000.0\n",
+    )
+    .expect("scene");
+    let out = dir.join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_dhd"))
+        .args(["run", scene.to_str().expect("utf8"), "--out", out.to_str().expect("utf8")])
+        .output()
+        .expect("run");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let script = r#"
+import sys, h5py, numpy as np
+f = h5py.File(sys.argv[1] + '/trajectory.h5', 'r')
+s = f['particles/all/stresslet/value']
+assert s.shape == (3, 2, 6), s.shape
+assert s.attrs['unit'] in (b'N m', 'N m')
+rows = [l.split()[-6:] for l in open(sys.argv[1] + '/trajectory.xyz') if l.startswith('P ')]
+xyz = np.array(rows, float).reshape(3, 2, 6)
+assert np.array_equal(xyz, s[:]), (xyz, s[:])
+assert abs(s[0, 0, 3]) > 0
+print("ok")
+"#;
+    let o = Command::new("python3").args(["-c", script, out.to_str().expect("utf8")]).output().expect("python3");
+    assert!(
+        o.status.success(),
+        "h5py check failed: {}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}

@@ -66,6 +66,11 @@ fn shear_pair() {
 }
 
 #[test]
+fn einstein() {
+    case("einstein");
+}
+
+#[test]
 fn contact() {
     case("contact");
 }

@@ -173,9 +173,36 @@ fn write_frame(sim: &mut Simulation, outputs: &mut [Box<dyn Output>]) -> Result<
     let forces = sim.forces_now().to_vec();
     let contacts = sim.force::<Contact>().map(|c| c.contacts(&sim.system)).unwrap_or_default();
     let contact_force = crate::contact::per_particle(sim.system.len(), &contacts);
-    let frame = Frame { system: &sim.system, forces: &forces, contacts: &contacts, contact_force: &contact_force };
+    let stresslets = stresslet_tensors(sim);
+    let frame = Frame {
+        system: &sim.system,
+        forces: &forces,
+        contacts: &contacts,
+        contact_force: &contact_force,
+        stresslets: stresslets.as_deref(),
+    };
     for o in outputs.iter_mut() {
         o.write(&frame)?;
     }
     Ok(())
+}
+
+/// The particles' stresslets as tensor components `(xx, yy, zz, xy, xz, yz)` per sphere (6N, N m), for models
+/// that carry them (`stokesian`). Where the hydrodynamics cannot be formed they are NaN: the next step
+/// reports the failure with its step and particle, and this frame is still written.
+pub fn stresslet_tensors(sim: &mut Simulation) -> Option<Vec<f64>> {
+    let n = sim.system.len();
+    let mut s = vec![0.0; 5 * n];
+    match sim.stresslets(&mut s) {
+        Ok(false) => None,
+        Ok(true) => Some(
+            s.chunks(5)
+                .flat_map(|v| {
+                    let t = crate::hydro::stresslet::to_tensor(v);
+                    [t[(0, 0)], t[(1, 1)], t[(2, 2)], t[(0, 1)], t[(0, 2)], t[(1, 2)]]
+                })
+                .collect(),
+        ),
+        Err(_) => Some(vec![f64::NAN; 6 * n]),
+    }
 }

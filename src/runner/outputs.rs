@@ -5,7 +5,7 @@ use super::RunError;
 use crate::contact::{Contact, ContactRecord};
 use crate::io::checkpoint::Checkpoint;
 use crate::io::contacts::ContactsWriter;
-use crate::io::observables::ObservablesWriter;
+use crate::io::observables::{ObservablesWriter, StressColumns};
 use crate::io::xyz::XyzWriter;
 use crate::io::{Frame, Output, Result};
 use crate::scene::Scene;
@@ -35,9 +35,10 @@ pub fn open(
     }
     if wants("csv") {
         let p = path("observables.csv");
+        let columns = StressColumns { stresslets: sim.hydro.has_stresslets(), volume: scene.output.volume };
         outputs.push(Box::new(match ck {
-            Some(_) => ObservablesWriter::resume(&p, len_of("observables.csv"))?,
-            None => ObservablesWriter::create(&p)?,
+            Some(_) => ObservablesWriter::resume(&p, len_of("observables.csv"), columns)?,
+            None => ObservablesWriter::create(&p, columns)?,
         }));
         if sim.force::<Contact>().is_some() {
             let p = path("contacts.csv");
@@ -65,7 +66,8 @@ pub fn open(
                     ("temperature", scene.fluid.temperature.to_string()),
                     ("fluid_density", scene.fluid.density.to_string()),
                 ];
-                H5mdWriter::create(&p, &sim.system, resolved, &parameters, sim.force::<Contact>().is_some())
+                let (contacts, stresslets) = (sim.force::<Contact>().is_some(), sim.hydro.has_stresslets());
+                H5mdWriter::create(&p, &sim.system, resolved, &parameters, contacts, stresslets)
             }
         };
         outputs.push(Box::new(writer.map_err(RunError::Hdf5)?));

@@ -48,6 +48,15 @@ pub fn plan(scene: &Scene) -> Vec<String> {
             3 * n * shell.blobs()
         )),
     }
+    if model == Model::Stokesian {
+        p.push(if scene.fluid.temperature > 0.0 {
+            "stresslets at every frame (one hydrodynamic update each): hydrodynamic part only, the Brownian stress \
+             -kT div(R_SU R_FU^-1) is not included (docs/physics.md §12)"
+                .into()
+        } else {
+            "stresslets at every frame (one hydrodynamic update each; docs/physics.md §12)".into()
+        });
+    }
     let fixed = scene.particles.iter().filter(|q| q.fixed).count();
     if fixed > 0 && Hydrodynamics::dense_matrices(model, false, false) > 0 {
         p.push(format!(

@@ -11,6 +11,7 @@ mod nearfield;
 mod ou;
 mod pair;
 mod shear;
+mod viscosity;
 
 pub use crate::problems::scene;
 pub use crate::problems::stats::mean_se;
@@ -89,7 +90,7 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 15] = [
+pub const CASES: [(&str, &str, CaseFn); 16] = [
     (
         "stokes_drag",
         "terminal velocity, angular velocity and settling of one sphere; discrete relaxation",
@@ -152,6 +153,11 @@ pub const CASES: [(&str, &str, CaseFn); 15] = [
         "shear_pair",
         "stokesian pair passing in simple shear: fore-aft symmetry and reversibility, converging with dt",
         shear::shear_pair,
+    ),
+    (
+        "einstein",
+        "stokesian stresslets: an isolated sphere's and dilute random clouds' intrinsic viscosity against Einstein's 5/2",
+        viscosity::einstein,
     ),
 ];
 

@@ -128,6 +128,13 @@ pub fn transpose_mul(a: MatRef<'_, f64>, x: &[f64], out: &mut [f64]) {
     faer::linalg::matmul::matmul(out, faer::Accum::Replace, a.transpose(), x, 1.0, Par::Seq);
 }
 
+/// `out += A x` for a rectangular `a`.
+pub fn mul_add(a: MatRef<'_, f64>, x: &[f64], out: &mut [f64]) {
+    let x = MatRef::from_column_major_slice(x, a.ncols(), 1);
+    let out = MatMut::from_column_major_slice_mut(out, a.nrows(), 1);
+    faer::linalg::matmul::matmul(out, faer::Accum::Add, a, x, 1.0, Par::Seq);
+}
+
 /// Solves `L X = B` in place for lower-triangular `l` (only its lower triangle is read), `x` holding `B`.
 pub fn lower_solve_columns(l: MatRef<'_, f64>, x: MatMut<'_, f64>) {
     faer::linalg::triangular_solve::solve_lower_triangular_in_place(l, x, par_for(l.nrows()));

@@ -209,6 +209,23 @@ impl Simulation {
         (0..s.len()).any(|i| (s.state.positions[i] - anchor[i]).norm() > fraction * s.particles[i].radius)
     }
 
+    /// The particles' stresslets at the current state (5N, [`Hydrodynamics::stresslets`]), with the
+    /// hydrodynamics brought up to the current configuration first (an update, as the next step would
+    /// make); `Ok(false)` for models without stresslets.
+    pub fn stresslets(&mut self, out: &mut [f64]) -> Result<bool, NotPositiveDefinite> {
+        if !self.hydro.has_stresslets() {
+            return Ok(false);
+        }
+        if !self.hydro_valid || self.moved_beyond(&self.anchor, 0.0) {
+            self.hydro_valid = false;
+            self.hydro.update(&self.system)?;
+            self.anchor.clone_from(&self.system.state.positions);
+            self.hydro_valid = true;
+            self.updates += 1;
+        }
+        Ok(self.hydro.stresslets(&self.system, out))
+    }
+
     /// Forgets the held hydrodynamics (after the state was changed from outside, e.g. on resume).
     pub fn invalidate_hydrodynamics(&mut self) {
         self.hydro_valid = false;

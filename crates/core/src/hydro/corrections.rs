@@ -30,6 +30,22 @@ pub trait PairCorrection: Send + Sync {
     ) -> Option<[f64; 12]> {
         None
     }
+    /// The particles' stresslets (10: `S_i, S_j`, 5-vectors of `stresslet`) the correction adds when the pair
+    /// moves at `v = (U - U_inf, W - Omega_inf)` (12: `i`, then `j`) in ambient strains `ei`, `ej`; `None` for
+    /// a force-torque-level correction or where it is negligible.
+    #[allow(clippy::too_many_arguments)]
+    fn stresslet(
+        &self,
+        _ai: f64,
+        _aj: f64,
+        _rij: &Vector3<f64>,
+        _mu: f64,
+        _v: &[f64; 12],
+        _ei: &[f64; 5],
+        _ej: &[f64; 5],
+    ) -> Option<[f64; 10]> {
+        None
+    }
 }
 
 /// A one-body correction (docs/physics.md §10: a sphere near a wall), added into the sphere's own 6x6 block of
@@ -159,4 +175,41 @@ pub(super) fn strain_force(
             }
         }
     }
+}
+
+/// The particles' stresslets (5N) of the far field and the pair corrections, for spheres moving at `v`
+/// (6N: `U - U_inf`, `W - Omega_inf`) in ambient strains `e` (5N); `false` (and `out` untouched) if the far
+/// field has no stresslets (a force-torque-level model).
+pub(super) fn stresslets(
+    c: &Corrections,
+    far: Option<&super::Far>,
+    cells: &mut CellList,
+    v: &[f64],
+    e: &[f64],
+    out: &mut [f64],
+    system: &System,
+) -> bool {
+    let Some(super::Far::Resistance(f)) = far else { return false };
+    if !f.stresslets(v, e, out) {
+        return false;
+    }
+    let x = &system.state.positions;
+    let mu = system.fluid.viscosity;
+    let a = |i: usize| system.particles[i].radius;
+    let amax = system.particles.iter().map(|p| p.radius).fold(0.0, f64::max);
+    let five = |i: usize| -> [f64; 5] { std::array::from_fn(|k| e[5 * i + k]) };
+    for p in &c.pairs {
+        for &(i, j) in cells.pairs_within(x, p.cutoff(amax, amax), |i, j| p.cutoff(a(i), a(j))) {
+            if c.excludes(i, j) {
+                continue;
+            }
+            let vij: [f64; 12] = std::array::from_fn(|k| if k < 6 { v[6 * i + k] } else { v[6 * j + k - 6] });
+            let Some(s) = p.stresslet(a(i), a(j), &(x[i] - x[j]), mu, &vij, &five(i), &five(j)) else { continue };
+            for k in 0..5 {
+                out[5 * i + k] += s[k];
+                out[5 * j + k] += s[5 + k];
+            }
+        }
+    }
+    true
 }

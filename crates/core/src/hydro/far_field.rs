@@ -52,6 +52,13 @@ pub trait FarResistance: Send + Sync {
     fn add_strain_force(&self, _e: &[f64], _out: &mut [f64]) -> bool {
         false
     }
+    /// Writes the far field's stresslets (5N, the basis of `stresslet`; the particles' stresslets, so that an
+    /// isolated rigid sphere has `(20/3) pi mu a^3 e`) of spheres moving at `v = (U - U_inf, W - Omega_inf)`
+    /// (6N) in ambient rates of strain `e` (5N), in the configuration of the last
+    /// [`resistance_lower`](Self::resistance_lower). Returns whether the far field has stresslets at all.
+    fn stresslets(&self, _v: &[f64], _e: &[f64], _out: &mut [f64]) -> bool {
+        false
+    }
 }
 
 /// A far-field grand mobility of spheres.

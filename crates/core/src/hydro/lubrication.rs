@@ -257,6 +257,15 @@ pub fn relative_part(c: &Mat12, ai: f64, aj: f64, rij: &Vector3<f64>) -> Mat12 {
     Mat12::from_fn(|k, l| projected[(k, l)] / (s[k] * s[l]))
 }
 
+/// The generalised velocity `v` (12: `U_i, W_i, U_j, W_j`) without its rigid part: the columns of
+/// [`relative_part`] act on it, so `relative_part(C) v = relative_force(C relative_velocity(v))`.
+pub fn relative_velocity(v: &SMatrix<f64, 12, 1>, ai: f64, aj: f64, rij: &Vector3<f64>) -> SMatrix<f64, 12, 1> {
+    let (p, s) = rigid_projector(ai, aj, rij);
+    let scaled = SMatrix::<f64, 12, 1>::from_fn(|k, _| v[k] / s[k]);
+    let projected = p * scaled;
+    SMatrix::from_fn(|k, _| projected[k] * s[k])
+}
+
 /// The generalised force `f` (12: `F_i, T_i, F_j, T_j`) without its rigid part, as [`relative_part`] leaves
 /// a matrix's rows: it does no work on any rigid motion of the pair.
 pub fn relative_force(f: &SMatrix<f64, 12, 1>, ai: f64, aj: f64, rij: &Vector3<f64>) -> SMatrix<f64, 12, 1> {
@@ -318,6 +327,36 @@ impl PairCorrection for Lubrication {
         let e = SMatrix::<f64, 10, 1>::from_iterator(ei.iter().chain(ej).copied());
         let f = relative_force(&(c * e), ai, aj, rij);
         Some(std::array::from_fn(|k| f[k]))
+    }
+
+    /// `stokesian` only: `-(R2B_exact - R2B_far)_SU P v + (R2B_exact - R2B_far)_SE [e_i; e_j]`, the particle
+    /// sign of the grand resistance's stresslet row, with the velocity side projected off the pair's rigid
+    /// motions as the force-velocity correction is (so the corrected grand resistance stays symmetric).
+    fn stresslet(
+        &self,
+        ai: f64,
+        aj: f64,
+        rij: &Vector3<f64>,
+        mu: f64,
+        v: &[f64; 12],
+        ei: &[f64; 5],
+        ej: &[f64; 5],
+    ) -> Option<[f64; 10]> {
+        if self.baseline != Baseline::FtsPair {
+            return None;
+        }
+        let r = rij.norm();
+        let xi = self.gap(ai, aj, r);
+        if xi > self.params.cutoff || r == 0.0 {
+            return None;
+        }
+        let exact = super::strain_pair::exact_pair_fts(&self.cache, ai, aj, rij, xi, mu);
+        let far = super::stokesian::pair_grand_mobility(ai, aj, rij, mu).cholesky()?.inverse();
+        let d = exact - far;
+        let v = relative_velocity(&SMatrix::<f64, 12, 1>::from_column_slice(v), ai, aj, rij);
+        let e = SMatrix::<f64, 10, 1>::from_iterator(ei.iter().chain(ej).copied());
+        let s = d.fixed_view::<10, 10>(12, 12) * e - d.fixed_view::<10, 12>(12, 0) * v;
+        Some(std::array::from_fn(|k| s[k]))
     }
 
     fn correction(&self, ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> Option<[[f64; 12]; 12]> {

@@ -623,6 +623,29 @@ impl Hydrodynamics {
         qp.iter_mut().zip(&b.vec).for_each(|(q, f)| *q += f);
     }
 
+    /// Whether the model carries stresslets ([`stresslets`](Self::stresslets)): `stokesian`.
+    pub fn has_stresslets(&self) -> bool {
+        matches!(&self.storage, Storage::Dense(b) if !b.strain.is_empty())
+    }
+
+    /// The particles' stresslets (5N, the orthonormal basis of [`stresslet`], N m; an isolated rigid sphere in
+    /// a straining flow has `(20/3) pi mu a^3 e_inf`) of the spheres of `system` moving at its velocities in its
+    /// flow, from the matrices of the last [`update`](Self::update): the far field's and the pair corrections'
+    /// (docs/physics.md §2.3). `false` for models without stresslets (all but `stokesian`). Allocates: it is
+    /// for output frames, not for steps.
+    pub fn stresslets(&mut self, system: &System, out: &mut [f64]) -> bool {
+        let Storage::Dense(b) = &mut self.storage else { return false };
+        if b.strain.is_empty() {
+            return false;
+        }
+        let mut v = vec![0.0; 6 * system.len()];
+        crate::flow::fill(&*system.flow, &system.state.positions, &mut v);
+        v.iter_mut().zip(&system.state.velocity).for_each(|(v, u)| *v = u - *v);
+        let e: Vec<f64> =
+            system.state.positions.iter().flat_map(|x| stresslet::to_vector(&system.flow.strain_rate(x))).collect();
+        corrections::stresslets(&self.corrections, self.far_field.as_ref(), &mut b.cells, &v, &e, out, system)
+    }
+
     /// The background flow as the degrees of freedom see it, from the flow at every sphere `u_inf` (6N):
     /// the velocity `w` with `K^T R K (U - w) = K^T R (K U - u_inf)` for every `U`, so that the drag is
     /// `-R_dof (U - w)`. With every sphere free, `w = u_inf`; with fixed spheres (at rest),

@@ -153,6 +153,24 @@ impl FarResistance for Stokesian {
         out.iter_mut().zip(&w.g).for_each(|(o, g)| *o -= g);
         true
     }
+
+    /// Rigid spheres (`E = 0`) in `M [F; S] = [v; -e]` (forces and stresslets on the fluid) have
+    /// `S_fluid = -D^-1 (e + B^T F)` with `F = R_far (v + B D^-1 e)`. With `z = L_D^-1 e` and `Y = L_D^-1 B^T`:
+    /// `F = (L_S L_S^T)^-1 (v + Y^T z)` and the particles' stresslets `-S_fluid = L_D^-T (z + Y F)` (four
+    /// triangular solves and two products on the factors of the last update).
+    fn stresslets(&self, v: &[f64], e: &[f64], out: &mut [f64]) -> bool {
+        let mut w = self.work.lock().unwrap_or_else(|e| e.into_inner());
+        let w = &mut *w;
+        out.copy_from_slice(e);
+        dense::lower_solve(w.d.as_ref(), out);
+        dense::transpose_mul(w.bt.as_ref(), out, &mut w.g);
+        w.g.iter_mut().zip(v).for_each(|(g, v)| *g += v);
+        dense::lower_solve(w.schur.as_ref(), &mut w.g);
+        dense::lower_t_solve(w.schur.as_ref(), &mut w.g);
+        dense::mul_add(w.bt.as_ref(), &w.g, out);
+        dense::lower_t_solve(w.d.as_ref(), out);
+        true
+    }
 }
 
 /// The 22x22 grand mobility of an isolated pair, rows (velocities) `(U_i, W_i, U_j, W_j, E_i, E_j)` against
@@ -360,6 +378,81 @@ mod tests {
             let a_bg = -want / (0.5 * rate * (2.0 + gap) * a);
             assert!(a_bg > 0.0 && a_bg < 1.0, "gap {gap}: A = {a_bg}");
             assert!((radial / want - 1.0).abs() < 1e-8, "gap {gap}: separation {radial:e}, exact {want:e}");
+        }
+    }
+
+    fn sheared(a: &[f64], x: Vec<Vector3<f64>>, rate: f64) -> (System, crate::flow::Shear) {
+        let shear = crate::flow::Shear {
+            rate,
+            velocity_direction: Vector3::x(),
+            gradient_direction: Vector3::y(),
+            origin: Vector3::zeros(),
+        };
+        let spheres = a.iter().map(|&r| Particle::sphere(r, 1000.0)).collect();
+        let mut system = System::at_rest(fluid(0.0), spheres, x);
+        system.flow = std::sync::Arc::new(shear.clone());
+        (system, shear)
+    }
+
+    /// An isolated rigid sphere in a straining flow, moving with the fluid, has Batchelor's stresslet
+    /// `S = (20/3) pi mu a^3 E_inf` (Batchelor 1970), whatever its velocity relative to the fluid.
+    #[test]
+    fn an_isolated_sphere_has_batchelors_stresslet() {
+        use crate::hydro::stresslet::to_vector;
+        let (a, rate) = (2e-6, 3.0);
+        let (mut system, shear) = sheared(&[a], vec![Vector3::new(0.0, 1e-6, 0.0)], rate);
+        system.state.velocity.copy_from_slice(&[1e-6, -2e-6, 0.5e-6, 0.3, 0.0, -0.1]);
+        let mut h = Hydrodynamics::new(Model::Stokesian, &system, false, Default::default());
+        h.update(&system).expect("spd");
+        let mut s = [0.0; 5];
+        assert!(h.stresslets(&system, &mut s));
+        let e = to_vector(&crate::flow::Flow::strain_rate(&shear, &Vector3::zeros()));
+        let c = 20.0 / 3.0 * PI * 1e-3 * a.powi(3);
+        for k in 0..5 {
+            assert!((s[k] - c * e[k]).abs() < 1e-14 * c * rate, "component {k}: {} against {}", s[k], c * e[k]);
+        }
+    }
+
+    /// Two spheres moving relative to each other in a straining flow have the exact pair's stresslets,
+    /// `-R_SU v + R_SE e` of the stresslet-level grand resistance, near contact and far: the far field's
+    /// (`L_D^-T (z + Y F)`) and the pair correction's together. Rigid motions of the pair get the far field's.
+    #[test]
+    fn a_pair_has_the_exact_pairs_stresslets_in_relative_motion() {
+        use crate::hydro::lubrication::relative_velocity;
+        use crate::hydro::strain_pair::exact_pair_fts;
+        use crate::hydro::stresslet::to_vector;
+        let (ai, aj, mu, rate) = (1e-6, 1.6e-6, 1e-3, 5.0);
+        let d = Vector3::new(0.3, 1.0, -0.4).normalize();
+        for gap in [1e-3, 0.1, 1.0, 3.0] {
+            let rij = d * (0.5 * (ai + aj) * (2.0 + gap));
+            let xi = Vector3::new(0.2e-6, 0.0, 0.1e-6);
+            let (mut system, shear) = sheared(&[ai, aj], vec![xi, xi - rij], rate);
+            let mut u = vec![0.0; 12];
+            crate::flow::fill(&*system.flow, &system.state.positions, &mut u);
+            let raw = SMatrix::<f64, 12, 1>::from_fn(|k, _| {
+                [0.3, -1.0, 0.2, 1e5, 0.0, -2e5][k % 6] * if k < 6 { 1e-6 } else { -0.7e-6 }
+            });
+            let v = relative_velocity(&raw, ai, aj, &rij);
+            for k in 0..12 {
+                system.state.velocity[k] = u[k] + v[k];
+            }
+            let mut h = Hydrodynamics::new(Model::Stokesian, &system, false, Default::default());
+            h.update(&system).expect("spd");
+            let mut s = [0.0; 10];
+            assert!(h.stresslets(&system, &mut s));
+            let m = exact_pair_fts(&ScalarCache::default(), ai, aj, &rij, gap.max(1e-3), mu);
+            let e = to_vector(&crate::flow::Flow::strain_rate(&shear, &Vector3::zeros()));
+            let e2 = SMatrix::<f64, 10, 1>::from_iterator(e.iter().chain(e.iter()).copied());
+            let want = m.fixed_view::<10, 10>(12, 12) * e2 - m.fixed_view::<10, 12>(12, 0) * v;
+            let scale = want.norm();
+            for k in 0..10 {
+                assert!(
+                    (s[k] - want[k]).abs() < 1e-9 * scale,
+                    "gap {gap}, component {k}: {} against {}",
+                    s[k],
+                    want[k]
+                );
+            }
         }
     }
 }

@@ -2,7 +2,7 @@
 //!
 //! Layout: `/h5md` (version 1.1, author, creator), `/particles/all/box` (dimension 3, no boundaries),
 //! time-dependent elements `/particles/all/{position, velocity, angular_velocity, orientation, force,
-//! contact_force}` each with `step`, `time`, `value` (first dimension unlimited, chunked by frame, `unit`
+//! contact_force}` (and `stresslet`, `(xx, yy, zz, xy, xz, yz)` in N m, for `stokesian`) each with `step`, `time`, `value` (first dimension unlimited, chunked by frame, `unit`
 //! attribute on `value`), time-independent `radius` and `species`; `/observables/NAME/{step, time, value}`;
 //! `/parameters` with the resolved scene as the text attribute `scene` and scalar attributes; and for
 //! scenes with contact `/contacts/{step, time, offset, pair, overlap, normal_force, tangential_force}`:
@@ -85,6 +85,7 @@ impl H5mdWriter {
         scene_toml: &str,
         parameters: &[(&str, String)],
         with_contacts: bool,
+        with_stresslets: bool,
     ) -> Result<Self> {
         let err = e(path);
         let file = File::create(path).map_err(&err)?;
@@ -106,7 +107,7 @@ impl H5mdWriter {
                 none,
             ])?;
             let n = system.len();
-            let particles = vec![
+            let mut particles = vec![
                 element(&all, "position", n, 3, "m")?,
                 element(&all, "velocity", n, 3, "m s-1")?,
                 element(&all, "angular_velocity", n, 3, "rad s-1")?,
@@ -114,6 +115,9 @@ impl H5mdWriter {
                 element(&all, "force", n, 3, "N")?,
                 element(&all, "contact_force", n, 3, "N")?,
             ];
+            if with_stresslets {
+                particles.push(element(&all, "stresslet", n, 6, "N m")?);
+            }
             let radius = all.new_dataset::<f64>().shape(n).create("radius")?;
             radius.write_raw(&system.particles.iter().map(|p| p.radius).collect::<Vec<_>>())?;
             text_attr(&radius, "unit", "m")?;
@@ -184,7 +188,11 @@ impl H5mdWriter {
                 ("orientation", 4),
                 ("force", 3),
                 ("contact_force", 3),
+                ("stresslet", 6),
             ] {
+                if name == "stresslet" && !file.link_exists("particles/all/stresslet") {
+                    continue;
+                }
                 let x = el(&format!("particles/all/{name}"), w)?;
                 x.step.resize(frames)?;
                 x.time.resize(frames)?;
@@ -237,12 +245,13 @@ impl H5mdWriter {
         open().map_err(&err)
     }
 
-    /// Appends one frame; `qp` (6N) and `contact` (3N) as in the XYZ writer.
+    /// Appends one frame; `qp` (6N), `contact` (3N) and `stresslet` (6N) as in the XYZ writer.
     pub fn write_frame(
         &mut self,
         system: &System,
         qp: &[f64],
         contact: &[f64],
+        stresslet: Option<&[f64]>,
         obs: &[f64; 11],
         contacts: &[ContactRecord],
     ) -> Result<()> {
@@ -252,7 +261,7 @@ impl H5mdWriter {
         let n = self.n;
         let s = &system.state;
         let (step, time) = (s.step as i64, s.time);
-        let data: [Vec<f64>; 6] = [
+        let mut data: Vec<Vec<f64>> = vec![
             s.positions.iter().flat_map(|p| [p.x, p.y, p.z]).collect(),
             (0..n).flat_map(|i| s.velocity[6 * i..6 * i + 3].to_vec()).collect(),
             (0..n).flat_map(|i| s.velocity[6 * i + 3..6 * i + 6].to_vec()).collect(),
@@ -260,6 +269,9 @@ impl H5mdWriter {
             (0..n).flat_map(|i| qp[6 * i..6 * i + 3].to_vec()).collect(),
             contact.to_vec(),
         ];
+        if self.particles.len() > data.len() {
+            data.push(stresslet.map_or_else(|| vec![f64::NAN; 6 * n], <[f64]>::to_vec));
+        }
         let write = || -> hdf5::Result<()> {
             for (el, d) in self.particles.iter().zip(data) {
                 el.step.resize(k + 1)?;
@@ -316,7 +328,7 @@ impl H5mdWriter {
 impl super::Output for H5mdWriter {
     fn write(&mut self, f: &super::Frame) -> super::Result<()> {
         let obs = super::observables::observe(f.system);
-        self.write_frame(f.system, f.forces, f.contact_force, &obs, f.contacts)
+        self.write_frame(f.system, f.forces, f.contact_force, f.stresslets, &obs, f.contacts)
             .map_err(|m| super::OutputError::other(&self.path, m))
     }
 }

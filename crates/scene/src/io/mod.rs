@@ -53,6 +53,9 @@ pub struct Frame<'a> {
     pub contacts: &'a [ContactRecord],
     /// Total contact force per sphere, 3N (N).
     pub contact_force: &'a [f64],
+    /// The particles' stresslets, `(xx, yy, zz, xy, xz, yz)` per sphere (6N, N m), for models that carry them
+    /// (`stokesian`, docs/physics.md §2.3).
+    pub stresslets: Option<&'a [f64]>,
 }
 
 /// One output of a run (a trajectory, a time series, a figure), fed every frame.

@@ -12,9 +12,55 @@ temperature_translational,temperature_rotational,com_x,com_y,com_z,com_vx,com_vy
 /// Units of the columns of [`HEADER`], in order.
 pub const UNITS: &str = "1,s,J,J,K,K,K,m,m,m,m/s,m/s,m/s";
 
+/// Columns after [`HEADER`] for models with stresslets (`stokesian`): the sum of the particles' stresslets
+/// (the particle stress times the volume) and the intrinsic viscosity; `relative_viscosity` with `output.volume`.
+pub const STRESS_HEADER: &str = "stresslet_xx,stresslet_yy,stresslet_zz,stresslet_xy,stresslet_xz,stresslet_yz,\
+intrinsic_viscosity";
+
+/// Units of the columns of [`STRESS_HEADER`], in order.
+pub const STRESS_UNITS: &str = "N m,N m,N m,N m,N m,N m,1";
+
+/// Which columns a run's `observables.csv` has beyond [`HEADER`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StressColumns {
+    /// The model carries stresslets: the columns of [`STRESS_HEADER`].
+    pub stresslets: bool,
+    /// `output.volume` (m^3): a last column `relative_viscosity`.
+    pub volume: Option<f64>,
+}
+
 pub struct ObservablesWriter {
     path: PathBuf,
     out: BufWriter<File>,
+    columns: StressColumns,
+}
+
+/// The stress observables of a frame from the particles' stresslets `s` (6N: `xx, yy, zz, xy, xz, yz`): their
+/// sum (6), the intrinsic viscosity `sum_i S_i : E_i / (2 mu sum_i V_i E_i : E_i)` (`E_i` the ambient rate of
+/// strain at sphere `i`; 5/2 for dilute rigid spheres, Einstein 1906), and with `volume` the relative
+/// viscosity `1 + sum_i S_i : E_i / (2 mu V <E : E>)`. NaN without a straining flow.
+pub fn stress(system: &System, s: &[f64], volume: Option<f64>) -> Vec<f64> {
+    let mut out = vec![0.0; 6];
+    let (mut work, mut strain_volume, mut strain) = (0.0, 0.0, 0.0);
+    for (i, x) in system.state.positions.iter().enumerate() {
+        let si = &s[6 * i..6 * i + 6];
+        out.iter_mut().zip(si).for_each(|(o, v)| *o += v);
+        let e = system.flow.strain_rate(x);
+        let ee = e.component_mul(&e).sum();
+        work += si[0] * e[(0, 0)]
+            + si[1] * e[(1, 1)]
+            + si[2] * e[(2, 2)]
+            + 2.0 * (si[3] * e[(0, 1)] + si[4] * e[(0, 2)] + si[5] * e[(1, 2)]);
+        strain_volume += system.particles[i].volume() * ee;
+        strain += ee;
+    }
+    let two_mu = 2.0 * system.fluid.viscosity;
+    let ratio = |num: f64, den: f64| if den > 0.0 { num / den } else { f64::NAN };
+    out.push(ratio(work, two_mu * strain_volume));
+    if let Some(v) = volume {
+        out.push(1.0 + ratio(work, two_mu * v * strain / system.len() as f64));
+    }
+    out
 }
 
 /// The observables of one frame, in the order of [`HEADER`] after step and time.
@@ -38,20 +84,35 @@ pub fn observe(system: &System) -> [f64; 11] {
 }
 
 impl ObservablesWriter {
-    pub fn create(path: &Path) -> Result<Self> {
+    pub fn create(path: &Path, columns: StressColumns) -> Result<Self> {
         let mut out = create(path)?;
-        at(path, writeln!(out, "{HEADER}"))?;
-        Ok(ObservablesWriter { path: path.to_path_buf(), out })
+        let mut header = HEADER.to_string();
+        if columns.stresslets {
+            header = format!("{header},{STRESS_HEADER}");
+            if columns.volume.is_some() {
+                header.push_str(",relative_viscosity");
+            }
+        }
+        at(path, writeln!(out, "{header}"))?;
+        Ok(ObservablesWriter { path: path.to_path_buf(), out, columns })
     }
 
     /// Continues an existing file from byte `len` (resume).
-    pub fn resume(path: &Path, len: u64) -> Result<Self> {
-        Ok(ObservablesWriter { path: path.to_path_buf(), out: super::append_at(path, len)? })
+    pub fn resume(path: &Path, len: u64, columns: StressColumns) -> Result<Self> {
+        Ok(ObservablesWriter { path: path.to_path_buf(), out: super::append_at(path, len)?, columns })
     }
 
-    pub fn write_frame(&mut self, system: &System) -> Result<()> {
+    /// One row; `stresslets` as in [`super::Frame`], required when the columns have them.
+    pub fn write_frame(&mut self, system: &System, stresslets: Option<&[f64]>) -> Result<()> {
         let mut line = format!("{},{:e}", system.state.step, system.state.time);
-        for v in observe(system) {
+        let mut values = observe(system).to_vec();
+        if self.columns.stresslets {
+            match stresslets {
+                Some(s) => values.extend(stress(system, s, self.columns.volume)),
+                None => values.extend(std::iter::repeat_n(f64::NAN, 7 + usize::from(self.columns.volume.is_some()))),
+            }
+        }
+        for v in values {
             line.push_str(&format!(",{v:e}"));
         }
         line.push('\n');
@@ -62,7 +123,7 @@ impl ObservablesWriter {
 
 impl super::Output for ObservablesWriter {
     fn write(&mut self, f: &super::Frame) -> Result<()> {
-        self.write_frame(f.system)
+        self.write_frame(f.system, f.stresslets)
     }
     fn appends_to(&self) -> Option<&Path> {
         Some(&self.path)

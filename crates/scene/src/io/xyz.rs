@@ -28,15 +28,25 @@ impl XyzWriter {
     /// One frame: positions (m), radii (m), velocities (m/s), angular velocities (rad/s), orientation
     /// quaternions (x, y, z, w), the total non-hydrodynamic force `qp` (N) and the total contact force
     /// per particle (N, 3 per particle). Flushed before returning.
-    pub fn write_frame(&mut self, system: &System, qp: &[f64], contact: &[f64]) -> Result<()> {
+    /// With `stresslet` (6N: `xx, yy, zz, xy, xz, yz`, N m) a column `stresslet:R:6` follows.
+    pub fn write_frame(
+        &mut self,
+        system: &System,
+        qp: &[f64],
+        contact: &[f64],
+        stresslet: Option<&[f64]>,
+    ) -> Result<()> {
         let s = &system.state;
         let mut b = String::with_capacity(200 * (system.len() + 1));
         use std::fmt::Write as _;
         let _ = writeln!(b, "{}", system.len());
         let _ = writeln!(
             b,
-            "Time={:e} Step={} pbc=\"F F F\" Properties={PROPERTIES} units=\"SI: m, m/s, rad/s, N\"",
-            s.time, s.step
+            "Time={:e} Step={} pbc=\"F F F\" Properties={PROPERTIES}{} units=\"SI: m, m/s, rad/s, N{}\"",
+            s.time,
+            s.step,
+            if stresslet.is_some() { ":stresslet:R:6" } else { "" },
+            if stresslet.is_some() { ", N m" } else { "" }
         );
         for i in 0..system.len() {
             let x = s.positions[i];
@@ -50,6 +60,13 @@ impl XyzWriter {
                 x[0], x[1], x[2], system.particles[i].radius, u[0], u[1], u[2], u[3], u[4], u[5],
                 q[0], q[1], q[2], q[3], f[0], f[1], f[2], contact[3 * i], contact[3 * i + 1], contact[3 * i + 2]
             );
+            if let Some(st) = stresslet {
+                b.pop(); // the newline
+                for v in &st[6 * i..6 * i + 6] {
+                    let _ = write!(b, " {v:e}");
+                }
+                b.push('\n');
+            }
         }
         at(&self.path, self.out.write_all(b.as_bytes()))?;
         at(&self.path, self.out.flush())
@@ -58,7 +75,7 @@ impl XyzWriter {
 
 impl super::Output for XyzWriter {
     fn write(&mut self, f: &super::Frame) -> Result<()> {
-        self.write_frame(f.system, f.forces, f.contact_force)
+        self.write_frame(f.system, f.forces, f.contact_force, f.stresslets)
     }
     fn appends_to(&self) -> Option<&Path> {
         Some(&self.path)

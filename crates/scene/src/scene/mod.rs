@@ -138,6 +138,10 @@ pub struct OutputSpec {
     /// Time (s) of the frame drawn in `force_network.png`; default: the frame with the strongest contact force.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub network_time: Option<f64>,
+    /// Volume of suspension the particles fill, m^3 (`stokesian`): `observables.csv` then gives the relative
+    /// viscosity `1 + sum_i S_i : E_inf / (2 mu E_inf : E_inf V)`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub volume: Option<f64>,
 }
 
 /// One `[[particles]]` entry (generators expand into these).

@@ -91,14 +91,26 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
             };
             let checkpoint_every = o.u64_or("checkpoint_every", 1000)?;
             let format = read_formats(&o)?;
+            let volume = match o.f64_or("volume", 0.0)? {
+                0.0 => None,
+                v if v > 0.0 && hydrodynamics.model != Model::Stokesian => {
+                    return Err(o.error(
+                        "volume",
+                        "gives the relative viscosity from the particles' stresslets: set hydrodynamics.model = \"stokesian\" or remove it",
+                    ))
+                }
+                v if v > 0.0 => Some(v),
+                _ => return Err(o.error("volume", "must be > 0 (m^3: the volume of suspension the particles fill)")),
+            };
             o.finish()?;
-            OutputSpec { every, format, checkpoint_every, network_time }
+            OutputSpec { every, format, checkpoint_every, network_time, volume }
         }
         None => OutputSpec {
             every: 100,
             format: vec!["xyz".into(), "csv".into()],
             checkpoint_every: 1000,
             network_time: None,
+            volume: None,
         },
     };
 

@@ -105,6 +105,9 @@ fn bad_scenes_give_one_line_errors() {
     let no_pos = BASE.replacen("position = [0.0, 0.0, 0.0]\n", "", 1);
     let blobs = BASE.replace("model = \"rpy\"", "model = \"multiblob\"\nblobs_per_sphere = 100");
     let blobs_rpy = BASE.replace("model = \"rpy\"", "model = \"rpy\"\nblobs_per_sphere = 42");
+    let volume_rpy = BASE.replace("every = 5", "every = 5\nvolume = 1e-15");
+    let volume_neg =
+        BASE.replace("every = 5", "every = 5\nvolume = -1e-15").replace("model = \"rpy\"", "model = \"stokesian\"");
     let cases: Vec<(&str, &str, Vec<&str>, Vec<&str>)> = vec![
         ("missing viscosity", &no_visc, vec![], vec!["fluid.viscosity", "missing", "Pa s"]),
         ("negative radius", &neg_r, vec![], vec!["particles.0.radius", "-0.000001", "positive"]),
@@ -131,6 +134,8 @@ fn bad_scenes_give_one_line_errors() {
         ("missing position", &no_pos, vec![], vec!["particles.0.position", "missing"]),
         ("odd shell", &blobs, vec![], vec!["hydrodynamics.blobs_per_sphere", "100", "42, 162 or 642"]),
         ("blobs without multiblob", &blobs_rpy, vec![], vec!["hydrodynamics.blobs_per_sphere", "multiblob\" only"]),
+        ("volume without stresslets", &volume_rpy, vec![], vec!["output.volume", "stokesian"]),
+        ("negative volume", &volume_neg, vec![], vec!["output.volume", "-0.000000000000001", "> 0"]),
         (
             "--set unknown key",
             BASE,
