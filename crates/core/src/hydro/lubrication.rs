@@ -223,13 +223,23 @@ fn minus(a: &Scalars, b: &Scalars) -> Scalars {
 }
 
 /// The projector `P` off the six rigid motions of the pair (translations, and rotations about the midpoint
-/// of the centres), in coordinates where angular velocities are scaled by the mean radius `a` (so that it
-/// is orthogonal in units of velocity), and that scaling `s_k` of each of the 12 coordinates.
+/// of the centres), orthogonal in the metric that weighs each sphere by its size (`a_i` per velocity component,
+/// `a_i^3` per angular velocity component, as its Stokes friction scales), and the scaling `s_k` of each of the
+/// 12 coordinates that makes that metric Euclidean (`v_s = v / s`). Weighting by size makes a small sphere
+/// moving past a large one a relative motion, as it is hydrodynamically (with equal weights half of it would
+/// count as rigid: its spin near a sphere ten times larger came out 4x too fast); for equal spheres it is the
+/// metric `|U|^2 + a^2 |W|^2`.
 fn rigid_projector(ai: f64, aj: f64, rij: &Vector3<f64>) -> (Mat12, [f64; 12]) {
-    let a = 0.5 * (ai + aj);
-    // scaled coordinates: v_s = S^-1 v, S = diag(1, 1, 1, 1/a, 1/a, 1/a, ...)
-    let s = std::array::from_fn(|k| if (3..6).contains(&k) || (9..12).contains(&k) { 1.0 / a } else { 1.0 });
-    // rigid modes in scaled coordinates: translation e_m; rotation w_m about the midpoint
+    let weight = |k: usize| {
+        let a = if k < 6 { ai } else { aj };
+        if k % 6 < 3 {
+            a
+        } else {
+            a.powi(3)
+        }
+    };
+    let s: [f64; 12] = std::array::from_fn(|k| 1.0 / weight(k).sqrt());
+    // rigid modes, unscaled: translation e_m; rotation w_m about the midpoint; then scaled
     let mut q = SMatrix::<f64, 12, 6>::zeros();
     let (xi, xj) = (0.5 * rij, -0.5 * rij);
     for m in 0..3 {
@@ -241,8 +251,13 @@ fn rigid_projector(ai: f64, aj: f64, rij: &Vector3<f64>) -> (Mat12, [f64; 12]) {
             q[(k, 3 + m)] = ui[k];
             q[(6 + k, 3 + m)] = uj[k];
         }
-        q[(3 + m, 3 + m)] = a; // W' = a W
-        q[(9 + m, 3 + m)] = a;
+        q[(3 + m, 3 + m)] = 1.0;
+        q[(9 + m, 3 + m)] = 1.0;
+    }
+    for k in 0..12 {
+        for m in 0..6 {
+            q[(k, m)] /= s[k];
+        }
     }
     let basis = q.qr().q();
     (Mat12::identity() - basis * basis.transpose(), s)

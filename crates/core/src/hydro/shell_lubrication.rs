@@ -88,7 +88,9 @@ mod tests {
             };
             let form = |m: &Mat12, v: &SMatrix<f64, 12, 1>| (v.transpose() * m * v)[(0, 0)];
             let z = Vector3::zeros();
-            for (name, v) in [("squeeze", mode(d, z, -d, z)), ("counter-rotation", mode(z, e, z, -e))] {
+            // relative motions: orthogonal to the rigid ones in the projector's size-weighted metric
+            let (squeeze, counter) = (mode(d * aj, z, -d * ai, z), mode(z, e * aj.powi(3), z, -e * ai.powi(3)));
+            for (name, v) in [("squeeze", squeeze), ("counter-rotation", counter)] {
                 let (g, x, b) = (form(&got, &v), form(&exact, &v), form(&bare, &v));
                 assert!((g / x - 1.0).abs() < 1e-9, "gap {gap} {name}: model {g:e}, exact {x:e}, bare shells {b:e}");
             }

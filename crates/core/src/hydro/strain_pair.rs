@@ -127,7 +127,7 @@ mod tests {
     #[test]
     fn far_apart_the_exact_pair_is_the_inverse_grand_mobility() {
         let cache = ScalarCache::default();
-        for (ai, aj) in [(1.0, 1.0), (1.0, 2.0), (1.5, 0.6)] {
+        for (ai, aj) in [(1.0, 1.0), (1.0, 2.0), (1.5, 0.6), (1.0, 0.1), (0.1, 1.0), (1.0, 5.0)] {
             let mut errors = Vec::new();
             for s in [6.0, 12.0] {
                 let r = 0.5 * (ai + aj) * s;
