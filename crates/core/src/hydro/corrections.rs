@@ -159,19 +159,33 @@ pub(super) fn strain_force(
     if let Some(super::Far::Resistance(f)) = far {
         f.add_strain_force(strain, force);
     }
-    let mu = system.fluid.viscosity;
-    let a = |i: usize| system.particles[i].radius;
-    let amax = system.particles.iter().map(|p| p.radius).fold(0.0, f64::max);
     let e = |i: usize| -> [f64; 5] { std::array::from_fn(|k| strain[5 * i + k]) };
-    for p in &c.pairs {
-        for &(i, j) in cells.pairs_within(x, p.cutoff(amax, amax), |i, j| p.cutoff(a(i), a(j))) {
-            if c.excludes(i, j) {
-                continue;
-            }
-            let Some(f) = p.strain_force(a(i), a(j), &(x[i] - x[j]), mu, &e(i), &e(j)) else { continue };
+    each_pair(c, cells, system, |p, i, j, ai, aj, mu| {
+        if let Some(f) = p.strain_force(ai, aj, &(x[i] - x[j]), mu, &e(i), &e(j)) {
             for k in 0..6 {
                 force[6 * i + k] += f[k];
                 force[6 * j + k] += f[6 + k];
+            }
+        }
+    });
+}
+
+/// Calls `f(correction, i, j, a_i, a_j, mu)` for every pair correction and every pair within its cutoff that
+/// is not excluded.
+fn each_pair(
+    c: &Corrections,
+    cells: &mut CellList,
+    system: &System,
+    mut f: impl FnMut(&dyn PairCorrection, usize, usize, f64, f64, f64),
+) {
+    let x = &system.state.positions;
+    let mu = system.fluid.viscosity;
+    let a = |i: usize| system.particles[i].radius;
+    let amax = system.particles.iter().map(|p| p.radius).fold(0.0, f64::max);
+    for p in &c.pairs {
+        for &(i, j) in cells.pairs_within(x, p.cutoff(amax, amax), |i, j| p.cutoff(a(i), a(j))) {
+            if !c.excludes(i, j) {
+                f(&**p, i, j, a(i), a(j), mu);
             }
         }
     }
@@ -194,22 +208,15 @@ pub(super) fn stresslets(
         return false;
     }
     let x = &system.state.positions;
-    let mu = system.fluid.viscosity;
-    let a = |i: usize| system.particles[i].radius;
-    let amax = system.particles.iter().map(|p| p.radius).fold(0.0, f64::max);
     let five = |i: usize| -> [f64; 5] { std::array::from_fn(|k| e[5 * i + k]) };
-    for p in &c.pairs {
-        for &(i, j) in cells.pairs_within(x, p.cutoff(amax, amax), |i, j| p.cutoff(a(i), a(j))) {
-            if c.excludes(i, j) {
-                continue;
-            }
-            let vij: [f64; 12] = std::array::from_fn(|k| if k < 6 { v[6 * i + k] } else { v[6 * j + k - 6] });
-            let Some(s) = p.stresslet(a(i), a(j), &(x[i] - x[j]), mu, &vij, &five(i), &five(j)) else { continue };
+    each_pair(c, cells, system, |p, i, j, ai, aj, mu| {
+        let vij: [f64; 12] = std::array::from_fn(|k| if k < 6 { v[6 * i + k] } else { v[6 * j + k - 6] });
+        if let Some(s) = p.stresslet(ai, aj, &(x[i] - x[j]), mu, &vij, &five(i), &five(j)) {
             for k in 0..5 {
                 out[5 * i + k] += s[k];
                 out[5 * j + k] += s[5 + k];
             }
         }
-    }
+    });
     true
 }

@@ -307,6 +307,19 @@ impl Lubrication {
         (2.0 * (r - ai - aj) / (ai + aj)).max(self.params.roughness).max(XI_MIN)
     }
 
+    /// `stokesian` (`FtsPair`) only: the whole stresslet-level correction `R2B_exact - R2B_far` (22x22, layout
+    /// of [`super::strain_pair`]) of a pair within the cutoff; its strain rows and columns give the strain force
+    /// and the stresslets.
+    fn stresslet_level(&self, ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> Option<super::stokesian::Mat22> {
+        let r = rij.norm();
+        let xi = self.gap(ai, aj, r);
+        if self.baseline != Baseline::FtsPair || xi > self.params.cutoff || r == 0.0 {
+            return None;
+        }
+        let exact = super::strain_pair::exact_pair_fts(&self.cache, ai, aj, rij, xi, mu);
+        Some(exact - super::stokesian::pair_grand_mobility(ai, aj, rij, mu).cholesky()?.inverse())
+    }
+
     pub fn cache(&self) -> &ScalarCache {
         &self.cache
     }
@@ -328,19 +341,9 @@ impl PairCorrection for Lubrication {
         ei: &[f64; 5],
         ej: &[f64; 5],
     ) -> Option<[f64; 12]> {
-        if self.baseline != Baseline::FtsPair {
-            return None;
-        }
-        let r = rij.norm();
-        let xi = self.gap(ai, aj, r);
-        if xi > self.params.cutoff || r == 0.0 {
-            return None;
-        }
-        let exact = super::strain_pair::exact_pair_fts(&self.cache, ai, aj, rij, xi, mu);
-        let far = super::stokesian::pair_grand_mobility(ai, aj, rij, mu).cholesky()?.inverse();
-        let c = (exact - far).fixed_view::<12, 10>(0, 12).into_owned();
+        let d = self.stresslet_level(ai, aj, rij, mu)?;
         let e = SMatrix::<f64, 10, 1>::from_iterator(ei.iter().chain(ej).copied());
-        let f = relative_force(&(c * e), ai, aj, rij);
+        let f = relative_force(&(d.fixed_view::<12, 10>(0, 12) * e), ai, aj, rij);
         Some(std::array::from_fn(|k| f[k]))
     }
 
@@ -357,17 +360,7 @@ impl PairCorrection for Lubrication {
         ei: &[f64; 5],
         ej: &[f64; 5],
     ) -> Option<[f64; 10]> {
-        if self.baseline != Baseline::FtsPair {
-            return None;
-        }
-        let r = rij.norm();
-        let xi = self.gap(ai, aj, r);
-        if xi > self.params.cutoff || r == 0.0 {
-            return None;
-        }
-        let exact = super::strain_pair::exact_pair_fts(&self.cache, ai, aj, rij, xi, mu);
-        let far = super::stokesian::pair_grand_mobility(ai, aj, rij, mu).cholesky()?.inverse();
-        let d = exact - far;
+        let d = self.stresslet_level(ai, aj, rij, mu)?;
         let v = relative_velocity(&SMatrix::<f64, 12, 1>::from_column_slice(v), ai, aj, rij);
         let e = SMatrix::<f64, 10, 1>::from_iterator(ei.iter().chain(ej).copied());
         let s = d.fixed_view::<10, 10>(12, 12) * e - d.fixed_view::<10, 12>(12, 0) * v;
