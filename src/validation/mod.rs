@@ -10,6 +10,7 @@ mod equilibrium;
 mod nearfield;
 mod ou;
 mod pair;
+mod schemes;
 mod shear;
 mod viscosity;
 
@@ -107,12 +108,12 @@ pub const CASES: [(&str, &str, CaseFn); 16] = [
     (
         "schemes",
         "explicit, drag-implicit, exponential, overdamped on free spheres: temperature, diffusion, failures",
-        ou::schemes,
+        schemes::schemes,
     ),
     (
         "deterministic_limit",
         "settling doublet at kT = 0: every inertial scheme converges, order measured",
-        ou::deterministic_limit,
+        schemes::deterministic_limit,
     ),
     (
         "coupled_diffusion",
