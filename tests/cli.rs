@@ -361,6 +361,22 @@ fn stokesian_runs_write_stresslets_and_the_relative_viscosity() {
         assert!((v[col("relative_viscosity")] - (1.0 + 2.5 * phi)).abs() < 1e-12);
         assert!((v[col("stresslet_xy")] / want - 1.0).abs() < 1e-12);
     }
+    // Brownian: a sphere alone has R_SU = 0, so Brady's split gives the same stress and no Brownian part
+    let warm = text.replace("[fluid]\n", "[fluid]\ntemperature = 300.0\n");
+    let (dir, scene) = scene_file("stresslets-warm", "one.toml", &warm);
+    let out = dir.join("out");
+    let (ok, _, err) = run(&["run", scene.to_str().expect("utf8"), "--out", out.to_str().expect("utf8")]);
+    assert!(ok, "{err}");
+    let csv = std::fs::read_to_string(out.join("observables.csv")).expect("csv");
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no column {name}"));
+    for line in csv.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().expect("number")).collect();
+        assert!((v[col("stresslet_xy")] / want - 1.0).abs() < 1e-12, "{line}");
+        for c in ["xx", "yy", "zz", "xy", "xz", "yz"] {
+            assert!(v[col(&format!("brownian_{c}"))].abs() < 1e-12 * want, "{line}");
+        }
+    }
     // the force-torque-level models have no stresslets: no such columns
     let plain = text.replace("stokesian", "rpy").replace("volume = 1e-15\n", "");
     let (dir, scene) = scene_file("no-stresslets", "one.toml", &plain);

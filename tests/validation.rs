@@ -71,6 +71,11 @@ fn einstein() {
 }
 
 #[test]
+fn brownian_stress() {
+    case("brownian_stress");
+}
+
+#[test]
 fn contact() {
     case("contact");
 }

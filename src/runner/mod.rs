@@ -174,17 +174,46 @@ fn write_frame(sim: &mut Simulation, outputs: &mut [Box<dyn Output>]) -> Result<
     let contacts = sim.force::<Contact>().map(|c| c.contacts(&sim.system)).unwrap_or_default();
     let contact_force = crate::contact::per_particle(sim.system.len(), &contacts);
     let stresslets = stresslet_tensors(sim);
+    let split = if outputs.iter().any(|o| o.uses_stress()) { brownian_split(sim) } else { None };
     let frame = Frame {
         system: &sim.system,
         forces: &forces,
         contacts: &contacts,
         contact_force: &contact_force,
         stresslets: stresslets.as_deref(),
+        stress: split.as_ref().map(|s| &s.0[..]).or(stresslets.as_deref()),
+        brownian: split.as_ref().map(|s| &s.1[..]),
     };
     for o in outputs.iter_mut() {
         o.write(&frame)?;
     }
     Ok(())
+}
+
+/// Per-sphere stresslets (5N) as tensor components `(xx, yy, zz, xy, xz, yz)` (6N).
+fn tensors(s: &[f64]) -> Vec<f64> {
+    s.chunks(5)
+        .flat_map(|v| {
+            let t = crate::hydro::stresslet::to_tensor(v);
+            [t[(0, 0)], t[(1, 1)], t[(2, 2)], t[(0, 1)], t[(0, 2)], t[(1, 2)]]
+        })
+        .collect()
+}
+
+/// Brady's split of the particle stress with `kT > 0` ([`Simulation::brownian_split`]), as tensor components
+/// per sphere (6N each): the total (noise-free hydrodynamic plus Brownian) and the Brownian part. NaN where
+/// the hydrodynamics cannot be formed, as [`stresslet_tensors`].
+pub fn brownian_split(sim: &mut Simulation) -> Option<(Vec<f64>, Vec<f64>)> {
+    let n = sim.system.len();
+    let (mut h, mut b) = (vec![0.0; 5 * n], vec![0.0; 5 * n]);
+    match sim.brownian_split(&mut h, &mut b) {
+        Ok(false) => None,
+        Ok(true) => {
+            h.iter_mut().zip(&b).for_each(|(h, b)| *h += b);
+            Some((tensors(&h), tensors(&b)))
+        }
+        Err(_) => Some((vec![f64::NAN; 6 * n], vec![f64::NAN; 6 * n])),
+    }
 }
 
 /// The particles' stresslets as tensor components `(xx, yy, zz, xy, xz, yz)` per sphere (6N, N m), for models
@@ -195,14 +224,7 @@ pub fn stresslet_tensors(sim: &mut Simulation) -> Option<Vec<f64>> {
     let mut s = vec![0.0; 5 * n];
     match sim.stresslets(&mut s) {
         Ok(false) => None,
-        Ok(true) => Some(
-            s.chunks(5)
-                .flat_map(|v| {
-                    let t = crate::hydro::stresslet::to_tensor(v);
-                    [t[(0, 0)], t[(1, 1)], t[(2, 2)], t[(0, 1)], t[(0, 2)], t[(1, 2)]]
-                })
-                .collect(),
-        ),
+        Ok(true) => Some(tensors(&s)),
         Err(_) => Some(vec![f64::NAN; 6 * n]),
     }
 }

@@ -35,7 +35,11 @@ pub fn open(
     }
     if wants("csv") {
         let p = path("observables.csv");
-        let columns = StressColumns { stresslets: sim.hydro.has_stresslets(), volume: scene.output.volume };
+        let columns = StressColumns {
+            stresslets: sim.hydro.has_stresslets(),
+            volume: scene.output.volume,
+            brownian: sim.hydro.has_stresslets() && sim.system.fluid.kt() > 0.0,
+        };
         outputs.push(Box::new(match ck {
             Some(_) => ObservablesWriter::resume(&p, len_of("observables.csv"), columns)?,
             None => ObservablesWriter::create(&p, columns)?,

@@ -49,9 +49,10 @@ pub fn plan(scene: &Scene) -> Vec<String> {
         )),
     }
     if model == Model::Stokesian {
-        p.push(if scene.fluid.temperature > 0.0 {
-            "stresslets at every frame (one hydrodynamic update each): hydrodynamic part only, the Brownian stress \
-             -kT div(R_SU R_FU^-1) is not included (docs/physics.md §12)"
+        p.push(if brownian_stress(scene) {
+            "stresslets at every frame (one hydrodynamic update each; docs/physics.md §12); the particle stress in \
+             observables.csv by Brady's split: stresslets of the noise-free velocities plus the Brownian stress \
+             -kT div(R_SU R_FU^-1) by a random finite difference (two more updates per frame, a second copy of the matrices)"
                 .into()
         } else {
             "stresslets at every frame (one hydrodynamic update each; docs/physics.md §12)".into()
@@ -109,7 +110,19 @@ pub fn matrix_bytes(scene: &Scene) -> u64 {
     if Hydrodynamics::dense_matrices(model, false, false) > 0 {
         count += scheme.own_matrices() as u64;
     }
-    count * 8 * n * n + Hydrodynamics::far_field_bytes(model, scene.particles.len())
+    let mut far = Hydrodynamics::far_field_bytes(model, scene.particles.len());
+    if brownian_stress(scene) {
+        // the Brownian stress's random finite difference keeps a displaced copy
+        count += Hydrodynamics::dense_matrices(model, true, fixed);
+        far *= 2;
+    }
+    count * 8 * n * n + far
+}
+
+/// Whether the run computes the Brownian stress at its frames: `stokesian` with `kT > 0`, writing
+/// `observables.csv` (docs/physics.md §12).
+pub fn brownian_stress(scene: &Scene) -> bool {
+    scene.model() == Model::Stokesian && scene.fluid.temperature > 0.0 && scene.output.format.iter().any(|f| f == "csv")
 }
 
 /// Memory available to this process, bytes (Linux `MemAvailable`), if known.

@@ -2,6 +2,7 @@
 //! (docs/physics.md §8), with a tolerance derived from the method's error. The base scenes live in
 //! `validation/*.toml` at the top of the repository and are compiled in.
 
+mod brownian_stress;
 mod clusters;
 mod contact;
 mod coupled;
@@ -91,7 +92,7 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 16] = [
+pub const CASES: [(&str, &str, CaseFn); 17] = [
     (
         "stokes_drag",
         "terminal velocity, angular velocity and settling of one sphere; discrete relaxation",
@@ -159,6 +160,11 @@ pub const CASES: [(&str, &str, CaseFn); 16] = [
         "einstein",
         "stokesian stresslets: an isolated sphere's and dilute random clouds' intrinsic viscosity against Einstein's 5/2",
         viscosity::einstein,
+    ),
+    (
+        "brownian_stress",
+        "Brady's Brownian stress of stokesian: random finite difference against central differences, and no stress at equilibrium",
+        brownian_stress::brownian_stress,
     ),
 ];
 

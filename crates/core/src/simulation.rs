@@ -3,7 +3,7 @@
 
 use crate::forces::Force;
 use crate::hydro::lubrication::LubricationParams;
-use crate::hydro::{Hydrodynamics, Model, NotPositiveDefinite};
+use crate::hydro::{BrownianStress, Hydrodynamics, Model, NotPositiveDefinite};
 use crate::integrate::{Integrator, Noise, SchemeError};
 use crate::system::{State, System};
 
@@ -73,6 +73,10 @@ pub struct Simulation {
     anchor: Vec<nalgebra::Vector3<f64>>,
     /// Whether `hydro` holds the matrices of an earlier configuration that may be reused.
     hydro_valid: bool,
+    /// The scene's seed, from which the draws of the Brownian stress are seeded frame by frame.
+    seed: u64,
+    /// The Brownian stress's random finite difference, made at the first frame that asks for it.
+    brownian: Option<Box<BrownianStress>>,
 }
 
 impl Simulation {
@@ -112,6 +116,8 @@ impl Simulation {
             u_inf,
             u_inf_dof,
             saved,
+            seed,
+            brownian: None,
         }
     }
 
@@ -216,6 +222,52 @@ impl Simulation {
         if !self.hydro.has_stresslets() {
             return Ok(false);
         }
+        self.update_to_now()?;
+        Ok(self.hydro.stresslets(&self.system, out))
+    }
+
+    /// Brady's split of the particles' stresslets at the current state (5N each, docs/physics.md §12):
+    /// `hydrodynamic`, the stresslets of the noise-free velocities `u_inf + M (Q_p + R_FE e)`, and `brownian`,
+    /// one draw of `-kT div (R_SU M)` ([`BrownianStress`]; two more hydrodynamic updates, and a second copy
+    /// of the matrices from the first call on). The draw is seeded by the scene's seed and the step, so it
+    /// neither depends on which frames are written nor takes numbers from the dynamics' noise. `Ok(false)`
+    /// unless the model has stresslets and `kT > 0`.
+    pub fn brownian_split(
+        &mut self,
+        hydrodynamic: &mut [f64],
+        brownian: &mut [f64],
+    ) -> Result<bool, NotPositiveDefinite> {
+        if !self.hydro.has_stresslets() || self.system.fluid.kt() <= 0.0 {
+            return Ok(false);
+        }
+        self.update_to_now()?;
+        let (n, dofs) = (self.system.len(), self.system.kinematics.dofs());
+        self.forces_now();
+        self.system.kinematics.gather(&self.qp, &mut self.qp_dof);
+        self.hydro.add_strain_force(&mut self.qp_dof);
+        let mut u = self.qp_dof.clone();
+        self.hydro.solve_resistance(&mut u);
+        let mut w = vec![0.0; dofs];
+        crate::flow::fill(&*self.system.flow, &self.system.state.positions, &mut self.u_inf);
+        self.hydro.flow_velocity(&self.u_inf, &mut w);
+        u.iter_mut().zip(&w).for_each(|(u, w)| *u += w);
+        let mut v = vec![0.0; 6 * n];
+        self.system.kinematics.spread(&u, &mut v);
+        v.iter_mut().zip(&self.u_inf).for_each(|(v, f)| *v -= f);
+        let e: Vec<f64> = (self.system.state.positions.iter())
+            .flat_map(|x| crate::hydro::stresslet::to_vector(&self.system.flow.strain_rate(x)))
+            .collect();
+        self.hydro.stresslets_at(&self.system, &v, &e, hydrodynamic);
+        let step = self.system.state.step;
+        Noise::new(self.seed ^ 0x4252_4144_5953 ^ step.wrapping_mul(0x9E37_79B9_7F4A_7C15)).fill_normal(&mut w);
+        let (system, hydro) = (&self.system, &self.hydro);
+        let b = self.brownian.get_or_insert_with(|| Box::new(BrownianStress::new(system, hydro)));
+        b.sample(&self.system, &mut w, brownian)?;
+        Ok(true)
+    }
+
+    /// Brings the held hydrodynamics to the current configuration, if it is not there.
+    fn update_to_now(&mut self) -> Result<(), NotPositiveDefinite> {
         if !self.hydro_valid || self.moved_beyond(&self.anchor, 0.0) {
             self.hydro_valid = false;
             self.hydro.update(&self.system)?;
@@ -223,7 +275,7 @@ impl Simulation {
             self.hydro_valid = true;
             self.updates += 1;
         }
-        Ok(self.hydro.stresslets(&self.system, out))
+        Ok(())
     }
 
     /// Forgets the held hydrodynamics (after the state was changed from outside, e.g. on resume).

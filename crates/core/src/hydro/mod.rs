@@ -2,7 +2,9 @@
 //! (docs/physics.md §2-§4). Integrators see only the [`Hydrodynamics`] operations, never the storage, so a
 //! new model (lubrication, walls) changes nothing in `integrate`.
 
+pub mod brownian_stress;
 pub mod corrections;
+pub mod displaced;
 pub mod far_field;
 pub mod lubrication;
 pub mod mobility;
@@ -22,8 +24,10 @@ use faer::dyn_stack::MemBuffer;
 use faer::Mat;
 use std::sync::Arc;
 
+pub use brownian_stress::BrownianStress;
 pub use corrections::{add_corrections, Corrections, OneBodyCorrection, PairCorrection};
 use corrections::{apply_corrections, strain_force};
+pub use displaced::Displaced;
 pub use far_field::{Far, FarField, FarResistance};
 
 /// Which hydrodynamic model a scene uses (`hydrodynamics.model`).
@@ -634,8 +638,7 @@ impl Hydrodynamics {
     /// (docs/physics.md §2.3). `false` for models without stresslets (all but `stokesian`). Allocates: it is
     /// for output frames, not for steps.
     pub fn stresslets(&mut self, system: &System, out: &mut [f64]) -> bool {
-        let Storage::Dense(b) = &mut self.storage else { return false };
-        if b.strain.is_empty() {
+        if !self.has_stresslets() {
             return false;
         }
         let mut v = vec![0.0; 6 * system.len()];
@@ -643,7 +646,18 @@ impl Hydrodynamics {
         v.iter_mut().zip(&system.state.velocity).for_each(|(v, u)| *v = u - *v);
         let e: Vec<f64> =
             system.state.positions.iter().flat_map(|x| stresslet::to_vector(&system.flow.strain_rate(x))).collect();
-        corrections::stresslets(&self.corrections, self.far_field.as_ref(), &mut b.cells, &v, &e, out, system)
+        self.stresslets_at(system, &v, &e, out)
+    }
+
+    /// The stresslets `S = -R_SU v + R_SE e` (5N) of the spheres of `system` at velocities `v` relative to the
+    /// flow (6N, `(U - u_inf, W - Omega_inf)` per sphere) in ambient strains `e` (5N), as
+    /// [`stresslets`](Self::stresslets) but with the motion given.
+    pub fn stresslets_at(&mut self, system: &System, v: &[f64], e: &[f64], out: &mut [f64]) -> bool {
+        let Storage::Dense(b) = &mut self.storage else { return false };
+        if b.strain.is_empty() {
+            return false;
+        }
+        corrections::stresslets(&self.corrections, self.far_field.as_ref(), &mut b.cells, v, e, out, system)
     }
 
     /// The background flow as the degrees of freedom see it, from the flow at every sphere `u_inf` (6N):

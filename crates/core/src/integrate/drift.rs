@@ -35,7 +35,7 @@
 //! (RPY in unbounded fluid is divergence-free, and without noise there is no drift).
 
 use super::{Noise, SchemeError};
-use crate::hydro::Hydrodynamics;
+use crate::hydro::{Displaced, Hydrodynamics};
 use crate::mass::Mass;
 use crate::system::System;
 
@@ -47,40 +47,6 @@ pub fn needed(system: &System, hydro: &Hydrodynamics) -> bool {
 /// The correction `make` builds, if the system needs one and the scene has not turned it off.
 pub fn build<T>(on: bool, system: &System, hydro: &Hydrodynamics, make: impl FnOnce() -> T) -> Option<T> {
     (on && needed(system, hydro)).then(make)
-}
-
-/// Hydrodynamics at a displaced copy of the configuration.
-struct Displaced {
-    hydro: Box<Hydrodynamics>,
-    system: System,
-    /// The displacement spread to the spheres (6N; fixed spheres only).
-    sphere: Vec<f64>,
-}
-
-impl Displaced {
-    fn new(system: &System, hydro: &Hydrodynamics, factor_r: bool) -> Self {
-        Displaced { hydro: Box::new(hydro.fresh(system, factor_r)), system: system.clone(), sphere: Vec::new() }
-    }
-
-    /// Updates the hydrodynamics at positions `x + scale K d` (translational parts of the generalised
-    /// vector `d` spread to the spheres; `R` does not depend on orientations).
-    fn update_at(&mut self, system: &System, d: &[f64], scale: f64) -> Result<&mut Hydrodynamics, SchemeError> {
-        let d = if system.kinematics.is_identity() {
-            d
-        } else {
-            self.sphere.resize(6 * system.len(), 0.0);
-            system.kinematics.spread(d, &mut self.sphere);
-            &self.sphere
-        };
-        let (x, y) = (&system.state.positions, &mut self.system.state.positions);
-        for i in 0..x.len() {
-            for c in 0..3 {
-                y[i][c] = x[i][c] + scale * d[6 * i + c];
-            }
-        }
-        self.hydro.update(&self.system)?;
-        Ok(&mut self.hydro)
-    }
 }
 
 /// Fixman's midpoint for the drag-implicit step (module docs): the step is retaken with `R` at the

@@ -56,12 +56,23 @@ pub struct Frame<'a> {
     /// The particles' stresslets, `(xx, yy, zz, xy, xz, yz)` per sphere (6N, N m), for models that carry them
     /// (`stokesian`, docs/physics.md §2.3).
     pub stresslets: Option<&'a [f64]>,
+    /// The particle stress the suspension's observables sum (same layout): with `kT > 0` Brady's split, the
+    /// stresslets of the noise-free velocities plus [`brownian`](Self::brownian); otherwise the stresslets.
+    pub stress: Option<&'a [f64]>,
+    /// The Brownian stresslets `-kT div (R_SU R_FU^-1)` (same layout, one random finite difference), with
+    /// `kT > 0` (docs/physics.md §12).
+    pub brownian: Option<&'a [f64]>,
 }
 
 /// One output of a run (a trajectory, a time series, a figure), fed every frame.
 pub trait Output {
     /// Writes one frame; flushed before returning, so a killed run keeps it.
     fn write(&mut self, frame: &Frame) -> Result<()>;
+    /// Whether it writes the suspension's stress ([`Frame::stress`], [`Frame::brownian`]), which costs a
+    /// frame three hydrodynamic updates with `kT > 0`.
+    fn uses_stress(&self) -> bool {
+        false
+    }
     /// Called once after the last frame (e.g. to draw a figure). Nothing by default.
     fn finish(&mut self) -> Result<()> {
         Ok(())

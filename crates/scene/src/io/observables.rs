@@ -20,13 +20,18 @@ intrinsic_viscosity";
 /// Units of the columns of [`STRESS_HEADER`], in order.
 pub const STRESS_UNITS: &str = "N m,N m,N m,N m,N m,N m,1";
 
+/// Last columns with `kT > 0`: the Brownian part of the `stresslet_*` columns (docs/physics.md §12), N m.
+pub const BROWNIAN_HEADER: &str = "brownian_xx,brownian_yy,brownian_zz,brownian_xy,brownian_xz,brownian_yz";
+
 /// Which columns a run's `observables.csv` has beyond [`HEADER`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StressColumns {
     /// The model carries stresslets: the columns of [`STRESS_HEADER`].
     pub stresslets: bool,
-    /// `output.volume` (m^3): a last column `relative_viscosity`.
+    /// `output.volume` (m^3): a column `relative_viscosity`.
     pub volume: Option<f64>,
+    /// `kT > 0`: the columns of [`BROWNIAN_HEADER`] last.
+    pub brownian: bool,
 }
 
 pub struct ObservablesWriter {
@@ -40,11 +45,10 @@ pub struct ObservablesWriter {
 /// strain at sphere `i`; 5/2 for dilute rigid spheres, Einstein 1906), and with `volume` the relative
 /// viscosity `1 + sum_i S_i : E_i / (2 mu V <E : E>)`. NaN without a straining flow.
 pub fn stress(system: &System, s: &[f64], volume: Option<f64>) -> Vec<f64> {
-    let mut out = vec![0.0; 6];
+    let mut out = sum_tensors(s).to_vec();
     let (mut work, mut strain_volume, mut strain) = (0.0, 0.0, 0.0);
     for (i, x) in system.state.positions.iter().enumerate() {
         let si = &s[6 * i..6 * i + 6];
-        out.iter_mut().zip(si).for_each(|(o, v)| *o += v);
         let e = system.flow.strain_rate(x);
         let ee = e.component_mul(&e).sum();
         work += si[0] * e[(0, 0)]
@@ -59,6 +63,15 @@ pub fn stress(system: &System, s: &[f64], volume: Option<f64>) -> Vec<f64> {
     out.push(ratio(work, two_mu * strain_volume));
     if let Some(v) = volume {
         out.push(1.0 + ratio(work, two_mu * v * strain / system.len() as f64));
+    }
+    out
+}
+
+/// The sum of per-sphere tensors `(xx, yy, zz, xy, xz, yz)` (6N).
+pub fn sum_tensors(s: &[f64]) -> [f64; 6] {
+    let mut out = [0.0; 6];
+    for si in s.chunks(6) {
+        out.iter_mut().zip(si).for_each(|(o, v)| *o += v);
     }
     out
 }
@@ -92,6 +105,9 @@ impl ObservablesWriter {
             if columns.volume.is_some() {
                 header.push_str(",relative_viscosity");
             }
+            if columns.brownian {
+                header = format!("{header},{BROWNIAN_HEADER}");
+            }
         }
         at(path, writeln!(out, "{header}"))?;
         Ok(ObservablesWriter { path: path.to_path_buf(), out, columns })
@@ -102,14 +118,21 @@ impl ObservablesWriter {
         Ok(ObservablesWriter { path: path.to_path_buf(), out: super::append_at(path, len)?, columns })
     }
 
-    /// One row; `stresslets` as in [`super::Frame`], required when the columns have them.
-    pub fn write_frame(&mut self, system: &System, stresslets: Option<&[f64]>) -> Result<()> {
+    /// One row; `stress` and `brownian` as in [`super::Frame`], NaN where the columns have them and they
+    /// are missing.
+    pub fn write_frame(&mut self, system: &System, stress: Option<&[f64]>, brownian: Option<&[f64]>) -> Result<()> {
         let mut line = format!("{},{:e}", system.state.step, system.state.time);
         let mut values = observe(system).to_vec();
         if self.columns.stresslets {
-            match stresslets {
-                Some(s) => values.extend(stress(system, s, self.columns.volume)),
+            match stress {
+                Some(s) => values.extend(self::stress(system, s, self.columns.volume)),
                 None => values.extend(std::iter::repeat_n(f64::NAN, 7 + usize::from(self.columns.volume.is_some()))),
+            }
+            if self.columns.brownian {
+                match brownian {
+                    Some(b) => values.extend(sum_tensors(b)),
+                    None => values.extend([f64::NAN; 6]),
+                }
             }
         }
         for v in values {
@@ -123,7 +146,10 @@ impl ObservablesWriter {
 
 impl super::Output for ObservablesWriter {
     fn write(&mut self, f: &super::Frame) -> Result<()> {
-        self.write_frame(f.system, f.stresslets)
+        self.write_frame(f.system, f.stress, f.brownian)
+    }
+    fn uses_stress(&self) -> bool {
+        self.columns.stresslets
     }
     fn appends_to(&self) -> Option<&Path> {
         Some(&self.path)
