@@ -386,3 +386,41 @@ fn stokesian_runs_write_stresslets_and_the_relative_viscosity() {
     assert!(!std::fs::read_to_string(out.join("observables.csv")).expect("csv").contains("stresslet"));
     assert!(!read_xyz(&out.join("trajectory.xyz"))[0].0.contains("stresslet"));
 }
+
+/// `observables.csv` writes the contact stress `-sum sym(r_ij F_ij)` of sphere-sphere contacts: two dry spheres
+/// overlapping by `xi` along a diagonal, at rest, at the first frame: Hertz's `F = (4/3) E* sqrt(a/2) xi^3/2`.
+#[test]
+fn contact_stress_is_the_contacts_virial() {
+    let (a, young, nu, xi): (f64, f64, f64, f64) = (1e-3, 1e9, 0.3, 5e-7);
+    let e = nalgebra::Vector3::new(1.0, 2.0, 2.0) / 3.0;
+    let x = e * (2.0 * a - xi);
+    let text = format!(
+        "[hydrodynamics]\nmodel = \"none\"\n[integrator]\nscheme = \"explicit\"\ndt = 1e-9\nsteps = 1\n\
+         [materials.glass]\nyoung = {young:e}\npoisson = {nu}\n\
+         [[particles]]\nposition = [0.0, 0.0, 0.0]\nradius = {a:e}\ndensity = 2500.0\nmaterial = \"glass\"\n\
+         [[particles]]\nposition = [{:e}, {:e}, {:e}]\nradius = {a:e}\ndensity = 2500.0\nmaterial = \"glass\"\n",
+        x.x, x.y, x.z
+    );
+    let (dir, scene) = scene_file("contact-stress", "pair.toml", &text);
+    let out = dir.join("out");
+    let (ok, _, err) = run(&["run", scene.to_str().expect("utf8"), "--out", out.to_str().expect("utf8")]);
+    assert!(ok, "{err}");
+    let csv = std::fs::read_to_string(out.join("observables.csv")).expect("csv");
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    let v: Vec<f64> = csv.lines().nth(1).expect("frame 0").split(',').map(|x| x.parse().expect("number")).collect();
+    let e_star = young / (2.0 * (1.0 - nu * nu));
+    let f = 4.0 / 3.0 * e_star * (a / 2.0).sqrt() * xi.powf(1.5);
+    // r_ij F_ij for i = 0: r = -x, F = -f e, so -sym(r F) = -(2a - xi) f e e
+    let want = -(2.0 * a - xi) * f * (e * e.transpose());
+    for (name, w) in [
+        ("contact_xx", want[(0, 0)]),
+        ("contact_yy", want[(1, 1)]),
+        ("contact_zz", want[(2, 2)]),
+        ("contact_xy", want[(0, 1)]),
+        ("contact_xz", want[(0, 2)]),
+        ("contact_yz", want[(1, 2)]),
+    ] {
+        let k = header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no column {name}"));
+        assert!((v[k] / w - 1.0).abs() < 1e-9, "{name} = {} against {w}", v[k]);
+    }
+}

@@ -39,6 +39,7 @@ pub fn open(
             stresslets: sim.hydro.has_stresslets(),
             volume: scene.output.volume,
             brownian: sim.hydro.has_stresslets() && sim.system.fluid.kt() > 0.0,
+            contacts: sim.force::<Contact>().is_some(),
         };
         outputs.push(Box::new(match ck {
             Some(_) => ObservablesWriter::resume(&p, len_of("observables.csv"), columns)?,

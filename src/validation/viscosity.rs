@@ -25,7 +25,7 @@ fn intrinsic_viscosity(positions: &[Vector3<f64>]) -> f64 {
     let mut sim = scene.simulation();
     sim.step().expect("einstein step");
     let s = crate::runner::stresslet_tensors(&mut sim).expect("stokesian has stresslets");
-    crate::io::observables::stress(&sim.system, &s, None)[6]
+    crate::io::observables::stress(&sim.system, &s, None, None)[6]
 }
 
 pub fn einstein(effort: Effort, _out: Option<&Path>) -> Report {

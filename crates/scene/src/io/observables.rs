@@ -1,6 +1,7 @@
 //! `observables.csv`: scalar time series, one row per frame.
 
 use super::{at, create, Result};
+use dhd_core::contact::ContactRecord;
 use dhd_core::system::{System, K_B};
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -20,7 +21,10 @@ intrinsic_viscosity";
 /// Units of the columns of [`STRESS_HEADER`], in order.
 pub const STRESS_UNITS: &str = "N m,N m,N m,N m,N m,N m,1";
 
-/// Last columns with `kT > 0`: the Brownian part of the `stresslet_*` columns (docs/physics.md §12), N m.
+/// Last columns with a contact model (any hydrodynamics): the contact stress times the volume, N m.
+pub const CONTACT_HEADER: &str = "contact_xx,contact_yy,contact_zz,contact_xy,contact_xz,contact_yz";
+
+/// Columns with `kT > 0`: the Brownian part of the `stresslet_*` columns (docs/physics.md §12), N m.
 pub const BROWNIAN_HEADER: &str = "brownian_xx,brownian_yy,brownian_zz,brownian_xy,brownian_xz,brownian_yz";
 
 /// Which columns a run's `observables.csv` has beyond [`HEADER`].
@@ -30,8 +34,10 @@ pub struct StressColumns {
     pub stresslets: bool,
     /// `output.volume` (m^3): a column `relative_viscosity`.
     pub volume: Option<f64>,
-    /// `kT > 0`: the columns of [`BROWNIAN_HEADER`] last.
+    /// `kT > 0`: the columns of [`BROWNIAN_HEADER`].
     pub brownian: bool,
+    /// A contact model: the columns of [`CONTACT_HEADER`] last.
+    pub contacts: bool,
 }
 
 pub struct ObservablesWriter {
@@ -43,8 +49,9 @@ pub struct ObservablesWriter {
 /// The stress observables of a frame from the particles' stresslets `s` (6N: `xx, yy, zz, xy, xz, yz`): their
 /// sum (6), the intrinsic viscosity `sum_i S_i : E_i / (2 mu sum_i V_i E_i : E_i)` (`E_i` the ambient rate of
 /// strain at sphere `i`; 5/2 for dilute rigid spheres, Einstein 1906), and with `volume` the relative
-/// viscosity `1 + sum_i S_i : E_i / (2 mu V <E : E>)`. NaN without a straining flow.
-pub fn stress(system: &System, s: &[f64], volume: Option<f64>) -> Vec<f64> {
+/// viscosity `1 + (sum_i S_i : E_i + W_c) / (2 mu V <E : E>)`, `W_c` the work rate of the `contact` stress
+/// ([`contact_stress`]). NaN without a straining flow.
+pub fn stress(system: &System, s: &[f64], contact: Option<&ContactStress>, volume: Option<f64>) -> Vec<f64> {
     let mut out = sum_tensors(s).to_vec();
     let (mut work, mut strain_volume, mut strain) = (0.0, 0.0, 0.0);
     for (i, x) in system.state.positions.iter().enumerate() {
@@ -62,9 +69,34 @@ pub fn stress(system: &System, s: &[f64], volume: Option<f64>) -> Vec<f64> {
     let ratio = |num: f64, den: f64| if den > 0.0 { num / den } else { f64::NAN };
     out.push(ratio(work, two_mu * strain_volume));
     if let Some(v) = volume {
+        let work = work + contact.map_or(0.0, |c| c.work);
         out.push(1.0 + ratio(work, two_mu * v * strain / system.len() as f64));
     }
     out
+}
+
+/// The contact stress of a frame: `-sum sym(r_ij F_ij)` over sphere-sphere contacts, `r_ij = x_i - x_j` and
+/// `F_ij` the contact force on `i` (docs/physics.md §12), as `(xx, yy, zz, xy, xz, yz)` (N m, the stress times
+/// the volume); wall contacts are boundary tractions, not part of it.
+pub struct ContactStress {
+    pub tensor: [f64; 6],
+    /// Its work rate against the ambient rate of strain at each contact's midpoint, `sum C_ij : E`, W.
+    pub work: f64,
+}
+
+/// [`ContactStress`] of `contacts` in `system`.
+pub fn contact_stress(system: &System, contacts: &[ContactRecord]) -> ContactStress {
+    let (mut tensor, mut work) = ([0.0; 6], 0.0);
+    let x = &system.state.positions;
+    for c in contacts {
+        let Some(j) = c.j else { continue };
+        let (r, f) = (x[c.i] - x[j], c.force());
+        let m = -(r * f.transpose() + f * r.transpose()) / 2.0;
+        let t = [m[(0, 0)], m[(1, 1)], m[(2, 2)], m[(0, 1)], m[(0, 2)], m[(1, 2)]];
+        tensor.iter_mut().zip(&t).for_each(|(o, v)| *o += v);
+        work += m.component_mul(&system.flow.strain_rate(&((x[c.i] + x[j]) / 2.0))).sum();
+    }
+    ContactStress { tensor, work }
 }
 
 /// The sum of per-sphere tensors `(xx, yy, zz, xy, xz, yz)` (6N).
@@ -109,6 +141,9 @@ impl ObservablesWriter {
                 header = format!("{header},{BROWNIAN_HEADER}");
             }
         }
+        if columns.contacts {
+            header = format!("{header},{CONTACT_HEADER}");
+        }
         at(path, writeln!(out, "{header}"))?;
         Ok(ObservablesWriter { path: path.to_path_buf(), out, columns })
     }
@@ -119,13 +154,20 @@ impl ObservablesWriter {
     }
 
     /// One row; `stress` and `brownian` as in [`super::Frame`], NaN where the columns have them and they
-    /// are missing.
-    pub fn write_frame(&mut self, system: &System, stress: Option<&[f64]>, brownian: Option<&[f64]>) -> Result<()> {
+    /// are missing; `contacts` those of the frame.
+    pub fn write_frame(
+        &mut self,
+        system: &System,
+        stress: Option<&[f64]>,
+        brownian: Option<&[f64]>,
+        contacts: &[ContactRecord],
+    ) -> Result<()> {
         let mut line = format!("{},{:e}", system.state.step, system.state.time);
         let mut values = observe(system).to_vec();
+        let contact = self.columns.contacts.then(|| contact_stress(system, contacts));
         if self.columns.stresslets {
             match stress {
-                Some(s) => values.extend(self::stress(system, s, self.columns.volume)),
+                Some(s) => values.extend(self::stress(system, s, contact.as_ref(), self.columns.volume)),
                 None => values.extend(std::iter::repeat_n(f64::NAN, 7 + usize::from(self.columns.volume.is_some()))),
             }
             if self.columns.brownian {
@@ -134,6 +176,9 @@ impl ObservablesWriter {
                     None => values.extend([f64::NAN; 6]),
                 }
             }
+        }
+        if let Some(c) = contact {
+            values.extend(c.tensor);
         }
         for v in values {
             line.push_str(&format!(",{v:e}"));
@@ -146,7 +191,7 @@ impl ObservablesWriter {
 
 impl super::Output for ObservablesWriter {
     fn write(&mut self, f: &super::Frame) -> Result<()> {
-        self.write_frame(f.system, f.stress, f.brownian)
+        self.write_frame(f.system, f.stress, f.brownian, f.contacts)
     }
     fn uses_stress(&self) -> bool {
         self.columns.stresslets
