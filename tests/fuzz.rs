@@ -61,11 +61,17 @@ fn mutate(rng: &mut ChaCha8Rng, text: &str) -> String {
 #[test]
 fn mutated_scenes_never_panic() {
     let cases: usize = std::env::var("DHD_FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(3000);
-    let scenes: Vec<String> =
-        ["brownian_pair", "settling_doublet", "settling_cluster", "colloid_cloud", "sheared_suspension"]
-            .iter()
-            .map(|s| std::fs::read_to_string(format!("configs/{s}.toml")).expect("scene"))
-            .collect();
+    let scenes: Vec<String> = [
+        "brownian_pair",
+        "settling_doublet",
+        "settling_cluster",
+        "colloid_cloud",
+        "sheared_suspension",
+        "fractal_aggregate",
+    ]
+    .iter()
+    .map(|s| std::fs::read_to_string(format!("configs/{s}.toml")).expect("scene"))
+    .collect();
     let keys = [
         "fluid.viscosity",
         "integrator.dt",

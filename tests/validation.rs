@@ -76,6 +76,11 @@ fn brownian_stress() {
 }
 
 #[test]
+fn fractal() {
+    case("fractal");
+}
+
+#[test]
 fn contact() {
     case("contact");
 }

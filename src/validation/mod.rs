@@ -8,6 +8,7 @@ mod contact;
 mod coupled;
 mod drag;
 mod equilibrium;
+mod fractal;
 mod nearfield;
 mod ou;
 mod pair;
@@ -92,7 +93,7 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 17] = [
+pub const CASES: [(&str, &str, CaseFn); 18] = [
     (
         "stokes_drag",
         "terminal velocity, angular velocity and settling of one sphere; discrete relaxation",
@@ -165,6 +166,11 @@ pub const CASES: [(&str, &str, CaseFn); 17] = [
         "brownian_stress",
         "Brady's Brownian stress of stokesian: random finite difference against central differences, and no stress at equilibrium",
         brownian_stress::brownian_stress,
+    ),
+    (
+        "fractal",
+        "fractal aggregates: the law N = k_f (R_g/a)^D_f, contact, connection, and the pair count's slope",
+        fractal::fractal,
     ),
 ];
 

@@ -1,5 +1,6 @@
-//! Particle generators: `[[lattice]]` (simple cubic block) and `[[random]]` (non-overlapping random
-//! placement in a box). Both expand into plain particles in `scene.resolved.toml`.
+//! Particle generators: `[[lattice]]` (simple cubic block), `[[random]]` (non-overlapping random
+//! placement in a box) and `[[aggregate]]` (a fractal aggregate of touching spheres). All expand into plain
+//! particles in `scene.resolved.toml`.
 
 use super::checks::read_sphere;
 use super::reader::Tab;
@@ -116,6 +117,50 @@ pub fn random(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
             if free {
                 out.push(particle(x, radius, density, &material));
             }
+        }
+    }
+    Ok(out)
+}
+
+/// `[[aggregate]]`: `count`, `radius`, `density`, `fractal_dimension` (default 1.8), `prefactor` (default 1.3),
+/// `centre` (m, its centre of mass; default the origin), `seed` (default 1), `method` (`"cluster-cluster"`,
+/// the default, or `"particle-cluster"`), `material`: touching spheres with `count = prefactor (R_g /
+/// radius)^fractal_dimension` (docs/physics.md §9, `dhd_core::geometry::fractal`).
+pub fn aggregates(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
+    use dhd_core::geometry::fractal;
+    let mut out = Vec::new();
+    for t in tabs {
+        let count = t.u64_or("count", 0)? as usize;
+        if count == 0 {
+            return Err(t.error("count", "missing or zero; give the number of primary spheres"));
+        }
+        let (radius, density) = read_sphere(t)?;
+        let df = t.f64_or("fractal_dimension", 1.8)?;
+        if !(1.0..=3.0).contains(&df) {
+            return Err(t.error("fractal_dimension", "must be between 1 and 3 (1.8 for diffusion-limited aggregates)"));
+        }
+        let kf = super::checks::positive(t, "prefactor", t.f64_or("prefactor", 1.3)?, "k_f in N = k_f (R_g/a)^D_f")?;
+        let centre = t.vec3_or("centre", [0.0; 3])?;
+        let seed = t.u64_or("seed", 1)?;
+        let method = t.str_or("method", "cluster-cluster")?;
+        let material = t.opt_str("material")?;
+        if t.raw("joint").is_some() {
+            return Err(t.error(
+                "joint",
+                "bodies (rigid or jointed aggregates) are not available yet; remove the key: the aggregate's \
+                 spheres then move freely",
+            ));
+        }
+        t.finish()?;
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let x = match method.as_str() {
+            "cluster-cluster" => fractal::tunable_cluster_cluster(count, radius, df, kf, &mut rng),
+            "particle-cluster" => fractal::tunable_particle_cluster(count, radius, df, kf, &mut rng),
+            _ => return Err(t.error("method", "unknown; use \"cluster-cluster\" or \"particle-cluster\"")),
+        }
+        .map_err(|e| t.error("prefactor", e.to_string()))?;
+        for p in x {
+            out.push(particle([centre[0] + p.x, centre[1] + p.y, centre[2] + p.z], radius, density, &material));
         }
     }
     Ok(out)

@@ -120,6 +120,7 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     }
     particles.extend(generate::lattices(&root.tables("lattice")?)?);
     particles.extend(generate::random(&root.tables("random")?)?);
+    particles.extend(generate::aggregates(&root.tables("aggregate")?)?);
     let materials = read_materials(root)?;
     let walls = read_walls(root)?;
     let forces = read_forces(root)?;

@@ -288,3 +288,45 @@ fn forces_table_is_read_and_checked() {
         }
     }
 }
+
+const AGGREGATE: &str = r#"
+[fluid]
+viscosity = 1.0e-3
+[hydrodynamics]
+model = "rpy"
+[integrator]
+dt = 1.0e-4
+steps = 1
+[[aggregate]]
+count = 60
+radius = 1.0e-6
+density = 2500.0
+centre = [1.0e-5, 0.0, 0.0]
+"#;
+
+/// `[[aggregate]]` expands into touching spheres about `centre` with the fractal law, the same for the same
+/// seed, and reports what it cannot build.
+#[test]
+fn aggregates_expand_into_touching_spheres_with_the_fractal_law() {
+    let a = 1e-6;
+    for method in ["cluster-cluster", "particle-cluster"] {
+        let set = format!("aggregate.0.method={method}");
+        let scene = Scene::parse(AGGREGATE, "agg.toml", std::slice::from_ref(&set)).expect("aggregate scene");
+        let x: Vec<nalgebra::Vector3<f64>> = scene.particles.iter().map(|p| p.position.into()).collect();
+        assert_eq!(x.len(), 60);
+        let c = x.iter().sum::<nalgebra::Vector3<f64>>() / 60.0;
+        assert!((c - nalgebra::Vector3::new(1e-5, 0.0, 0.0)).norm() < 1e-12 * 1e-5, "{method}: centre {c}");
+        let rg = (x.iter().map(|p| (p - c).norm_squared()).sum::<f64>() / 60.0).sqrt();
+        assert!((1.3 * (rg / a).powf(1.8) / 60.0 - 1.0).abs() < 1e-9, "{method}: R_g = {rg}");
+        let again = Scene::parse(AGGREGATE, "agg.toml", &[set]).expect("aggregate scene");
+        assert!(scene.particles.iter().zip(&again.particles).all(|(p, q)| p.position == q.position));
+    }
+    let e = err(AGGREGATE, &["aggregate.0.prefactor=20"]);
+    assert!(e.contains("aggregate.0.prefactor") && e.contains("lower prefactor"), "{e}");
+    let e = err(AGGREGATE, &["aggregate.0.fractal_dimension=3.5"]);
+    assert!(e.contains("aggregate.0.fractal_dimension") && e.contains("between 1 and 3"), "{e}");
+    let e = err(AGGREGATE, &["aggregate.0.method=dla"]);
+    assert!(e.contains("aggregate.0.method") && e.contains("cluster-cluster"), "{e}");
+    let e = err(&format!("{AGGREGATE}joint = \"rigid\"\n"), &[]);
+    assert!(e.contains("aggregate.0.joint") && e.contains("not available yet"), "{e}");
+}
