@@ -87,22 +87,8 @@ fn attempt(count: usize, a: f64, df: f64, kf: f64, rng: &mut impl Rng) -> Result
         let mut placed = None;
         while placed.is_none() && !candidates.is_empty() {
             let j = candidates.swap_remove(rng.random_range(0..candidates.len()));
-            let d = x[j] - c;
-            let dn = d.norm();
-            if dn == 0.0 {
-                continue;
-            }
-            let e = d / dn;
-            // the circle: at distance t from the centre along e, radius rho
-            let t = (gamma2 - 4.0 * a * a + dn * dn) / (2.0 * dn);
-            let rho2 = gamma2 - t * t;
-            if rho2 <= 0.0 {
-                continue;
-            }
-            let (u, v) = perpendiculars(&e);
             for _ in 0..ANGLES {
-                let phi = rng.random_range(0.0..std::f64::consts::TAU);
-                let p = c + e * t + (u * phi.cos() + v * phi.sin()) * rho2.sqrt();
+                let Some(p) = on_circle(&c, gamma, &x[j], 2.0 * a, rng) else { break };
                 if x.iter().all(|q| (p - q).norm() >= 2.0 * a * (1.0 - 1e-12)) {
                     placed = Some(p);
                     break;
