@@ -424,3 +424,17 @@ fn contact_stress_is_the_contacts_virial() {
         assert!((v[k] / w - 1.0).abs() < 1e-9, "{name} = {} against {w}", v[k]);
     }
 }
+
+/// `dhd check` warns when `rpy+lubrication` meets a cluster of close spheres, where its pairwise near field
+/// over-counts, and names the model that does not.
+#[test]
+fn check_warns_of_clusters_under_pairwise_lubrication() {
+    let (ok, out, err) =
+        run(&["check", "configs/fractal_aggregate.toml", "--set", "hydrodynamics.model=rpy+lubrication"]);
+    assert!(ok, "{err}");
+    let all = format!("{out}{err}");
+    assert!(all.contains("warning: 150 spheres in one close cluster") && all.contains("stokesian"), "{all}");
+    let (ok, out, err) = run(&["check", "configs/fractal_aggregate.toml"]);
+    assert!(ok, "{err}");
+    assert!(!format!("{out}{err}").contains("close cluster"));
+}

@@ -22,6 +22,18 @@ pub fn plan(scene: &Scene) -> Vec<String> {
     if model == Model::Lubrication {
         p.push("lubrication: pairwise-additive resistance, no many-body far field (an approximation)".into());
     }
+    if matches!(model, Model::RpyLubrication | Model::Lubrication) {
+        let largest = largest_close_cluster(scene);
+        if largest >= 3 {
+            p.push(format!(
+                "warning: {largest} spheres in one close cluster (gaps below a tenth of the radii): `{}` adds pair \
+                 corrections that over-count inside clusters (touching chains of 3/5/10 are 5/11/19 % too resistant, \
+                 a fractal aggregate of 150 settles at half its speed; docs/physics.md §2.3); hydrodynamics.model = \
+                 \"stokesian\" is within 2 % at about 3 times the cost",
+                scene.hydrodynamics.model
+            ));
+        }
+    }
     let mb = matrix_bytes(scene) as f64 / 1e6;
     match model {
         Model::None => p.push("no fluid: dry granular matter, no drag".into()),
@@ -90,6 +102,34 @@ pub fn plan(scene: &Scene) -> Vec<String> {
         dt / tau_min
     ));
     p
+}
+
+/// The size of the largest group of spheres linked by gaps below a tenth of their mean radius.
+fn largest_close_cluster(scene: &Scene) -> usize {
+    let ps = &scene.particles;
+    let mut parent: Vec<usize> = (0..ps.len()).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    for i in 0..ps.len() {
+        for j in 0..i {
+            let d2: f64 = (0..3).map(|k| (ps[i].position[k] - ps[j].position[k]).powi(2)).sum();
+            let (a, b) = (ps[i].radius, ps[j].radius);
+            if d2.sqrt() - a - b < 0.05 * (a + b) {
+                let (ri, rj) = (root(&mut parent, i), root(&mut parent, j));
+                parent[ri] = rj;
+            }
+        }
+    }
+    let mut size = vec![0usize; ps.len()];
+    for i in 0..ps.len() {
+        size[root(&mut parent, i)] += 1;
+    }
+    size.into_iter().max().unwrap_or(0)
 }
 
 /// Bytes of the dense matrices a scene allocates, before allocating them: the hydrodynamics' own
