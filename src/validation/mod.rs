@@ -100,7 +100,7 @@ pub const CASES: [(&str, &str, CaseFn); 18] = [
         drag::stokes_drag,
     ),
     ("rpy_pair", "velocities of two unequal spheres, one pushed or twisted, against the RPY tensors", pair::rpy_pair),
-    ("rpy_positive_definite", "regularised RPY stays positive definite with overlaps", pair::positive_definite),
+    ("rpy_positive_definite", "regularised RPY and its stresslet level stay positive definite with overlaps", pair::positive_definite),
     ("stokes_einstein", "translational and rotational diffusion coefficients", ou::stokes_einstein),
     (
         "ou_process",

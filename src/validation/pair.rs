@@ -9,6 +9,7 @@ use super::{scene, simulation, Check, Effort, Report};
 use crate::dense::symmetrized;
 use crate::hydro::mobility::assemble_rpy_lower;
 use crate::hydro::stokes;
+use crate::hydro::stresslet::{faxen_strain_blocks, self_strain_mobility, strain_blocks, StrainBlocks};
 use faer::Mat;
 use nalgebra::{DMatrix, Vector3};
 use rand::{Rng, SeedableRng};
@@ -143,6 +144,43 @@ fn eigenvalues(m: &Mat<f64>) -> Vec<f64> {
     d.symmetric_eigenvalues().iter().cloned().collect()
 }
 
+/// The force-torque-stresslet grand mobility (11N, lower triangle) from a force-torque one `ft` (6N, lower
+/// triangle) and the stresslet blocks `strain` (§2.3, §2.4).
+fn grand_mobility(
+    ft: &Mat<f64>,
+    x: &[Vector3<f64>],
+    a: &[f64],
+    strain: fn(f64, f64, &Vector3<f64>, f64) -> StrainBlocks,
+) -> Mat<f64> {
+    let n = x.len();
+    let mut m = Mat::zeros(11 * n, 11 * n);
+    for i in 0..6 * n {
+        for j in 0..=i {
+            m[(i, j)] = ft[(i, j)];
+        }
+    }
+    for j in 0..n {
+        for l in 0..5 {
+            m[(6 * n + 5 * j + l, 6 * n + 5 * j + l)] = self_strain_mobility(a[j], MU);
+        }
+        for i in (0..n).filter(|&i| i != j) {
+            let b = strain(a[i], a[j], &(x[i] - x[j]), MU);
+            for l in 0..5 {
+                for k in 0..3 {
+                    m[(6 * n + 5 * j + l, 6 * i + k)] = b.us[(k, l)];
+                    m[(6 * n + 5 * j + l, 6 * i + 3 + k)] = b.ws[(k, l)];
+                }
+                if i > j {
+                    for c in 0..5 {
+                        m[(6 * n + 5 * i + c, 6 * n + 5 * j + l)] = b.es[(c, l)];
+                    }
+                }
+            }
+        }
+    }
+    m
+}
+
 /// Grand mobility with the far-field form used at every distance (wrong inside overlap, §2).
 fn naive_mobility(x: &[Vector3<f64>], a: &[f64]) -> Mat<f64> {
     let n = x.len();
@@ -174,6 +212,9 @@ pub fn positive_definite(effort: Effort, _out: Option<&Path>) -> Report {
     let mut worst = f64::INFINITY;
     let mut indefinite = 0usize;
     let mut overlapping_pairs = 0usize;
+    type Blocks = fn(f64, f64, &Vector3<f64>, f64) -> StrainBlocks;
+    let (mut fts_indefinite, mut faxen_indefinite) = (0usize, 0usize);
+    let (mut fts_worst, mut faxen_worst) = (f64::INFINITY, f64::INFINITY);
     for _ in 0..configs {
         let n = rng.random_range(2..=8usize);
         let a: Vec<f64> = (0..n).map(|_| rng.random_range(0.5e-6..2.0e-6)).collect();
@@ -197,6 +238,16 @@ pub fn positive_definite(effort: Effort, _out: Option<&Path>) -> Report {
         // spheres with coincident centres are one body and make M exactly singular, so near-coincident
         // random pairs legitimately reach that level.
         indefinite += usize::from(lo < -((6 * n) as f64) * f64::EPSILON * hi);
+        // the stresslet level (§2.4) on the same configuration, and its Faxen forms inside overlap
+        for (blocks, count, worst) in [
+            (strain_blocks as Blocks, &mut fts_indefinite, &mut fts_worst),
+            (faxen_strain_blocks, &mut faxen_indefinite, &mut faxen_worst),
+        ] {
+            let ev = eigenvalues(&grand_mobility(&m, &x, &a, blocks));
+            let (lo, hi) = ev.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &v| (l.min(v), h.max(v)));
+            *worst = worst.min(lo / hi);
+            *count += usize::from(lo < -((11 * n) as f64) * f64::EPSILON * hi);
+        }
     }
     rep.checks.push(Check::new(
         format!("regularised RPY: configurations not positive definite (of {configs}, N = 2..8, radii 0.5-2 um, {overlapping_pairs} overlapping pairs)"),
@@ -206,6 +257,24 @@ pub fn positive_definite(effort: Effort, _out: Option<&Path>) -> Report {
         "exact, eigenvalues to round-off (6N eps lambda_max)",
     ));
     rep.notes.push(format!("smallest lambda_min / lambda_max over the random configurations: {worst:.3e}"));
+    rep.checks.push(Check::new(
+        format!("regularised force-torque-stresslet grand mobility (11N): configurations not positive definite (of {configs})"),
+        0.0,
+        fts_indefinite as f64,
+        0.0,
+        "exact, eigenvalues to round-off (11N eps lambda_max)",
+    ));
+    rep.notes.push(format!(
+        "11N grand mobility: smallest lambda_min / lambda_max {fts_worst:.3e}; with the Faxen stresslet forms \
+         inside overlap {faxen_indefinite} of {configs} indefinite (smallest ratio {faxen_worst:.3e})"
+    ));
+    rep.checks.push(Check::new(
+        "negative control: Faxen stresslet forms inside overlap, configurations indefinite (at least 1 = yes)",
+        1.0,
+        f64::from(u8::from(faxen_indefinite > 0)),
+        0.0,
+        "exact: the unregularised forms must fail (docs/physics.md §2.4)",
+    ));
     // Negative control: the far-field form inside overlap is indefinite (docs/physics.md §2.1).
     let a = 1e-6;
     let mut neg = 0;

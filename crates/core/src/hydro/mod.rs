@@ -9,6 +9,8 @@ pub mod far_field;
 pub mod lubrication;
 pub mod mobility;
 pub mod multiblob;
+pub mod overlap;
+pub mod piecewise;
 pub mod rpy;
 pub mod shell_lubrication;
 pub mod stokes;

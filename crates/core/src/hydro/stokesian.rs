@@ -339,6 +339,33 @@ mod tests {
         }
     }
 
+    /// Fused and sintered aggregates: the far field (the whole 11N grand mobility, by its two Cholesky
+    /// factors) stays positive definite for 40 random aggregates of 20 unequal spheres, each joined to the
+    /// previous ones at centre distances of 0.4 to 1 times the sum of the radii. Evaluated at contact
+    /// instead of by the means of `overlap`, the stresslet blocks failed for every one of them.
+    #[test]
+    fn overlapping_aggregates_stay_positive_definite() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+        let far = Stokesian::default();
+        let n = 20;
+        for _ in 0..40 {
+            let a: Vec<f64> = (0..n).map(|_| rng.random_range(0.5..2.0)).collect();
+            let mut x = vec![Vector3::zeros()];
+            while x.len() < n {
+                let (k, i) = (rng.random_range(0..x.len()), x.len());
+                let dir = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize();
+                let p = x[k] + dir * (a[k] + a[i]) * rng.random_range(0.4..1.0);
+                // distinct spheres: no centre inside another sphere of the same size
+                if x.iter().all(|q| (p - q).norm() > 0.1) {
+                    x.push(p);
+                }
+            }
+            let mut r = Mat::zeros(6 * n, 6 * n);
+            far.resistance_lower(r.as_mut(), &x, &a, 1.0).unwrap_or_else(|e| panic!("{x:?} {a:?}: {e}"));
+        }
+    }
+
     /// A force- and torque-free pair in simple shear: along the extensional axis the spheres separate at
     /// exactly the rate of the exact stresslet-level pair (the squeeze mode is a relative motion, uncoupled
     /// from the rigid ones by the pair's symmetry), near contact and far: the strain force of the far field

@@ -10,8 +10,8 @@
 //! carrying a stresslet drives the flow `-(1 + a^2/10 lap) dJ : S / (8 pi mu)` outside itself, and a sphere
 //! reads the flow through its Faxen operators `1 + a^2/6 lap` (translation), `curl / 2` (rotation) and
 //! `1 + a^2/10 lap` acting on the rate of strain; products of the two operators are exact because
-//! `lap^2` annihilates the Oseen tensor away from its pole. Pairs closer than contact are evaluated at
-//! contact along their line of centres (the overlap-regularised stresslet forms are left out: §2.3).
+//! `lap^2` annihilates the Oseen tensor away from its pole. Overlapping pairs take the spherical means of
+//! [`super::overlap`], which these forms are outside contact (§2.4).
 
 use nalgebra::{Matrix3, SMatrix, Vector3};
 use std::f64::consts::PI;
@@ -78,12 +78,20 @@ pub struct StrainBlocks {
 /// `U_i = c [3 q e / r^2 + s_u (12 S e - 30 q e) / r^4]`, `s_u = a_i^2/6 + a_j^2/10`;
 /// `W_i = 3 c (S e) x e / r^3`; and `E_i` the traceless part of
 /// `c/r^3 [3 (e (Se)^T + (Se) e^T) - 15 q e e^T + s_e/r^2 (12 S - 60 (e (Se)^T + (Se) e^T) + 210 q e e^T)]`,
-/// `s_e = (a_i^2 + a_j^2)/10`.
+/// `s_e = (a_i^2 + a_j^2)/10`. Overlapping pairs take [`super::overlap::strain_blocks`].
 pub fn strain_blocks(ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> StrainBlocks {
-    let r0 = rij.norm();
-    // closer than contact: evaluated at contact (module docs)
-    let r = r0.max(ai + aj);
-    let e = rij / r0;
+    if rij.norm() < ai + aj {
+        super::overlap::strain_blocks(ai, aj, rij, mu)
+    } else {
+        faxen_strain_blocks(ai, aj, rij, mu)
+    }
+}
+
+/// The Faxen forms of [`strain_blocks`] at any `rij != 0`: exact apart, not a mobility inside overlap
+/// (the negative control of the validation case `rpy_positive_definite`).
+pub fn faxen_strain_blocks(ai: f64, aj: f64, rij: &Vector3<f64>, mu: f64) -> StrainBlocks {
+    let r = rij.norm();
+    let e = rij / r;
     let c = 1.0 / (8.0 * PI * mu);
     let (su, se) = ((ai * ai / 6.0 + aj * aj / 10.0) / (r * r), (ai * ai + aj * aj) / (10.0 * r * r));
     let (c2, c3) = (c / (r * r), c / r.powi(3));
