@@ -27,20 +27,19 @@ const SETS: [&str; 8] = [
 ];
 
 fn run_args(out: &Path) -> Vec<String> {
-    let mut v = vec![
-        "run".to_string(),
-        "configs/colloid_cloud.toml".into(),
-        "--out".into(),
-        out.to_str().expect("utf8").into(),
-    ];
-    v.extend(SETS.iter().map(|s| s.to_string()));
+    args_for("configs/colloid_cloud.toml", &SETS, out)
+}
+
+fn args_for(scene: &str, sets: &[&str], out: &Path) -> Vec<String> {
+    let mut v = vec!["run".to_string(), scene.into(), "--out".into(), out.to_str().expect("utf8").into()];
+    v.extend(sets.iter().map(|s| s.to_string()));
     v
 }
 
 fn outputs(dir: &Path) -> Vec<String> {
-    ["trajectory.xyz", "observables.csv"]
+    ["trajectory.xyz", "observables.csv", "bodies.csv"]
         .iter()
-        .map(|f| std::fs::read_to_string(dir.join(f)).expect("output"))
+        .filter_map(|f| std::fs::read_to_string(dir.join(f)).ok())
         .collect()
 }
 
@@ -56,7 +55,11 @@ fn same(a: &[String], b: &[String]) {
 
 /// Starts a run and stops it once a checkpoint exists, with `stop`.
 fn start_and_stop(out: &Path, stop: impl Fn(&mut std::process::Child)) -> std::process::Output {
-    let mut child = dhd().args(run_args(out)).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("spawn");
+    start_and_stop_args(run_args(out), out, stop)
+}
+
+fn start_and_stop_args(args: Vec<String>, out: &Path, stop: impl Fn(&mut std::process::Child)) -> std::process::Output {
+    let mut child = dhd().args(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("spawn");
     let t = Instant::now();
     while !out.join("checkpoint.json").exists() && t.elapsed() < Duration::from_secs(60) {
         std::thread::sleep(Duration::from_millis(5));
@@ -116,4 +119,28 @@ fn resume_refuses_another_scene() {
     let o = dhd().args(&args).output().expect("resume");
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success() && err.contains("different scene"), "{err}");
+}
+
+/// A rigid body resumes bit for bit: its centre and orientation are in the checkpoint, not only its members'
+/// positions (`bodies.csv` compared too).
+#[test]
+fn killed_and_resumed_body_run_is_bit_identical() {
+    let sets =
+        ["--set", "integrator.steps=40000", "--set", "output.every=500", "--set", "output.checkpoint_every=2000"];
+    let scene = "configs/settling_rigid_trimer.toml";
+    let reference = tmp("body-reference");
+    let o = dhd().args(args_for(scene, &sets, &reference)).output().expect("run");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let killed = tmp("body-killed");
+    let o = start_and_stop_args(args_for(scene, &sets, &killed), &killed, |c| c.kill().expect("SIGKILL"));
+    if o.status.success() {
+        return; // finished before the signal arrived: nothing to test on this machine
+    }
+    let mut args = args_for(scene, &sets, &killed);
+    args.push("--resume".into());
+    let o = dhd().args(&args).output().expect("resume");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (a, b) = (outputs(&killed), outputs(&reference));
+    assert_eq!(a.len(), 3, "trajectory, observables and bodies");
+    same(&a, &b);
 }

@@ -99,3 +99,8 @@ fn deterministic_limit() {
 fn pair_equilibrium() {
     case("pair_equilibrium");
 }
+
+#[test]
+fn rigid_doublet() {
+    case("rigid_doublet");
+}

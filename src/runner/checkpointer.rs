@@ -32,6 +32,23 @@ impl Checkpointer {
             )));
         }
         sim.system.state = ck.state();
+        let poses: Vec<_> = ck
+            .bodies
+            .iter()
+            .map(|(x, q)| {
+                let q = nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(q[3], q[0], q[1], q[2]));
+                (nalgebra::Vector3::from(*x), q)
+            })
+            .collect();
+        if poses.len() != sim.system.kinematics.bodies().count() {
+            return Err(RunError::Resume(format!(
+                "{} holds {} bodies, the scene {}",
+                path.display(),
+                poses.len(),
+                sim.system.kinematics.bodies().count()
+            )));
+        }
+        std::sync::Arc::make_mut(&mut sim.system.kinematics).set_poses(&poses);
         let position =
             ck.noise_position.parse().map_err(|_| RunError::Resume("bad noise position in checkpoint".into()))?;
         sim.noise.seek(position);
@@ -61,6 +78,15 @@ impl Checkpointer {
             refreshes: sim.refreshes,
             frames,
             file_lengths,
+            bodies: sim
+                .system
+                .kinematics
+                .bodies()
+                .map(|(_, b)| {
+                    let q = b.orientation.quaternion();
+                    ([b.centre.x, b.centre.y, b.centre.z], [q.i, q.j, q.k, q.w])
+                })
+                .collect(),
         };
         c.write(&self.dir.join(name))?;
         Ok(())

@@ -3,6 +3,7 @@
 
 use super::RunError;
 use crate::contact::{Contact, ContactRecord};
+use crate::io::bodies::BodiesWriter;
 use crate::io::checkpoint::Checkpoint;
 use crate::io::contacts::ContactsWriter;
 use crate::io::observables::{ObservablesWriter, StressColumns};
@@ -45,6 +46,13 @@ pub fn open(
             Some(_) => ObservablesWriter::resume(&p, len_of("observables.csv"), columns)?,
             None => ObservablesWriter::create(&p, columns)?,
         }));
+        if sim.system.kinematics.has_bodies() {
+            let p = path("bodies.csv");
+            outputs.push(Box::new(match ck {
+                Some(_) => BodiesWriter::resume(&p, len_of("bodies.csv"))?,
+                None => BodiesWriter::create(&p)?,
+            }));
+        }
         if sim.force::<Contact>().is_some() {
             let p = path("contacts.csv");
             outputs.push(Box::new(match ck {

@@ -2,6 +2,7 @@
 //! (docs/physics.md §8), with a tolerance derived from the method's error. The base scenes live in
 //! `validation/*.toml` at the top of the repository and are compiled in.
 
+mod bodies;
 mod brownian_stress;
 mod clusters;
 mod contact;
@@ -93,7 +94,7 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 18] = [
+pub const CASES: [(&str, &str, CaseFn); 19] = [
     (
         "stokes_drag",
         "terminal velocity, angular velocity and settling of one sphere; discrete relaxation",
@@ -154,7 +155,7 @@ pub const CASES: [(&str, &str, CaseFn); 18] = [
     ),
     (
         "shear_pair",
-        "stokesian pair passing in simple shear: fore-aft symmetry and reversibility, converging with dt",
+        "stokesian pair in simple shear: fore-aft symmetry, reversibility and a closed orbit, converging with dt",
         shear::shear_pair,
     ),
     (
@@ -171,6 +172,11 @@ pub const CASES: [(&str, &str, CaseFn); 18] = [
         "fractal",
         "fractal aggregates: the law N = k_f (R_g/a)^D_f, contact, connection, and the pair count's slope",
         fractal::fractal,
+    ),
+    (
+        "rigid_doublet",
+        "a rigid doublet settling, tilted and twisted, against the exact pair projected on its rigid motions, and Stimson-Jeffery",
+        bodies::rigid_doublet,
     ),
 ];
 

@@ -3,42 +3,79 @@
 //! sphere forces to generalised forces, `Q = K^T q`. The integrators step `U`; the hydrodynamics hands them
 //! the friction of the degrees of freedom, `K^T R K`.
 //!
-//! Today a sphere is either free (its own six degrees of freedom, `K` the identity on its block) or fixed
-//! (none: it stays where it is, but takes part in hydrodynamics and contact, e.g. a collector grain or an
-//! obstacle). Rigid and jointed bodies (several spheres sharing six degrees of freedom) come next; they
-//! add rows of `K` of the form `U_b + W_b x r_i` and nothing else changes for the schemes.
+//! A sphere is free (its own six degrees of freedom, `K` the identity on its block), fixed (none: it stays
+//! where it is, but takes part in hydrodynamics and contact, e.g. a collector grain or an obstacle), or a
+//! member of a rigid body ([`RigidBody`]: six degrees of freedom shared by its members, rows of `K` of the
+//! form `U_b + W_b x r_i`). The kinematics owns the bodies, because their orientation is part of `K`; the
+//! schemes see only the degrees of freedom, and the configuration moves through [`Kinematics::advance`]
+//! and [`Kinematics::displace`].
 
+use crate::body::RigidBody;
 use crate::system::State;
+use nalgebra::{Matrix6, UnitQuaternion, Vector3, Vector6};
+
+/// A block of six degrees of freedom: its offset, and the spheres it moves with their blocks of `K`.
+type DofBlock = (usize, Vec<(usize, Matrix6<f64>)>);
+
+/// What moves a sphere.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Role {
+    /// Its own six components, at this offset among the degrees of freedom.
+    Free(usize),
+    Fixed,
+    /// A member of this body.
+    Member(usize),
+}
 
 /// The map between degrees of freedom and sphere velocities. Generalised vectors of the degrees of freedom
-/// keep the sphere order: the six components of each free sphere, in the order of the spheres.
+/// follow the spheres: six components for each free sphere and for each body (at its first member), in
+/// the order of the spheres.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Kinematics {
-    /// For each sphere, the offset of its six components in the vector of degrees of freedom, or `None`
-    /// for a fixed sphere.
-    offset: Vec<Option<usize>>,
+    role: Vec<Role>,
+    /// The bodies and the offsets of their six components.
+    bodies: Vec<(usize, RigidBody)>,
     dofs: usize,
 }
 
 impl Kinematics {
     /// Every sphere free: `K = I`.
     pub fn free(spheres: usize) -> Self {
-        Kinematics { offset: (0..spheres).map(|i| Some(6 * i)).collect(), dofs: 6 * spheres }
+        Kinematics { role: (0..spheres).map(|i| Role::Free(6 * i)).collect(), bodies: Vec::new(), dofs: 6 * spheres }
     }
 
     /// Spheres marked `fixed` have no degrees of freedom.
     pub fn with_fixed(fixed: &[bool]) -> Self {
+        Self::with_bodies(fixed, Vec::new())
+    }
+
+    /// Fixed spheres, rigid bodies (whose members must be neither fixed nor in another body) and free
+    /// spheres (the rest).
+    pub fn with_bodies(fixed: &[bool], bodies: Vec<RigidBody>) -> Self {
+        let mut role: Vec<Role> = fixed.iter().map(|&f| if f { Role::Fixed } else { Role::Free(0) }).collect();
+        for (b, body) in bodies.iter().enumerate() {
+            for &i in &body.members {
+                assert_eq!(role[i], Role::Free(0), "sphere {i} is fixed or in two bodies");
+                role[i] = Role::Member(b);
+            }
+        }
+        let mut offsets = vec![None; bodies.len()];
         let mut dofs = 0;
-        let offset = fixed
-            .iter()
-            .map(|&f| {
-                (!f).then(|| {
+        for r in role.iter_mut() {
+            match r {
+                Role::Free(o) => {
+                    *o = dofs;
                     dofs += 6;
-                    dofs - 6
-                })
-            })
-            .collect();
-        Kinematics { offset, dofs }
+                }
+                Role::Member(b) if offsets[*b].is_none() => {
+                    offsets[*b] = Some(dofs);
+                    dofs += 6;
+                }
+                _ => {}
+            }
+        }
+        let bodies = offsets.into_iter().map(|o| o.expect("a body has members")).zip(bodies).collect();
+        Kinematics { role, bodies, dofs }
     }
 
     /// Number of generalised velocities.
@@ -48,16 +85,45 @@ impl Kinematics {
 
     /// Whether `K = I` (every sphere free): the schemes' vectors are the sphere vectors.
     pub fn is_identity(&self) -> bool {
-        self.dofs == 6 * self.offset.len()
+        self.dofs == 6 * self.role.len() && self.bodies.is_empty()
     }
 
     pub fn is_fixed(&self, sphere: usize) -> bool {
-        self.offset[sphere].is_none()
+        self.role[sphere] == Role::Fixed
     }
 
-    /// The spheres and their offsets among the degrees of freedom (free spheres only).
+    /// The body sphere `sphere` belongs to, if any.
+    pub fn body_of(&self, sphere: usize) -> Option<usize> {
+        match self.role[sphere] {
+            Role::Member(b) => Some(b),
+            _ => None,
+        }
+    }
+
+    /// The rigid bodies, with the offsets of their six components.
+    pub fn bodies(&self) -> impl Iterator<Item = (usize, &RigidBody)> + '_ {
+        self.bodies.iter().map(|(o, b)| (*o, b))
+    }
+
+    pub fn has_bodies(&self) -> bool {
+        !self.bodies.is_empty()
+    }
+
+    /// Puts every body at its centre of mass and orientation (a checkpoint's, in the order of
+    /// [`bodies`](Self::bodies)); the members' positions are the state's.
+    pub fn set_poses(&mut self, poses: &[(Vector3<f64>, UnitQuaternion<f64>)]) {
+        for ((_, body), (x, q)) in self.bodies.iter_mut().zip(poses) {
+            body.centre = *x;
+            body.orientation = *q;
+        }
+    }
+
+    /// The spheres with six degrees of freedom of their own and their offsets (free spheres only).
     pub fn free_spheres(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
-        self.offset.iter().enumerate().filter_map(|(i, o)| o.map(|o| (i, o)))
+        self.role.iter().enumerate().filter_map(|(i, r)| match r {
+            Role::Free(o) => Some((i, *o)),
+            _ => None,
+        })
     }
 
     /// `Q = K^T q`: sphere forces (6N) to generalised forces.
@@ -68,6 +134,9 @@ impl Kinematics {
         }
         for (i, o) in self.free_spheres() {
             dof[o..o + 6].copy_from_slice(&sphere[6 * i..6 * i + 6]);
+        }
+        for (o, body) in &self.bodies {
+            dof[*o..o + 6].copy_from_slice(body.gather(sphere).as_slice());
         }
     }
 
@@ -81,22 +150,118 @@ impl Kinematics {
         for (i, o) in self.free_spheres() {
             sphere[6 * i..6 * i + 6].copy_from_slice(&dof[o..o + 6]);
         }
+        for (o, body) in &self.bodies {
+            body.spread(&Vector6::from_column_slice(&dof[*o..o + 6]), sphere);
+        }
     }
 
-    /// The generalised velocity of the state (`U` with `K U = u`; for free and fixed spheres, `K^T u`).
+    /// The generalised velocity of the state (`U` with `K U = u`): a body's from its first member,
+    /// `W_b = W_i`, `U_b = U_i - W_b x r_i`.
     pub fn velocity_of(&self, state: &State, dof: &mut [f64]) {
-        self.gather(&state.velocity, dof)
+        self.gather_free(&state.velocity, dof);
+        for (o, body) in &self.bodies {
+            let i = body.members[0];
+            let w = state.angular(i);
+            let u = state.translational(i) - w.cross(&body.arm(0));
+            let w = body.to_body(&w);
+            dof[*o..o + 6].copy_from_slice(&[u.x, u.y, u.z, w.x, w.y, w.z]);
+        }
+    }
+
+    /// The free spheres' rows of a sphere vector (a selection, `K^T` restricted to them).
+    fn gather_free(&self, sphere: &[f64], dof: &mut [f64]) {
+        if self.is_identity() {
+            dof.copy_from_slice(sphere);
+            return;
+        }
+        for (i, o) in self.free_spheres() {
+            dof[o..o + 6].copy_from_slice(&sphere[6 * i..6 * i + 6]);
+        }
     }
 
     /// The row of the 6N sphere vector that generalised row `dof` moves (for naming the particle of a
-    /// failed pivot).
+    /// failed pivot; a body's rows name its first member).
     pub fn sphere_row(&self, dof: usize) -> usize {
-        self.free_spheres().find(|&(_, o)| (o..o + 6).contains(&dof)).map_or(dof, |(i, o)| 6 * i + dof - o)
+        if let Some((i, o)) = self.free_spheres().find(|&(_, o)| (o..o + 6).contains(&dof)) {
+            return 6 * i + dof - o;
+        }
+        self.bodies.iter().find(|(o, _)| (*o..o + 6).contains(&dof)).map_or(dof, |(o, b)| 6 * b.members[0] + dof - o)
     }
 
-    /// The indices `(sphere row, dof row)` of a dense projection `K^T R K` for selection maps: every pair
-    /// of rows of free spheres.
-    pub fn rows(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
-        self.free_spheres().flat_map(|(i, o)| (0..6).map(move |k| (6 * i + k, o + k)))
+    /// `K^T R K` (lower triangle into `out`, `dofs` square) of the sphere resistance whose lower triangle is
+    /// `r` (6N square).
+    pub fn project_lower(&self, r: faer::MatRef<'_, f64>, mut out: faer::MatMut<'_, f64>) {
+        let sym = |i: usize, j: usize| if i >= j { r[(i, j)] } else { r[(j, i)] };
+        // each block of degrees of freedom: its offset and the spheres it moves with their K blocks
+        let mut blocks: Vec<DofBlock> = self.free_spheres().map(|(i, o)| (o, vec![(i, Matrix6::identity())])).collect();
+        for (o, body) in &self.bodies {
+            blocks.push((*o, body.members.iter().enumerate().map(|(k, &i)| (i, body.kinematic_block(k))).collect()));
+        }
+        for (oa, a) in &blocks {
+            for (ob, b) in blocks.iter().filter(|(ob, _)| ob <= oa) {
+                let mut block = Matrix6::<f64>::zeros();
+                for (i, ki) in a {
+                    for (j, kj) in b {
+                        let rij = Matrix6::from_fn(|p, q| sym(6 * i + p, 6 * j + q));
+                        block += ki.transpose() * rij * kj;
+                    }
+                }
+                for p in 0..6 {
+                    for q in 0..6 {
+                        if oa + p >= ob + q {
+                            out[(oa + p, ob + q)] = block[(p, q)];
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Sets the velocities from the generalised velocities `u` and moves the configuration over `dt`
+    /// with them (§1): free spheres by `x' = x + U dt`, `q' = exp(W dt) q`; bodies by
+    /// [`RigidBody::advance`] with their angular momentum `L = J W` held, their members placed from the
+    /// body frame and turned with it, and their angular velocity taken at the new orientation.
+    pub fn advance(&mut self, state: &mut State, u: &[f64], dt: f64) {
+        self.spread(u, &mut state.velocity);
+        for (i, r) in self.role.iter().enumerate() {
+            if matches!(r, Role::Free(_)) {
+                let (u, w) = (state.translational(i), state.angular(i));
+                state.positions[i] += u * dt;
+                state.orientations[i] = UnitQuaternion::from_scaled_axis(w * dt) * state.orientations[i];
+            }
+        }
+        for (o, body) in &mut self.bodies {
+            let v = &u[*o..*o + 6];
+            let w = body.to_lab(&Vector3::new(v[3], v[4], v[5]));
+            let l = body.inertia() * w;
+            let before = body.orientation;
+            let w = body.advance(&Vector3::new(v[0], v[1], v[2]), &l, dt);
+            let turn = body.orientation * before.inverse();
+            body.place(&mut state.positions);
+            let w = body.to_body(&w);
+            body.spread(&Vector6::new(v[0], v[1], v[2], w.x, w.y, w.z), &mut state.velocity);
+            for &i in &body.members {
+                state.orientations[i] = turn * state.orientations[i];
+            }
+        }
+    }
+
+    /// Moves the configuration by the generalised displacement `d`: translations and rotation vectors (a
+    /// body's in its frame), `x' = x + d`, `q' = exp(theta) q`.
+    pub fn displace(&mut self, state: &mut State, d: &[f64]) {
+        for (i, o) in self.free_spheres().collect::<Vec<_>>() {
+            state.positions[i] += Vector3::from_column_slice(&d[o..o + 3]);
+            let th = Vector3::from_column_slice(&d[o + 3..o + 6]);
+            state.orientations[i] = UnitQuaternion::from_scaled_axis(th) * state.orientations[i];
+        }
+        for (o, body) in &mut self.bodies {
+            let theta = body.to_lab(&Vector3::from_column_slice(&d[*o + 3..*o + 6]));
+            body.displace(&Vector3::from_column_slice(&d[*o..*o + 3]), &theta);
+            body.place(&mut state.positions);
+            let turn = UnitQuaternion::from_scaled_axis(theta);
+            for &i in &body.members {
+                state.orientations[i] = turn * state.orientations[i];
+            }
+        }
     }
 }

@@ -4,25 +4,30 @@ use crate::system::System;
 
 /// `M_m`, in the order of the degrees of freedom ([`crate::kinematics::Kinematics`]).
 ///
-/// Diagonal while every body is one sphere: `m_i` on its three translations and `J_i = 2/5 m_i a_i^2` on
-/// its three rotations. A rigid body of several spheres brings a 6x6 block (its mass, its inertia tensor
-/// about the reference point and their coupling); it extends this type. The schemes use `M_m` only
-/// through the operations below (products, solves and the square root that takes them to mass-weighted
-/// coordinates), so a block mass changes no scheme's algebra; the dense formations in
-/// [`crate::hydro::Hydrodynamics`] read [`diagonal`](Self::diagonal) today.
+/// Diagonal: a sphere has `m_i` on its three translations and `J_i = 2/5 m_i a_i^2` on its three
+/// rotations, a rigid body its mass and its principal moments (its angular velocity is stepped on its
+/// principal axes). The schemes use `M_m` only through the operations below (products, solves and the
+/// square root that takes them to mass-weighted coordinates); the dense formations in
+/// [`crate::hydro::Hydrodynamics`] read [`diagonal`](Self::diagonal).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mass {
     diagonal: Vec<f64>,
 }
 
 impl Mass {
-    /// The mass of the free spheres of `system` (fixed spheres have no degrees of freedom).
+    /// The mass of the degrees of freedom of `system`: free spheres and rigid bodies (on their principal
+    /// axes, [`crate::body`]); fixed spheres have none.
     pub fn of(system: &System) -> Mass {
-        let mut diagonal = Vec::with_capacity(system.kinematics.dofs());
-        for (i, _) in system.kinematics.free_spheres() {
+        let kin = &system.kinematics;
+        let mut diagonal = vec![0.0; kin.dofs()];
+        for (i, o) in kin.free_spheres() {
             let p = &system.particles[i];
             let (m, j) = (p.mass(), p.inertia());
-            diagonal.extend_from_slice(&[m, m, m, j, j, j]);
+            diagonal[o..o + 6].copy_from_slice(&[m, m, m, j, j, j]);
+        }
+        for (o, body) in kin.bodies() {
+            let (m, j) = (body.mass(), body.moments());
+            diagonal[o..o + 6].copy_from_slice(&[m, m, m, j.x, j.y, j.z]);
         }
         Mass { diagonal }
     }

@@ -151,11 +151,12 @@ impl System {
     }
     /// Number of spheres that move (the rest are fixed).
     pub fn free_count(&self) -> usize {
-        self.kinematics.free_spheres().count()
+        (0..self.len()).filter(|&i| !self.kinematics.is_fixed(i)).count()
     }
     /// Translational and rotational kinetic energy of the motion relative to the background flow
     /// (`u - u_inf(x)`, `w - Omega_inf(x)`: the peculiar motion, whose mean is `kT / 2` per degree of
-    /// freedom at equilibrium), J. Fixed spheres do not count.
+    /// freedom at equilibrium), J. Fixed spheres do not count; a rigid body counts as one, `m |U_b|^2 / 2`
+    /// and `W_b . J W_b / 2`, relative to the flow at its centre of mass.
     pub fn kinetic_energy(&self) -> (f64, f64) {
         let mut et = 0.0;
         let mut er = 0.0;
@@ -170,6 +171,17 @@ impl System {
             }
             et += 0.5 * p.mass() * u.norm_squared();
             er += 0.5 * p.inertia() * w.norm_squared();
+        }
+        for (_, body) in self.kinematics.bodies() {
+            let i = body.members[0];
+            let mut w = self.state.angular(i);
+            let mut u = self.state.translational(i) - w.cross(&body.arm(0));
+            if !still {
+                u -= self.flow.velocity(&body.centre);
+                w -= self.flow.angular_velocity(&body.centre);
+            }
+            et += 0.5 * body.mass() * u.norm_squared();
+            er += 0.5 * w.dot(&(body.inertia() * w));
         }
         (et, er)
     }

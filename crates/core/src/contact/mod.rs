@@ -141,6 +141,10 @@ impl Contact {
 
     fn pair(&self, sys: &System, i: usize, j: usize) -> Option<Pair> {
         let (mi, mj) = (self.materials[i].as_ref()?, self.materials[j].as_ref()?);
+        // members of one rigid body cannot approach each other (§9)
+        if sys.kinematics.body_of(i).is_some() && sys.kinematics.body_of(i) == sys.kinematics.body_of(j) {
+            return None;
+        }
         let (pi, pj) = (&sys.particles[i], &sys.particles[j]);
         let r_eff = pi.radius * pj.radius / (pi.radius + pj.radius);
         let m_eff = pi.mass() * pj.mass() / (pi.mass() + pj.mass());

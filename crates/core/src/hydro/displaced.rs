@@ -9,7 +9,7 @@ pub struct Displaced {
     pub hydro: Box<Hydrodynamics>,
     /// The displaced copy (positions only differ from the system it was made from).
     pub system: System,
-    /// The displacement spread to the spheres (6N; fixed spheres only).
+    /// The displacement spread to the spheres (6N; fixed spheres only), or scaled (rigid bodies).
     sphere: Vec<f64>,
 }
 
@@ -20,13 +20,24 @@ impl Displaced {
     }
 
     /// Updates the hydrodynamics at positions `x + scale K d` (translational parts of the generalised
-    /// vector `d` spread to the spheres; `R` does not depend on orientations).
+    /// vector `d` spread to the spheres; `R` does not depend on orientations). Rigid bodies are moved and
+    /// turned as bodies, so that `K` is the displaced configuration's too.
     pub fn update_at(
         &mut self,
         system: &System,
         d: &[f64],
         scale: f64,
     ) -> Result<&mut Hydrodynamics, NotPositiveDefinite> {
+        if system.kinematics.has_bodies() {
+            self.sphere.clear();
+            self.sphere.extend(d.iter().map(|v| v * scale));
+            self.system.kinematics = system.kinematics.clone();
+            self.system.state.positions.clone_from(&system.state.positions);
+            self.system.state.orientations.clone_from(&system.state.orientations);
+            std::sync::Arc::make_mut(&mut self.system.kinematics).displace(&mut self.system.state, &self.sphere);
+            self.hydro.update(&self.system)?;
+            return Ok(&mut self.hydro);
+        }
         let d = if system.kinematics.is_identity() {
             d
         } else {

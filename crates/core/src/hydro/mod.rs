@@ -170,11 +170,11 @@ struct DenseBuffers {
     stack: MemBuffer,
 }
 
-/// `R` of every sphere and scratch for the flow the free spheres see, when some spheres are fixed.
+/// `R` of every sphere and scratch for the flow the degrees of freedom see, when `K` is not the identity
+/// (fixed spheres, rigid bodies).
 struct SphereResistance {
     r: Mat<f64>,
-    /// 6N: the flow at the fixed spheres (zero at the free ones), then `R` times it.
-    fixed_flow: Vec<f64>,
+    /// 6N: `R u_inf`.
     drag: Vec<f64>,
 }
 
@@ -250,16 +250,14 @@ impl Hydrodynamics {
         // with fixed spheres R is formed, projected and factored (the flow the free spheres see needs it)
         let brownian = brownian || select;
         let storage = match model {
-            Model::None | Model::FreeDraining => Storage::Diagonal { r: vec![0.0; n] },
+            // a body's K^T R K of Stokes drags is a 6x6 block, not a diagonal
+            Model::FreeDraining if !kinematics.has_bodies() => Storage::Diagonal { r: vec![0.0; n] },
+            Model::None => Storage::Diagonal { r: vec![0.0; n] },
             _ => {
                 let mobility_form = matches!(far_field, Some(Far::Mobility(_)));
                 let factor_only = mobility_form && corrections.is_empty() && !select;
                 let spheres = select.then(|| {
-                    Box::new(SphereResistance {
-                        r: Mat::zeros(n_spheres, n_spheres),
-                        fixed_flow: vec![0.0; n_spheres],
-                        drag: vec![0.0; n_spheres],
-                    })
+                    Box::new(SphereResistance { r: Mat::zeros(n_spheres, n_spheres), drag: vec![0.0; n_spheres] })
                 });
                 Storage::Dense(Box::new(DenseBuffers {
                     mobility: if mobility_form { Mat::zeros(n_spheres, n_spheres) } else { Mat::zeros(0, 0) },
@@ -538,6 +536,8 @@ impl Hydrodynamics {
         if let Some(md) = &mut self.modes {
             md.valid = false;
         }
+        // K moves with the bodies' orientations
+        self.kinematics = system.kinematics.clone();
         let mu = system.fluid.viscosity;
         match &mut self.storage {
             Storage::Diagonal { r } if self.model == Model::None => r.fill(0.0),
@@ -595,12 +595,7 @@ impl Hydrodynamics {
                     );
                 }
                 if let Some(s) = &b.spheres {
-                    // K^T R K for a selection: the rows and columns of the free spheres
-                    for (si, di) in self.kinematics.rows() {
-                        for (sj, dj) in self.kinematics.rows().take_while(|&(_, dj)| dj <= di) {
-                            b.resistance[(di, dj)] = s.r[(si, sj)];
-                        }
-                    }
+                    self.kinematics.project_lower(s.r.as_ref(), b.resistance.as_mut());
                 }
                 b.resistance_formed = true;
                 b.shifted_dt = None;
@@ -664,21 +659,15 @@ impl Hydrodynamics {
 
     /// The background flow as the degrees of freedom see it, from the flow at every sphere `u_inf` (6N):
     /// the velocity `w` with `K^T R K (U - w) = K^T R (K U - u_inf)` for every `U`, so that the drag is
-    /// `-R_dof (U - w)`. With every sphere free, `w = u_inf`; with fixed spheres (at rest),
-    /// `w = K^T u_inf + R_ff^-1 R_fc u_inf,c`: the fixed spheres hold back the fluid around them, and the
-    /// free ones feel it (a collector in a stream).
+    /// `-R_dof (U - w)`: `w = (K^T R K)^-1 K^T R u_inf`. With every sphere free, `w = u_inf`; with fixed
+    /// spheres (at rest) the fixed spheres hold back the fluid around them, and the free ones feel it (a
+    /// collector in a stream); a rigid body moves with the flow's mean over it, weighted by its friction.
     pub fn flow_velocity(&mut self, u_inf: &[f64], out: &mut [f64]) {
-        self.kinematics.gather(u_inf, out);
-        let Storage::Dense(b) = &mut self.storage else { return };
-        let Some(s) = &mut b.spheres else { return };
-        s.fixed_flow.copy_from_slice(u_inf);
-        for (i, _) in self.kinematics.free_spheres() {
-            s.fixed_flow[6 * i..6 * i + 6].fill(0.0);
-        }
-        dense::symmetric_lower_mul(s.r.as_ref(), &s.fixed_flow, &mut s.drag);
-        self.kinematics.gather(&s.drag, &mut b.vec);
-        dense::cholesky_solve(b.noise.as_ref(), &mut b.vec, &mut b.stack);
-        out.iter_mut().zip(&b.vec).for_each(|(o, v)| *o += v);
+        let Storage::Dense(b) = &mut self.storage else { return self.kinematics.gather(u_inf, out) };
+        let Some(s) = &mut b.spheres else { return self.kinematics.gather(u_inf, out) };
+        dense::symmetric_lower_mul(s.r.as_ref(), u_inf, &mut s.drag);
+        self.kinematics.gather(&s.drag, out);
+        dense::cholesky_solve(b.noise.as_ref(), out, &mut b.stack);
     }
 
     /// `out = R x`.

@@ -212,6 +212,9 @@ pub trait Integrator: Send {
 /// Sets the sphere velocities from the generalised velocities `u` (`K u`; fixed spheres at rest) and
 /// advances the configuration by `dt` with them ([`advance_configuration`]).
 pub fn set_velocity_and_advance(system: &mut System, u: &[f64], dt: f64) {
+    if system.kinematics.has_bodies() {
+        return std::sync::Arc::make_mut(&mut system.kinematics).advance(&mut system.state, u, dt);
+    }
     system.kinematics.clone().spread(u, &mut system.state.velocity);
     advance_configuration(system, dt);
 }
@@ -219,6 +222,9 @@ pub fn set_velocity_and_advance(system: &mut System, u: &[f64], dt: f64) {
 /// Moves the configuration by the generalised displacement `d` ([`displace`] of `K d`); `sphere` is a
 /// caller-owned 6N buffer, unused when every sphere is free.
 pub fn displace_dofs(system: &mut System, d: &[f64], sphere: &mut Vec<f64>) {
+    if system.kinematics.has_bodies() {
+        return std::sync::Arc::make_mut(&mut system.kinematics).displace(&mut system.state, d);
+    }
     let kin = system.kinematics.clone();
     if kin.is_identity() {
         displace(system, d);

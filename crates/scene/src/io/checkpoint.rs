@@ -25,6 +25,9 @@ pub struct Checkpoint {
     pub frames: u64,
     /// Lengths in bytes of the output files at this checkpoint, to truncate to on resume.
     pub file_lengths: Vec<(String, u64)>,
+    /// Centre of mass and orientation `(x, y, z, w)` of every rigid body.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<([f64; 3], [f64; 4])>,
 }
 
 impl Checkpoint {

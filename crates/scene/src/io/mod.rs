@@ -4,6 +4,7 @@
 //! A run hands each frame to its outputs through [`Output`]: a new file format is a new writer that
 //! implements it, not an edit of the run loop.
 
+pub mod bodies;
 pub mod checkpoint;
 pub mod contacts;
 #[cfg(feature = "hdf5")]

@@ -8,7 +8,13 @@ use super::{ParticleSpec, SceneError};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-fn particle(position: [f64; 3], radius: f64, density: f64, material: &Option<String>) -> ParticleSpec {
+fn particle(
+    position: [f64; 3],
+    radius: f64,
+    density: f64,
+    material: &Option<String>,
+    body: &Option<String>,
+) -> ParticleSpec {
     ParticleSpec {
         position,
         radius,
@@ -20,11 +26,12 @@ fn particle(position: [f64; 3], radius: f64, density: f64, material: &Option<Str
         orientation: [0.0, 0.0, 0.0, 1.0],
         material: material.clone(),
         fixed: false,
+        body: body.clone(),
     }
 }
 
 /// `[[lattice]]`: `origin` (m), `count = [nx, ny, nz]`, `spacing` (m, centre to centre: one number, or
-/// `[sx, sy, sz]`), `radius`, `density`, optional `material`.
+/// `[sx, sy, sz]`), `radius`, `density`, optional `material` and `body`.
 pub fn lattices(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
     let mut out = Vec::new();
     for t in tabs {
@@ -56,6 +63,7 @@ pub fn lattices(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
             }
         }
         let material = t.opt_str("material")?;
+        let body = t.opt_str("body")?;
         t.finish()?;
         let (nx, ny, nz) = (c[0] as usize, c[1] as usize, c[2] as usize);
         for k in 0..nz {
@@ -67,6 +75,7 @@ pub fn lattices(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
                         radius,
                         density,
                         &material,
+                        &body,
                     ));
                 }
             }
@@ -93,6 +102,7 @@ pub fn random(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
         let gap = t.f64_or("min_gap", 0.0)?;
         let seed = t.u64_or("seed", 1)?;
         let material = t.opt_str("material")?;
+        let body = t.opt_str("body")?;
         t.finish()?;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let start = out.len();
@@ -115,7 +125,7 @@ pub fn random(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
                 d2 >= (q.radius + radius + gap).powi(2)
             });
             if free {
-                out.push(particle(x, radius, density, &material));
+                out.push(particle(x, radius, density, &material, &body));
             }
         }
     }
@@ -124,12 +134,13 @@ pub fn random(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
 
 /// `[[aggregate]]`: `count`, `radius`, `density`, `fractal_dimension` (default 1.8), `prefactor` (default 1.3),
 /// `centre` (m, its centre of mass; default the origin), `seed` (default 1), `method` (`"cluster-cluster"`,
-/// the default, or `"particle-cluster"`), `material`: touching spheres with `count = prefactor (R_g /
+/// the default, or `"particle-cluster"`), `material`, `joint` (`"rigid"`: one rigid body, named
+/// `aggregate.K` for the K-th aggregate): touching spheres with `count = prefactor (R_g /
 /// radius)^fractal_dimension` (docs/physics.md §9, `dhd_core::geometry::fractal`).
 pub fn aggregates(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
     use dhd_core::geometry::fractal;
     let mut out = Vec::new();
-    for t in tabs {
+    for (k, t) in tabs.iter().enumerate() {
         let count = t.u64_or("count", 0)? as usize;
         if count == 0 {
             return Err(t.error("count", "missing or zero; give the number of primary spheres"));
@@ -144,13 +155,17 @@ pub fn aggregates(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
         let seed = t.u64_or("seed", 1)?;
         let method = t.str_or("method", "cluster-cluster")?;
         let material = t.opt_str("material")?;
-        if t.raw("joint").is_some() {
-            return Err(t.error(
-                "joint",
-                "bodies (rigid or jointed aggregates) are not available yet; remove the key: the aggregate's \
-                 spheres then move freely",
-            ));
-        }
+        // a jointed aggregate is one body of its own (docs/scenes.md)
+        let body = match t.opt_str("joint")?.as_deref() {
+            None => None,
+            Some("rigid") => Some(format!("aggregate.{k}")),
+            Some("distance") => {
+                return Err(t.error("joint", "distance joints are not available yet; use \"rigid\" or remove the key"))
+            }
+            Some(_) => {
+                return Err(t.error("joint", "unknown; use \"rigid\" (one rigid body) or remove the key (free spheres)"))
+            }
+        };
         t.finish()?;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let x = match method.as_str() {
@@ -160,7 +175,7 @@ pub fn aggregates(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
         }
         .map_err(|e| t.error("prefactor", e.to_string()))?;
         for p in x {
-            out.push(particle([centre[0] + p.x, centre[1] + p.y, centre[2] + p.z], radius, density, &material));
+            out.push(particle([centre[0] + p.x, centre[1] + p.y, centre[2] + p.z], radius, density, &material, &body));
         }
     }
     Ok(out)

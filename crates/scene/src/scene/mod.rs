@@ -162,6 +162,20 @@ pub struct ParticleSpec {
     /// A fixed sphere has no degrees of freedom: it stays put, but takes part in hydrodynamics and contact.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub fixed: bool,
+    /// The `[bodies.NAME]` this sphere is a member of.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub body: Option<String>,
+}
+
+/// `[bodies.NAME]`: a rigid body of the particles with `body = "NAME"` (docs/physics.md §9).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct BodySpec {
+    /// `"rigid"`: the members are glued, one rigid body.
+    pub joint: String,
+    /// Velocity of the centre of mass, m/s.
+    pub velocity: [f64; 3],
+    /// Angular velocity, rad/s.
+    pub angular_velocity: [f64; 3],
 }
 
 /// A fully resolved scene: every default filled in, every generator expanded.
@@ -179,6 +193,8 @@ pub struct Scene {
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub forces: Vec<ForceSpec>,
     pub particles: Vec<ParticleSpec>,
+    #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub bodies: std::collections::BTreeMap<String, BodySpec>,
 }
 
 /// Largest initial overlap accepted, as a fraction of the smaller radius.
@@ -309,7 +325,7 @@ impl Scene {
                 })
             }
         };
-        let particles = self
+        let particles: Vec<Particle> = self
             .particles
             .iter()
             .map(|p| Particle { radius: p.radius, density: p.density, force: v3(p.force), torque: v3(p.torque) })
@@ -334,7 +350,22 @@ impl Scene {
             time: 0.0,
         };
         let fixed: Vec<bool> = self.particles.iter().map(|p| p.fixed).collect();
-        let kinematics = std::sync::Arc::new(dhd_core::kinematics::Kinematics::with_fixed(&fixed));
+        let mut state = state;
+        let bodies: Vec<_> = self
+            .bodies
+            .iter()
+            .map(|(name, spec)| {
+                let members = (0..self.particles.len())
+                    .filter(|&i| self.particles[i].body.as_deref() == Some(name.as_str()))
+                    .collect();
+                let body = dhd_core::body::RigidBody::new(members, &particles, &state.positions);
+                let w = body.to_body(&v3(spec.angular_velocity));
+                let v = nalgebra::Vector6::new(spec.velocity[0], spec.velocity[1], spec.velocity[2], w.x, w.y, w.z);
+                body.spread(&v, &mut state.velocity);
+                body
+            })
+            .collect();
+        let kinematics = std::sync::Arc::new(dhd_core::kinematics::Kinematics::with_bodies(&fixed, bodies));
         System { fluid, flow, kinematics, gravity: v3(self.gravity.acceleration), particles, state }
     }
 
@@ -403,6 +434,10 @@ impl Scene {
 
     fn check_pair(&self, file: &str, j: usize, i: usize) -> Result<(), SceneError> {
         let (a, b) = (&self.particles[i], &self.particles[j]);
+        // members of one rigid body may touch or overlap (a fused aggregate)
+        if a.body.is_some() && a.body == b.body {
+            return Ok(());
+        }
         let d = (0..3).map(|k| (a.position[k] - b.position[k]).powi(2)).sum::<f64>().sqrt();
         let overlap = a.radius + b.radius - d;
         let amin = a.radius.min(b.radius);

@@ -122,6 +122,7 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     particles.extend(generate::random(&root.tables("random")?)?);
     particles.extend(generate::aggregates(&root.tables("aggregate")?)?);
     let materials = read_materials(root)?;
+    let bodies = read_bodies(root, &particles)?;
     let walls = read_walls(root)?;
     let forces = read_forces(root)?;
     if particles.is_empty() {
@@ -141,7 +142,7 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
         ));
     }
     root.finish()?;
-    Ok(Scene { fluid, gravity, flow, forces, hydrodynamics, integrator, output, materials, walls, particles })
+    Ok(Scene { fluid, gravity, flow, forces, hydrodynamics, integrator, output, materials, walls, particles, bodies })
 }
 
 fn read_hydro(root: &Tab) -> Result<HydroSpec, SceneError> {
@@ -214,6 +215,7 @@ fn read_particle(p: &Tab) -> Result<ParticleSpec, SceneError> {
         orientation,
         material: p.opt_str("material")?,
         fixed: p.bool_or("fixed", false)?,
+        body: p.opt_str("body")?,
     };
     if spec.fixed {
         for (key, v) in [("velocity", spec.velocity), ("angular_velocity", spec.angular_velocity)] {
@@ -272,6 +274,77 @@ fn read_materials(root: &Tab) -> Result<std::collections::BTreeMap<String, Mater
         };
         m.finish()?;
         out.insert(name, spec);
+    }
+    Ok(out)
+}
+
+/// `[bodies.NAME]` (`joint = "rigid"`, `velocity`, `angular_velocity`), checked against the particles that
+/// name them; a `[[aggregate]]` with `joint = "rigid"` brings its own body `aggregate.K`.
+fn read_bodies(
+    root: &Tab,
+    particles: &[ParticleSpec],
+) -> Result<std::collections::BTreeMap<String, BodySpec>, SceneError> {
+    let mut out = std::collections::BTreeMap::new();
+    if let Some(t) = root.table("bodies")? {
+        for (name, b) in t.any_tables()? {
+            let joint = b.str_or("joint", "rigid")?;
+            match joint.as_str() {
+                "rigid" => {}
+                "distance" => {
+                    return Err(b.error("joint", "distance joints are not available yet; use \"rigid\""));
+                }
+                _ => return Err(b.error("joint", "unknown; use \"rigid\" (the members glued into one rigid body)")),
+            }
+            let spec = BodySpec {
+                joint,
+                velocity: b.vec3_or("velocity", [0.0; 3])?,
+                angular_velocity: b.vec3_or("angular_velocity", [0.0; 3])?,
+            };
+            b.finish()?;
+            if !particles.iter().any(|p| p.body.as_deref() == Some(name.as_str())) {
+                return Err(b.error(
+                    "joint",
+                    format!(
+                        "no particle is a member; add body = \"{name}\" to its particles or remove [bodies.{name}]"
+                    ),
+                ));
+            }
+            out.insert(name, spec);
+        }
+    }
+    for (i, p) in particles.iter().enumerate() {
+        let Some(name) = &p.body else { continue };
+        let at = |key: &str, message: String| {
+            SceneError::new(
+                &root.error("particles", "").source,
+                &format!("particles.{i}.{key}"),
+                Some(format!("\"{name}\"")),
+                message,
+            )
+        };
+        if name.starts_with("aggregate.") && !out.contains_key(name) {
+            out.insert(
+                name.clone(),
+                BodySpec { joint: "rigid".into(), velocity: [0.0; 3], angular_velocity: [0.0; 3] },
+            );
+        }
+        if !out.contains_key(name) {
+            let known = out.keys().map(|k| k.as_str()).collect::<Vec<_>>().join(", ");
+            let other = if known.is_empty() { String::new() } else { format!(", or use one of {known}") };
+            return Err(at(
+                "body",
+                format!("no [bodies.{name}]; define it (e.g. [bodies.{name}] joint = \"rigid\"){other}"),
+            ));
+        }
+        if p.fixed {
+            return Err(at("body", "a member of a body moves with it; remove fixed = true or the body".into()));
+        }
+        if p.velocity != [0.0; 3] || p.angular_velocity != [0.0; 3] {
+            return Err(at(
+                "body",
+                format!("a member moves with its body; set bodies.{name}.velocity and angular_velocity instead of the particle's"),
+            ));
+        }
     }
     Ok(out)
 }

@@ -327,6 +327,38 @@ fn aggregates_expand_into_touching_spheres_with_the_fractal_law() {
     assert!(e.contains("aggregate.0.fractal_dimension") && e.contains("between 1 and 3"), "{e}");
     let e = err(AGGREGATE, &["aggregate.0.method=dla"]);
     assert!(e.contains("aggregate.0.method") && e.contains("cluster-cluster"), "{e}");
-    let e = err(&format!("{AGGREGATE}joint = \"rigid\"\n"), &[]);
+    let rigid = Scene::parse(&format!("{AGGREGATE}joint = \"rigid\"\n"), "agg.toml", &[]).expect("rigid aggregate");
+    assert_eq!(rigid.bodies.len(), 1);
+    assert!(rigid.particles.iter().all(|p| p.body.as_deref() == Some("aggregate.0")));
+    assert_eq!(rigid.system().kinematics.dofs(), 6);
+    let e = err(&format!("{AGGREGATE}joint = \"distance\"\n"), &[]);
     assert!(e.contains("aggregate.0.joint") && e.contains("not available yet"), "{e}");
+}
+
+/// `[bodies.NAME]` with `body = "NAME"` members: one body of six degrees of freedom whose members move
+/// with its velocity; and the one-line errors of a body without members, a member of an unknown body, a
+/// fixed member and a member with a velocity of its own.
+#[test]
+fn bodies_group_their_members() {
+    let dimer = BASE.replace("density = 1050.0\n", "density = 1050.0\nbody = \"dimer\"\n")
+        + "\n[bodies.dimer]\njoint = \"rigid\"\nvelocity = [0.0, 0.0, -1.0e-6]\nangular_velocity = [0.0, 0.0, 0.5]\n";
+    let scene = Scene::parse(&dimer, "scene.toml", &[]).expect("a dimer");
+    let system = scene.system();
+    assert_eq!(system.kinematics.dofs(), 6);
+    // member 1 at +x from the centre: U = V + W x r
+    let u1 = system.state.translational(1);
+    assert!((u1 - nalgebra::Vector3::new(0.0, 0.5 * 1.5e-6, -1.0e-6)).norm() < 1e-18, "{u1}");
+    let resolved =
+        Scene::parse(&toml::to_string(&scene).expect("serialises"), "resolved.toml", &[]).expect("round trip");
+    assert_eq!(resolved, scene);
+    let e = err(&(BASE.to_string() + "\n[bodies.dimer]\njoint = \"rigid\"\n"), &[]);
+    assert!(e.contains("bodies.dimer") && e.contains("no particle is a member"), "{e}");
+    let e = err(&BASE.replace("density = 1050.0\n", "density = 1050.0\nbody = \"dimmer\"\n"), &[]);
+    assert!(e.contains("particles.0.body") && e.contains("no [bodies.dimmer]"), "{e}");
+    let e = err(&dimer.replacen("body = \"dimer\"", "body = \"dimer\"\nfixed = true", 1), &[]);
+    assert!(e.contains("particles.0.body") && e.contains("remove fixed"), "{e}");
+    let e = err(&dimer.replacen("body = \"dimer\"", "body = \"dimer\"\nvelocity = [1.0, 0.0, 0.0]", 1), &[]);
+    assert!(e.contains("particles.0.body") && e.contains("bodies.dimer.velocity"), "{e}");
+    let e = err(&dimer.replace("joint = \"rigid\"", "joint = \"glued\""), &[]);
+    assert!(e.contains("bodies.dimer.joint") && e.contains("unknown"), "{e}");
 }
