@@ -101,6 +101,6 @@ fn pair_equilibrium() {
 }
 
 #[test]
-fn rigid_doublet() {
-    case("rigid_doublet");
+fn rigid_bodies() {
+    case("rigid_bodies");
 }

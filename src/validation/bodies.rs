@@ -1,17 +1,20 @@
-//! `rigid_doublet` (docs/physics.md §9): two equal spheres glued into one rigid body, driven through the
-//! whole program (scene, kinematics, hydrodynamics, drag-implicit step), against the exact two-sphere
-//! resistance projected on the rigid motions, `K^T R2B K`, with `K` written out here, and against
-//! Stimson & Jeffery (1926) for the end-on fall.
-//!
-//! One step from rest with `dt = 1e8 tau` gives the overdamped velocities `V = (K^T R K)^-1 K^T q` to
-//! `O(tau / dt)`. With two spheres `rpy+lubrication` is the exact pair (docs/methods.md), so the
-//! comparison checks the body's kinematics and projection, and the Stimson-Jeffery one the physics.
+//! `rigid_bodies` (docs/physics.md §9), through the whole program (scene, kinematics, hydrodynamics, step):
+//! - a rigid doublet against the exact two-sphere resistance projected on the rigid motions, `K^T R2B K`,
+//!   with `K` written out here, and against Stimson & Jeffery (1926) for the end-on fall. One step from rest
+//!   with `dt = 1e8 tau` gives the overdamped velocities `V = (K^T R K)^-1 K^T q` to `O(tau / dt)`; with two
+//!   spheres `rpy+lubrication` is the exact pair (docs/methods.md);
+//! - a free asymmetric body in vacuum (`model = "none"`): its angular momentum is kept to round-off while
+//!   it tumbles, its kinetic energy to the rotation step's second-order error;
+//! - Brownian rigid bodies: equipartition of the body's translational and rotational kinetic energy, each
+//!   `3 kT / 2` with its full inertia tensor (the noise `K^T B dW` has covariance `2 kT K^T R K`).
 
 use super::nearfield::stimson_jeffery;
 use super::{Check, Effort, Report};
 use crate::hydro::lubrication::{exact_pair, ScalarCache};
 use crate::hydro::rpy::cross_matrix;
+use crate::problems::stats::mean_se;
 use crate::scene::Scene;
+use crate::system::K_B;
 use nalgebra::{DMatrix, DVector, Vector3};
 use std::f64::consts::PI;
 use std::path::Path;
@@ -81,8 +84,15 @@ fn reference(cache: &ScalarCache, r: f64, axis: Vector3<f64>, torque: Vector3<f6
     rb.cholesky().expect("K^T R K is positive definite").solve(&(k.transpose() * q))
 }
 
-pub fn rigid_doublet(_effort: Effort, _out: Option<&Path>) -> Report {
-    let mut rep = Report::new("rigid_doublet");
+pub fn rigid_bodies(effort: Effort, _out: Option<&Path>) -> Report {
+    let mut rep = Report::new("rigid_bodies");
+    doublet(&mut rep);
+    free_body(&mut rep);
+    equipartition(effort, &mut rep);
+    rep
+}
+
+fn doublet(rep: &mut Report) {
     let cache = ScalarCache::default();
     let rel = |a: &DVector<f64>, b: &DVector<f64>| (a - b).norm() / b.norm();
     let stokes = 2.0 * (RHO - 1000.0) * G * A * A / (9.0 * MU);
@@ -129,5 +139,117 @@ pub fn rigid_doublet(_effort: Effort, _out: Option<&Path>) -> Report {
         0.0,
         "RPY is about 4.6 % off for a touching doublet (docs/physics.md §9)",
     ));
-    rep
+}
+
+/// Three unequal spheres, one body, spinning in vacuum off its principal axes: `L = J W` after
+/// `steps` steps of `dt` over 2 s, relative to the start, and the largest relative change of `W . J W / 2`
+/// along the way (the change at one instant oscillates through zero).
+fn tumble(steps: u64) -> (f64, f64) {
+    let dt = 2.0 / steps as f64;
+    let text = format!(
+        "[hydrodynamics]\nmodel = \"none\"\n[integrator]\nscheme = \"explicit\"\ndt = {dt:e}\nsteps = {steps}\n\
+         [output]\nevery = {steps}\n[bodies.top]\nangular_velocity = [3.0, -1.0, 2.0]\nvelocity = [1e-3, 0.0, 0.0]\n\
+         [[particles]]\nposition = [0.0, 0.0, 0.0]\nradius = 1e-3\ndensity = 2500.0\nbody = \"top\"\n\
+         [[particles]]\nposition = [2.5e-3, 0.0, 0.0]\nradius = 1.5e-3\ndensity = 2500.0\nbody = \"top\"\n\
+         [[particles]]\nposition = [0.3e-3, 1.8e-3, 0.7e-3]\nradius = 0.8e-3\ndensity = 2500.0\nbody = \"top\"\n"
+    );
+    let mut sim = Scene::parse(&text, "validation/free_body", &[]).expect("free body scene").simulation();
+    let momentum = |sim: &crate::simulation::Simulation| {
+        let (_, body) = sim.system.kinematics.bodies().next().expect("one body");
+        let w = sim.system.state.angular(body.members[0]);
+        let l = body.inertia() * w;
+        (l, 0.5 * w.dot(&l))
+    };
+    let (l0, e0) = momentum(&sim);
+    let mut worst: f64 = 0.0;
+    for _ in 0..steps {
+        sim.step().expect("free body step");
+        worst = worst.max((momentum(&sim).1 - e0).abs() / e0);
+    }
+    ((momentum(&sim).0 - l0).norm() / l0.norm(), worst)
+}
+
+fn free_body(rep: &mut Report) {
+    let (l1, e1) = tumble(2000);
+    let (l2, e2) = tumble(4000);
+    rep.notes.push(format!(
+        "free body in vacuum over 2 s (about 1 turn per second): |L - L0| / |L0| = {l1:.1e}, {l2:.1e}; kinetic energy \
+         change at most {e1:.2e}, {e2:.2e} at 2000 and 4000 steps"
+    ));
+    rep.checks.push(Check::new(
+        "free asymmetric body in vacuum: angular momentum kept, |L - L0| / |L0| after 4000 steps",
+        0.0,
+        l2,
+        4000.0 * 8.0 * f64::EPSILON,
+        "round-off, 8 eps per step: L is held exactly while the body turns (docs/physics.md §9)",
+    ));
+    rep.checks.push(Check::new(
+        "free asymmetric body: largest kinetic energy error at dt / 2 over that at dt",
+        0.25,
+        e2 / e1,
+        0.02,
+        "the explicit midpoint on the rotation group is second order (measured 0.247, 0.248, 0.249, 0.2498 from 500 to 8000 steps)",
+    ));
+}
+
+/// Sixteen Brownian rigid trimers of unequal spheres (free-draining: the bodies are independent, each with
+/// the friction `K^T R K` of its members' Stokes drags), exponential scheme (exact for a constant friction)
+/// at dt = tau / 10: body kinetic energies against `3 kT / 2`, standard errors from the spread of the
+/// bodies' time averages.
+fn equipartition(effort: Effort, rep: &mut Report) {
+    let a = 1e-6;
+    let bodies = 16;
+    let steps: u64 = if effort == Effort::Quick { 4000 } else { 40000 };
+    let mut text = format!(
+        "[fluid]\nviscosity = {MU:e}\ndensity = 1000.0\ntemperature = 300.0\n[hydrodynamics]\nmodel = \"free-draining\"\n\
+         [integrator]\nscheme = \"exponential\"\ndt = 2e-8\nsteps = {steps}\nseed = 5\n[output]\nevery = {steps}\n"
+    );
+    for b in 0..bodies {
+        let x = Vector3::new((b % 4) as f64, (b / 4) as f64, 0.0) * 20.0 * a;
+        text.push_str(&format!("[bodies.b{b:02}]\n"));
+        for (d, r) in [(Vector3::zeros(), 1.0), (Vector3::new(2.6, 0.0, 0.0), 1.5), (Vector3::new(0.2, 2.1, 0.4), 0.8)]
+        {
+            let p = x + d * a;
+            text.push_str(&format!(
+                "[[particles]]\nposition = [{:e}, {:e}, {:e}]\nradius = {:e}\ndensity = 1050.0\nbody = \"b{b:02}\"\n",
+                p.x,
+                p.y,
+                p.z,
+                r * a
+            ));
+        }
+    }
+    let mut sim = Scene::parse(&text, "validation/brownian_bodies", &[]).expect("brownian bodies").simulation();
+    let kt = K_B * 300.0;
+    let (mut trans, mut rot) = (vec![0.0; bodies], vec![0.0; bodies]);
+    let burn = steps / 10;
+    for step in 0..steps {
+        sim.step().expect("brownian body step");
+        if step < burn {
+            continue;
+        }
+        let s = &sim.system.state;
+        for (k, (_, body)) in sim.system.kinematics.bodies().enumerate() {
+            let i = body.members[0];
+            let w = s.angular(i);
+            let u = s.translational(i) - w.cross(&body.arm(0));
+            trans[k] += 0.5 * body.mass() * u.norm_squared() / (1.5 * kt);
+            rot[k] += 0.5 * w.dot(&(body.inertia() * w)) / (1.5 * kt);
+        }
+    }
+    let n = (steps - burn) as f64;
+    for (name, v) in [("translational", &mut trans), ("rotational", &mut rot)] {
+        v.iter_mut().for_each(|x| *x /= n);
+        let (mean, se) = mean_se(v);
+        rep.checks.push(Check::new(
+            format!(
+                "Brownian rigid trimers: body {name} kinetic energy / (3 kT / 2) ({bodies} bodies x {} steps)",
+                steps - burn
+            ),
+            1.0,
+            mean,
+            3.5 * se,
+            format!("3.5 SE (SE {se:.1e} from the bodies' time averages)"),
+        ));
+    }
 }

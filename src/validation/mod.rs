@@ -174,9 +174,9 @@ pub const CASES: [(&str, &str, CaseFn); 19] = [
         fractal::fractal,
     ),
     (
-        "rigid_doublet",
-        "a rigid doublet settling, tilted and twisted, against the exact pair projected on its rigid motions, and Stimson-Jeffery",
-        bodies::rigid_doublet,
+        "rigid_bodies",
+        "rigid bodies: a doublet against the exact pair projected and Stimson-Jeffery, a free body in vacuum, Brownian equipartition",
+        bodies::rigid_bodies,
     ),
 ];
 

@@ -79,7 +79,7 @@ impl RigidBody {
 
     /// The lever arm `r_k = Q s_k` of member `k` (the `k`-th of [`members`](Self::members)).
     pub fn arm(&self, k: usize) -> Vector3<f64> {
-        self.orientation * self.offsets[k]
+        self.axes() * self.offsets[k]
     }
 
     /// Places the members (`positions` of every sphere) at `X_b + Q s_i`.
@@ -137,16 +137,17 @@ impl RigidBody {
 
     /// The body-frame angular velocity `w = Q^T W` of a lab-frame `W`, and back.
     pub fn to_body(&self, w: &Vector3<f64>) -> Vector3<f64> {
-        self.orientation.inverse() * w
+        self.axes().transpose() * w
     }
     pub fn to_lab(&self, w: &Vector3<f64>) -> Vector3<f64> {
-        self.orientation * w
+        self.axes() * w
     }
 
     /// Rotates the body by the lab-frame rotation vector `theta` and moves it by `d`.
     pub fn displace(&mut self, d: &Vector3<f64>, theta: &Vector3<f64>) {
         self.centre += d;
         self.orientation = UnitQuaternion::from_scaled_axis(*theta) * self.orientation;
+        self.orientation.renormalize();
     }
 
     /// The angular velocity `W = J^-1 L` of angular momentum `l` (about the centre of mass, lab frame).
@@ -165,6 +166,9 @@ impl RigidBody {
         self.orientation = UnitQuaternion::from_scaled_axis(w0 * (0.5 * dt)) * start;
         let half = self.angular_velocity(l);
         self.orientation = UnitQuaternion::from_scaled_axis(half * dt) * start;
+        // products of unit quaternions drift off unit length by round-off, and a rotation matrix and a
+        // quaternion rotation of a non-unit q disagree: renormalised, L stays exact
+        self.orientation.renormalize();
         self.angular_velocity(l)
     }
 }
