@@ -28,7 +28,8 @@ impl XyzWriter {
     /// One frame: positions (m), radii (m), velocities (m/s), angular velocities (rad/s), orientation
     /// quaternions (x, y, z, w), the total non-hydrodynamic force `qp` (N) and the total contact force
     /// per particle (N, 3 per particle). Flushed before returning.
-    /// With `stresslet` (6N: `xx, yy, zz, xy, xz, yz`, N m) a column `stresslet:R:6` follows.
+    /// With `stresslet` (6N: `xx, yy, zz, xy, xz, yz`, N m) a column `stresslet:R:6` follows; with rigid
+    /// bodies, a column `body:I:1` (the body's index in `bodies.csv`, -1 for a sphere of no body).
     pub fn write_frame(
         &mut self,
         system: &System,
@@ -37,15 +38,17 @@ impl XyzWriter {
         stresslet: Option<&[f64]>,
     ) -> Result<()> {
         let s = &system.state;
+        let bodies = system.kinematics.has_bodies();
         let mut b = String::with_capacity(200 * (system.len() + 1));
         use std::fmt::Write as _;
         let _ = writeln!(b, "{}", system.len());
         let _ = writeln!(
             b,
-            "Time={:e} Step={} pbc=\"F F F\" Properties={PROPERTIES}{} units=\"SI: m, m/s, rad/s, N{}\"",
+            "Time={:e} Step={} pbc=\"F F F\" Properties={PROPERTIES}{}{} units=\"SI: m, m/s, rad/s, N{}\"",
             s.time,
             s.step,
             if stresslet.is_some() { ":stresslet:R:6" } else { "" },
+            if bodies { ":body:I:1" } else { "" },
             if stresslet.is_some() { ", N m" } else { "" }
         );
         for i in 0..system.len() {
@@ -66,6 +69,11 @@ impl XyzWriter {
                     let _ = write!(b, " {v:e}");
                 }
                 b.push('\n');
+            }
+            if bodies {
+                b.pop();
+                let body = system.kinematics.body_of(i).map_or(-1, |k| k as i64);
+                let _ = writeln!(b, " {body}");
             }
         }
         at(&self.path, self.out.write_all(b.as_bytes()))?;
