@@ -13,7 +13,9 @@
 #![doc = include_str!("../examples/first_steps.rs")]
 //! ```
 
-pub use dhd_core::{contact, dense, flow, forces, geometry, hydro, integrate, kinematics, simulation, system};
+pub use dhd_core::{
+    body, contact, dense, flow, forces, geometry, hydro, integrate, kinematics, mass, simulation, system,
+};
 pub use dhd_scene::{io, scene};
 
 pub mod bench;

@@ -237,6 +237,15 @@ fn cmd_bench(sizes: &[usize], out: &Path) -> Result<(), String> {
         t.push('\n');
         t.push_str(&bench::stokesian_table(&sd_rows, peak));
     }
+    let mut agg_rows = Vec::new();
+    for n in [100, 500].into_iter().filter(|n| sizes.iter().any(|s| s >= n)) {
+        eprintln!("rigid aggregate, N = {n}...");
+        agg_rows.push(bench::measure_aggregate(n));
+    }
+    if !agg_rows.is_empty() {
+        t.push('\n');
+        t.push_str(&bench::aggregate_table(&agg_rows));
+    }
     let nr = 100.min(*sizes.iter().max().unwrap_or(&100));
     eprintln!("reuse across steps, N = {nr}...");
     t.push('\n');

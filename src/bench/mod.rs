@@ -61,7 +61,7 @@ pub fn gemm_peak(n: usize) -> f64 {
 
 /// Best of `reps` in-place Cholesky factorisations of `m0` (copied into `m` before each, untimed); `m`
 /// holds the factor afterwards. `m0` is an RPY matrix, positive definite by construction (§2.1).
-fn time_cholesky(m: &mut Mat<f64>, m0: &Mat<f64>, buf: &mut faer::dyn_stack::MemBuffer, reps: usize) -> f64 {
+pub(crate) fn time_cholesky(m: &mut Mat<f64>, m0: &Mat<f64>, buf: &mut faer::dyn_stack::MemBuffer, reps: usize) -> f64 {
     let mut t_best = f64::INFINITY;
     for _ in 0..reps {
         m.copy_from(m0);

@@ -1,10 +1,11 @@
 //! The studies of `dhd bench` beyond the kernels and whole steps: the near field in a random suspension,
 //! the multiblob step against `rpy+lubrication`, and reusing the hydrodynamics across steps.
 
-use super::{best, lattice_system};
+use super::{best, lattice_system, time_cholesky};
 use crate::forces;
 use crate::hydro::Model;
 use crate::integrate::{DragImplicit, Scheme};
+use crate::scene::Scene;
 use crate::simulation::Simulation;
 use faer::Mat;
 use nalgebra::Vector3;
@@ -262,6 +263,88 @@ pub fn stokesian_table(rows: &[StokesianRow], peak: f64) -> String {
             r.gflops,
             100.0 * r.gflops / peak,
             crate::hydro::stokesian::Stokesian::bytes(r.n) as f64 / 1e6
+        ));
+    }
+    s
+}
+
+/// A rigid aggregate against the same spheres free (`dhd bench`, issue #14).
+#[derive(Clone, Debug)]
+pub struct AggregateRow {
+    pub n: usize,
+    /// One non-Brownian drag-implicit step of the free primaries, and of the rigid body (s).
+    pub free: f64,
+    pub rigid: f64,
+    /// The rigid step's hydrodynamic update (far field, corrections and `K^T R K`), the projection
+    /// `K^T R K` alone, and the 6x6 body solve `(M_m + dt R_b)^-1` (s).
+    pub update: f64,
+    pub projection: f64,
+    pub solve: f64,
+    /// One dense Cholesky factorisation of the 6N sphere resistance, for scale (s).
+    pub cholesky: f64,
+}
+
+/// Times a settling fractal aggregate of `n` primaries (cluster-cluster, D_f 1.8) with `rpy+lubrication`,
+/// free and as one rigid body.
+pub fn measure_aggregate(n: usize) -> AggregateRow {
+    use crate::hydro::Hydrodynamics;
+    let text = |joint: &str| {
+        format!(
+            "[fluid]\nviscosity = 1e-3\ndensity = 1000.0\n[gravity]\nacceleration = [0.0, 0.0, -9.81]\n\
+             [hydrodynamics]\nmodel = \"rpy+lubrication\"\n[integrator]\ndt = 1e-4\nsteps = 10\n\
+             [[aggregate]]\ncount = {n}\nradius = 1e-6\ndensity = 2500.0\n{joint}"
+        )
+    };
+    let reps = if n <= 100 { 5 } else { 2 };
+    let step = |joint: &str| {
+        let mut sim = Scene::parse(&text(joint), "bench/aggregate", &[]).expect("aggregate scene").simulation();
+        sim.step().expect("benchmark step");
+        (best(reps, || sim.step().expect("benchmark step")), sim)
+    };
+    let (free, _) = step("");
+    let (rigid, sim) = step("joint = \"rigid\"\n");
+    let scene = Scene::parse(&text("joint = \"rigid\"\n"), "bench/aggregate", &[]).expect("aggregate scene");
+    let mut h = Hydrodynamics::new(scene.model(), &sim.system, false, scene.lubrication());
+    h.update(&sim.system).expect("benchmark update");
+    let update = best(reps, || h.update(&sim.system).expect("benchmark update"));
+    // the sphere resistance of the configuration, for the projection and a Cholesky of its size
+    let mut free_sys = sim.system.clone();
+    free_sys.kinematics = std::sync::Arc::new(crate::kinematics::Kinematics::free(n));
+    let mut hf = Hydrodynamics::new(scene.model(), &free_sys, false, scene.lubrication());
+    hf.update(&free_sys).expect("benchmark update");
+    let r = hf.dense_resistance().expect("dense").to_owned();
+    let mut out = Mat::<f64>::zeros(6, 6);
+    let projection = best(reps, || sim.system.kinematics.project_lower(r.as_ref(), out.as_mut()));
+    let mass = crate::mass::Mass::of(&sim.system);
+    let mut rhs = vec![1.0; 6];
+    let solve = best(reps, || {
+        rhs.fill(1.0);
+        h.solve_shifted(&mass, 1e-4, &mut rhs).expect("body solve");
+    });
+    let (mut m, mut buf) = (Mat::<f64>::zeros(6 * n, 6 * n), crate::dense::scratch(6 * n));
+    let cholesky = time_cholesky(&mut m, &r, &mut buf, reps);
+    AggregateRow { n, free, rigid, update, projection, solve, cholesky }
+}
+
+pub fn aggregate_table(rows: &[AggregateRow]) -> String {
+    let mut s = String::from(
+        "A rigid fractal aggregate (cluster-cluster, D_f 1.8, `rpy+lubrication`) against the same primaries free: \
+         one non-Brownian drag-implicit step each, and the rigid step's parts. The projection `K^T R K` is \
+         against one dense Cholesky factorisation of the 6N sphere resistance.\n\n\
+         | N | free step (s) | rigid step (s) | rigid update (s) | projection K^T R K (s) | body solve (s) | \
+         6N Cholesky (s) | projection / Cholesky |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        s.push_str(&format!(
+            "| {} | {:.3e} | {:.3e} | {:.3e} | {:.3e} | {:.1e} | {:.3e} | {:.2} |\n",
+            r.n,
+            r.free,
+            r.rigid,
+            r.update,
+            r.projection,
+            r.solve,
+            r.cholesky,
+            r.projection / r.cholesky
         ));
     }
     s
