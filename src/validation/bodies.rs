@@ -6,7 +6,8 @@
 //! - a free asymmetric body in vacuum (`model = "none"`): its angular momentum is kept to round-off while
 //!   it tumbles, its kinetic energy to the rotation step's second-order error;
 //! - Brownian rigid bodies: equipartition of the body's translational and rotational kinetic energy, each
-//!   `3 kT / 2` with its full inertia tensor (the noise `K^T B dW` has covariance `2 kT K^T R K`).
+//!   `3 kT / 2` with its full inertia tensor (the noise `K^T B dW` has covariance `2 kT K^T R K`); and a
+//!   touching Brownian doublet's translational and rotational diffusion against `kT (K^T R2B K)^-1`.
 
 use super::nearfield::stimson_jeffery;
 use super::{Check, Effort, Report};
@@ -56,22 +57,7 @@ fn program(model: &str, r: f64, axis: Vector3<f64>, torque: Vector3<f64>) -> DVe
 
 /// `(K^T R K)^-1 K^T q` with the exact pair resistance at the program's regularised gap.
 fn reference(cache: &ScalarCache, r: f64, axis: Vector3<f64>, torque: Vector3<f64>) -> DVector<f64> {
-    let e = axis.normalize();
-    let xi = (r - 2.0).max(ROUGHNESS);
-    let pair = exact_pair(cache, A, A, &(-e * r * A), xi, MU);
-    let rpair = DMatrix::from_fn(12, 12, |i, j| pair[(i, j)]);
-    // members at -/+ r/2 along the axis from the centre; U_i = U - [r_i]x W, W_i = W
-    let mut k = DMatrix::zeros(12, 6);
-    for (m, arm) in [-e * r * A / 2.0, e * r * A / 2.0].iter().enumerate() {
-        let c = -cross_matrix(arm);
-        for p in 0..3 {
-            k[(6 * m + p, p)] = 1.0;
-            k[(6 * m + 3 + p, 3 + p)] = 1.0;
-            for q in 0..3 {
-                k[(6 * m + p, 3 + q)] = c[(p, q)];
-            }
-        }
-    }
+    let (k, rpair) = projection(cache, A, r, axis);
     let weight = 4.0 / 3.0 * PI * A.powi(3) * (RHO - 1000.0) * G;
     let mut q = DVector::zeros(12);
     for m in 0..2 {
@@ -84,11 +70,95 @@ fn reference(cache: &ScalarCache, r: f64, axis: Vector3<f64>, torque: Vector3<f6
     rb.cholesky().expect("K^T R K is positive definite").solve(&(k.transpose() * q))
 }
 
+/// `K` (12 x 6, lab-frame angular velocity) of a doublet of spheres of radius `a` at centre distance `r`
+/// (radii) along `axis`, and the exact pair resistance at the program's regularised gap.
+fn projection(cache: &ScalarCache, a: f64, r: f64, axis: Vector3<f64>) -> (DMatrix<f64>, DMatrix<f64>) {
+    let e = axis.normalize();
+    let xi = (r - 2.0).max(ROUGHNESS);
+    let pair = exact_pair(cache, a, a, &(-e * r * a), xi, MU);
+    let rpair = DMatrix::from_fn(12, 12, |i, j| pair[(i, j)]);
+    // members at -/+ r/2 along the axis from the centre; U_i = U - [r_i]x W, W_i = W
+    let mut k = DMatrix::zeros(12, 6);
+    for (m, arm) in [-e * r * a / 2.0, e * r * a / 2.0].iter().enumerate() {
+        let c = -cross_matrix(arm);
+        for p in 0..3 {
+            k[(6 * m + p, p)] = 1.0;
+            k[(6 * m + 3 + p, 3 + p)] = 1.0;
+            for q in 0..3 {
+                k[(6 * m + p, 3 + q)] = c[(p, q)];
+            }
+        }
+    }
+    (k, rpair)
+}
+
+/// A touching Brownian doublet (1 um spheres, `rpy+lubrication`, overdamped with its drift correction,
+/// `dt = 0.005 / D_r`): the mean-square displacement of its centre and the correlation of its axis at a lag
+/// of `1 / (2 D_r)`, against `D = kT (K^T R2B K)^-1` (translation: `tr D_t / 3`; rotation: `D_r` across the
+/// axis, `<e(t) . e(0)> = exp(-2 D_r t)`). Standard errors from the spread of independent runs, each
+/// averaged over every time origin.
+fn diffusion(effort: Effort, rep: &mut Report) {
+    let (a, temperature) = (1e-6, 300.0);
+    let kt = K_B * temperature;
+    let (k, rpair) = projection(&ScalarCache::default(), a, 2.0, Vector3::z());
+    let d = (k.transpose() * &rpair * &k).try_inverse().expect("K^T R K is invertible") * kt;
+    let dt_trans = (d[(0, 0)] + d[(1, 1)] + d[(2, 2)]) / 3.0;
+    let d_rot = d[(3, 3)];
+    let dt = 0.005 / d_rot;
+    let lag = 100usize; // 1 / (2 D_r)
+    let (runs, steps) = if effort == Effort::Quick { (6, 3000) } else { (24, 8000) };
+    let (mut trans, mut corr) = (Vec::new(), Vec::new());
+    for run in 0..runs {
+        let text = format!(
+            "[fluid]\nviscosity = {MU:e}\ndensity = 1000.0\ntemperature = {temperature}\n[hydrodynamics]\n\
+             model = \"rpy+lubrication\"\nroughness = {ROUGHNESS:e}\n[integrator]\nscheme = \"overdamped\"\ndt = {dt:e}\n\
+             steps = {steps}\nseed = {}\n[bodies.doublet]\njoint = \"rigid\"\n\
+             [[particles]]\nposition = [0.0, 0.0, 0.0]\nradius = {a:e}\ndensity = 1050.0\nbody = \"doublet\"\n\
+             [[particles]]\nposition = [0.0, 0.0, {:e}]\nradius = {a:e}\ndensity = 1050.0\nbody = \"doublet\"\n",
+            run + 1,
+            2.0 * a
+        );
+        let mut sim = Scene::parse(&text, "validation/brownian_doublet", &[]).expect("doublet scene").simulation();
+        let mut path = Vec::with_capacity(steps + 1);
+        let frame = |s: &crate::simulation::Simulation| {
+            let x = &s.system.state.positions;
+            ((x[0] + x[1]) / 2.0, (x[1] - x[0]).normalize())
+        };
+        path.push(frame(&sim));
+        for _ in 0..steps {
+            sim.step().expect("brownian doublet step");
+            path.push(frame(&sim));
+        }
+        let origins = path.len() - lag;
+        let msd: f64 = (0..origins).map(|t| (path[t + lag].0 - path[t].0).norm_squared()).sum::<f64>() / origins as f64;
+        trans.push(msd / (6.0 * lag as f64 * dt) / dt_trans);
+        corr.push((0..origins).map(|t| path[t + lag].1.dot(&path[t].1)).sum::<f64>() / origins as f64);
+    }
+    let (mt, st) = mean_se(&trans);
+    rep.checks.push(Check::new(
+        format!("Brownian touching doublet: translational diffusion / (kT tr (K^T R2B K)^-1_tt / 3) ({runs} runs x {steps} steps)"),
+        1.0,
+        mt,
+        3.5 * st,
+        format!("3.5 SE (SE {st:.1e})"),
+    ));
+    let want = (-2.0 * d_rot * lag as f64 * dt).exp();
+    let (mc, sc) = mean_se(&corr);
+    rep.checks.push(Check::new(
+        format!("Brownian touching doublet: axis correlation at 1 / (2 D_r) against exp(-1), D_r = {d_rot:.4e} /s from K^T R2B K"),
+        want,
+        mc,
+        3.5 * sc / want,
+        format!("3.5 SE (SE {sc:.1e})"),
+    ));
+}
+
 pub fn rigid_bodies(effort: Effort, _out: Option<&Path>) -> Report {
     let mut rep = Report::new("rigid_bodies");
     doublet(&mut rep);
     free_body(&mut rep);
     equipartition(effort, &mut rep);
+    diffusion(effort, &mut rep);
     rep
 }
 
