@@ -69,3 +69,20 @@ fn huge_dense_scenes_are_refused_before_allocating() {
     let e = dhd::runner::check_memory(&scene).expect_err("216000 particles with rpy cannot fit");
     assert!(e.contains("216000 particles") && e.contains("free-draining"), "{e}");
 }
+
+/// A failed step leaves a rigid body where it was too: its pose is part of `K`, not of the state.
+#[test]
+fn a_failed_step_leaves_bodies_in_place() {
+    let text = std::fs::read_to_string("configs/settling_rigid_trimer.toml").expect("scene file");
+    let mut sim = Scene::parse(&text, "trimer.toml", &[]).expect("scene").simulation();
+    sim.step().expect("a good step first");
+    let pose = |s: &Simulation| {
+        let (_, b) = s.system.kinematics.bodies().next().expect("a body");
+        (b.centre, b.orientation)
+    };
+    let (before, state) = (pose(&sim), sim.system.state.clone());
+    sim.system.state.velocity[3] = f64::NAN;
+    sim.step().expect_err("NaN must stop the run");
+    assert_eq!(pose(&sim), before, "the body's centre and orientation are those of the last good step");
+    assert_eq!(sim.system.state.positions, state.positions);
+}

@@ -141,9 +141,12 @@ impl Simulation {
     /// state is restored to the start of the step.
     pub fn step(&mut self) -> Result<(), StepFailure> {
         self.saved.clone_from(&self.system.state);
+        // the bodies' poses are part of K: a step that moves them copies it first, so this keeps the old
+        let kinematics = self.system.kinematics.clone();
         let result = self.advance();
         if result.is_err() {
             self.system.state.clone_from(&self.saved);
+            self.system.kinematics = kinematics;
             self.hydro_valid = false;
         }
         result
