@@ -12,6 +12,30 @@ pub fn plan(scene: &Scene) -> Vec<String> {
         "{n} particles, hydrodynamics `{}`, scheme `{}`, dt = {:e} s, {} steps",
         scene.hydrodynamics.model, scene.integrator.scheme, scene.integrator.dt, scene.integrator.steps
     )];
+    if !scene.bodies.is_empty() {
+        let system = scene.system();
+        let mut line = format!(
+            "{} rigid bod{} ({} degrees of freedom in all; members do not contact each other; bodies.csv):",
+            scene.bodies.len(),
+            if scene.bodies.len() == 1 { "y" } else { "ies" },
+            system.kinematics.dofs()
+        );
+        for ((name, _), (_, body)) in scene.bodies.iter().zip(system.kinematics.bodies()).take(5) {
+            let j = body.moments();
+            line.push_str(&format!(
+                " {name}: {} spheres, mass {:.3e} kg, principal moments ({:.3e}, {:.3e}, {:.3e}) kg m^2;",
+                body.members.len(),
+                body.mass(),
+                j.x,
+                j.y,
+                j.z
+            ));
+        }
+        if scene.bodies.len() > 5 {
+            line.push_str(" ...");
+        }
+        p.push(line);
+    }
     let model = scene.model();
     if model.near_field() {
         p.push(format!(
