@@ -37,7 +37,7 @@ fn args_for(scene: &str, sets: &[&str], out: &Path) -> Vec<String> {
 }
 
 fn outputs(dir: &Path) -> Vec<String> {
-    ["trajectory.xyz", "observables.csv", "bodies.csv"]
+    ["trajectory.xyz", "observables.csv", "bodies.csv", "events.csv", "clusters.csv"]
         .iter()
         .filter_map(|f| std::fs::read_to_string(dir.join(f)).ok())
         .collect()
@@ -142,5 +142,29 @@ fn killed_and_resumed_body_run_is_bit_identical() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let (a, b) = (outputs(&killed), outputs(&reference));
     assert_eq!(a.len(), 3, "trajectory, observables and bodies");
+    same(&a, &b);
+}
+
+/// Sticky merges resume bit for bit: the bodies they made are in the checkpoint (their members, frames and
+/// poses), and events.csv and clusters.csv continue where they were cut.
+#[test]
+fn killed_and_resumed_sticky_run_is_bit_identical() {
+    let sets = ["--set", "integrator.steps=3000", "--set", "output.every=100", "--set", "output.checkpoint_every=1000"];
+    let scene = "configs/sticky_colloids.toml";
+    let reference = tmp("sticky-reference");
+    let o = dhd().args(args_for(scene, &sets, &reference)).output().expect("run");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let killed = tmp("sticky-killed");
+    let o = start_and_stop_args(args_for(scene, &sets, &killed), &killed, |c| c.kill().expect("SIGKILL"));
+    if o.status.success() {
+        return; // finished before the signal arrived: nothing to test on this machine
+    }
+    let mut args = args_for(scene, &sets, &killed);
+    args.push("--resume".into());
+    let o = dhd().args(&args).output().expect("resume");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (a, b) = (outputs(&killed), outputs(&reference));
+    assert_eq!(a.len(), 5, "trajectory, observables, bodies, events and clusters");
+    assert!(b[3].lines().count() > 5, "merges happened");
     same(&a, &b);
 }

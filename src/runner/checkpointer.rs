@@ -2,7 +2,7 @@
 //! appended file, so that `--resume` continues bit for bit.
 
 use super::RunError;
-use crate::io::checkpoint::Checkpoint;
+use crate::io::checkpoint::{BodyRecord, Checkpoint};
 use crate::io::{self, Output};
 use crate::simulation::Simulation;
 use std::path::{Path, PathBuf};
@@ -32,23 +32,14 @@ impl Checkpointer {
             )));
         }
         sim.system.state = ck.state();
-        let poses: Vec<_> = ck
-            .bodies
-            .iter()
-            .map(|(x, q)| {
-                let q = nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(q[3], q[0], q[1], q[2]));
-                (nalgebra::Vector3::from(*x), q)
-            })
-            .collect();
-        if poses.len() != sim.system.kinematics.bodies().count() {
-            return Err(RunError::Resume(format!(
-                "{} holds {} bodies, the scene {}",
-                path.display(),
-                poses.len(),
-                sim.system.kinematics.bodies().count()
-            )));
+        if !ck.bodies.is_empty() || sim.system.kinematics.has_bodies() {
+            // the bodies as they were (sticky merges may have changed them since the start)
+            let kin = &sim.system.kinematics;
+            let fixed: Vec<bool> = (0..sim.system.len()).map(|i| kin.is_fixed(i)).collect();
+            let bodies = ck.bodies.iter().map(|b| b.body()).collect();
+            sim.system.kinematics = std::sync::Arc::new(crate::kinematics::Kinematics::with_bodies(&fixed, bodies));
+            sim.rebuild();
         }
-        std::sync::Arc::make_mut(&mut sim.system.kinematics).set_poses(&poses);
         let position =
             ck.noise_position.parse().map_err(|_| RunError::Resume("bad noise position in checkpoint".into()))?;
         sim.noise.seek(position);
@@ -78,15 +69,7 @@ impl Checkpointer {
             refreshes: sim.refreshes,
             frames,
             file_lengths,
-            bodies: sim
-                .system
-                .kinematics
-                .bodies()
-                .map(|(_, b)| {
-                    let q = b.orientation.quaternion();
-                    ([b.centre.x, b.centre.y, b.centre.z], [q.i, q.j, q.k, q.w])
-                })
-                .collect(),
+            bodies: sim.system.kinematics.bodies().map(|(_, b)| BodyRecord::of(b)).collect(),
         };
         c.write(&self.dir.join(name))?;
         Ok(())

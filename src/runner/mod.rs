@@ -183,6 +183,7 @@ fn write_frame(sim: &mut Simulation, outputs: &mut [Box<dyn Output>]) -> Result<
         stresslets: stresslets.as_deref(),
         stress: split.as_ref().map(|s| &s.0[..]).or(stresslets.as_deref()),
         brownian: split.as_ref().map(|s| &s.1[..]),
+        merges: &sim.merges,
     };
     for o in outputs.iter_mut() {
         o.write(&frame)?;

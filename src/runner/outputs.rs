@@ -5,7 +5,9 @@ use super::RunError;
 use crate::contact::{Contact, ContactRecord};
 use crate::io::bodies::BodiesWriter;
 use crate::io::checkpoint::Checkpoint;
+use crate::io::clusters::ClustersWriter;
 use crate::io::contacts::ContactsWriter;
+use crate::io::events::EventsWriter;
 use crate::io::observables::{ObservablesWriter, StressColumns};
 use crate::io::xyz::XyzWriter;
 use crate::io::{Frame, Output, Result};
@@ -46,7 +48,19 @@ pub fn open(
             Some(_) => ObservablesWriter::resume(&p, len_of("observables.csv"), columns)?,
             None => ObservablesWriter::create(&p, columns)?,
         }));
-        if sim.system.kinematics.has_bodies() {
+        if sim.force::<Contact>().is_some_and(|c| c.has_sticky()) {
+            let p = path("events.csv");
+            outputs.push(Box::new(match ck {
+                Some(_) => EventsWriter::resume(&p, len_of("events.csv"))?,
+                None => EventsWriter::create(&p)?,
+            }));
+            let p = path("clusters.csv");
+            outputs.push(Box::new(match ck {
+                Some(_) => ClustersWriter::resume(&p, len_of("clusters.csv"))?,
+                None => ClustersWriter::create(&p)?,
+            }));
+        }
+        if sim.system.kinematics.has_bodies() || sim.force::<Contact>().is_some_and(|c| c.has_sticky()) {
             let p = path("bodies.csv");
             outputs.push(Box::new(match ck {
                 Some(_) => BodiesWriter::resume(&p, len_of("bodies.csv"))?,

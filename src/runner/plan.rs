@@ -36,6 +36,13 @@ pub fn plan(scene: &Scene) -> Vec<String> {
         }
         p.push(line);
     }
+    if sticky(scene) {
+        p.push(
+            "sticky materials: free spheres and bodies that touch merge into one rigid body, momentum kept \
+             (events.csv, bodies.csv, clusters.csv; docs/physics.md §9)"
+                .into(),
+        );
+    }
     let model = scene.model();
     if model.near_field() {
         p.push(format!(
@@ -61,6 +68,9 @@ pub fn plan(scene: &Scene) -> Vec<String> {
     let mb = matrix_bytes(scene) as f64 / 1e6;
     match model {
         Model::None => p.push("no fluid: dry granular matter, no drag".into()),
+        Model::FreeDraining if !scene.bodies.is_empty() || sticky(scene) => p.push(format!(
+            "free-draining: Stokes drag per sphere; the bodies' friction K^T R K makes it dense ({mb:.1} MB of matrices)"
+        )),
         Model::FreeDraining => p.push("free-draining: diagonal resistance, no dense linear algebra".into()),
         Model::Lubrication => {
             p.push(format!("dense {0} x {0} resistance, no mobility inversion ({mb:.1} MB of matrices)", 6 * n))
@@ -164,8 +174,15 @@ pub fn matrix_bytes(scene: &Scene) -> u64 {
     let n = 6 * scene.particles.len() as u64;
     let scheme = scene.integrator.scheme.build();
     let brownian = scene.fluid.temperature > 0.0;
-    let fixed = scene.particles.iter().any(|p| p.fixed);
+    // K is not the identity with fixed spheres and with rigid bodies (present, or made by sticky merges)
+    let bodies = !scene.bodies.is_empty() || sticky(scene);
+    let fixed = scene.particles.iter().any(|p| p.fixed) || bodies;
     let mut count = Hydrodynamics::dense_matrices(model, brownian || scheme.solves_with_resistance(), fixed);
+    if model == Model::FreeDraining && bodies {
+        // the bodies' 6x6 blocks make it dense: R of the spheres, R of the degrees of freedom, its factor
+        // and the shifted factor
+        count += 4;
+    }
     if model.near_field() && brownian && scene.integrator.drift_correction {
         if let Some(m) = scheme.drift_method() {
             count += m.copies as u64 * Hydrodynamics::dense_matrices(model, m.copies_factor_r, fixed);
@@ -210,4 +227,9 @@ pub fn check_memory(scene: &Scene) -> Result<(), String> {
         )),
         _ => Ok(()),
     }
+}
+
+/// Whether some particle has a sticky material (its merges make rigid bodies during the run).
+pub fn sticky(scene: &Scene) -> bool {
+    scene.particles.iter().any(|p| p.material.as_ref().is_some_and(|m| scene.materials[m].sticky))
 }

@@ -30,6 +30,18 @@ pub struct RigidBody {
     pub orientation: UnitQuaternion<f64>,
 }
 
+/// The defining data of a [`RigidBody`], for checkpoints: members, body-frame offsets, mass, principal
+/// moments, centre of mass and orientation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyParts {
+    pub members: Vec<usize>,
+    pub offsets: Vec<Vector3<f64>>,
+    pub mass: f64,
+    pub moments: Vector3<f64>,
+    pub centre: Vector3<f64>,
+    pub orientation: UnitQuaternion<f64>,
+}
+
 impl RigidBody {
     /// The body of `members` as they are now (`positions` of every sphere), its frame on its principal
     /// axes.
@@ -55,6 +67,24 @@ impl RigidBody {
         let orientation = UnitQuaternion::from_matrix(&axes);
         let offsets = arms.iter().map(|r| orientation.inverse() * r).collect();
         RigidBody { members, offsets, mass, moments: eigen.eigenvalues, centre, orientation }
+    }
+
+    /// A body from its parts, as [`parts`](Self::parts) gives them (a checkpoint's).
+    pub fn from_parts(parts: BodyParts) -> Self {
+        let BodyParts { members, offsets, mass, moments, centre, orientation } = parts;
+        RigidBody { members, offsets, mass, moments, centre, orientation }
+    }
+
+    /// Everything that defines the body, exactly.
+    pub fn parts(&self) -> BodyParts {
+        BodyParts {
+            members: self.members.clone(),
+            offsets: self.offsets.clone(),
+            mass: self.mass,
+            moments: self.moments,
+            centre: self.centre,
+            orientation: self.orientation,
+        }
     }
 
     pub fn mass(&self) -> f64 {

@@ -109,15 +109,6 @@ impl Kinematics {
         !self.bodies.is_empty()
     }
 
-    /// Puts every body at its centre of mass and orientation (a checkpoint's, in the order of
-    /// [`bodies`](Self::bodies)); the members' positions are the state's.
-    pub fn set_poses(&mut self, poses: &[(Vector3<f64>, UnitQuaternion<f64>)]) {
-        for ((_, body), (x, q)) in self.bodies.iter_mut().zip(poses) {
-            body.centre = *x;
-            body.orientation = *q;
-        }
-    }
-
     /// The spheres with six degrees of freedom of their own and their offsets (free spheres only).
     pub fn free_spheres(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         self.role.iter().enumerate().filter_map(|(i, r)| match r {

@@ -18,5 +18,6 @@ pub mod hydro;
 pub mod integrate;
 pub mod kinematics;
 pub mod mass;
+pub mod merge;
 pub mod simulation;
 pub mod system;

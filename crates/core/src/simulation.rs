@@ -77,6 +77,8 @@ pub struct Simulation {
     seed: u64,
     /// The Brownian stress's random finite difference, made at the first frame that asks for it.
     brownian: Option<Box<BrownianStress>>,
+    /// Every sticky merge so far ([`crate::merge`]), in order.
+    pub merges: Vec<crate::merge::Merge>,
 }
 
 impl Simulation {
@@ -118,6 +120,37 @@ impl Simulation {
             saved,
             seed,
             brownian: None,
+            merges: Vec::new(),
+        }
+    }
+
+    /// Sizes the hydrodynamics and the scheme again for the system's degrees of freedom (after merges,
+    /// or when a checkpoint brings other bodies).
+    pub fn rebuild(&mut self) {
+        let factor_r = self.system.fluid.kt() > 0.0 || self.integrator.solves_with_resistance();
+        self.hydro = self.hydro.fresh(&self.system, factor_r);
+        self.integrator.setup(&self.system, &mut self.hydro);
+        let dofs = self.system.kinematics.dofs();
+        self.qp_dof.resize(dofs, 0.0);
+        self.u_inf_dof.resize(dofs, 0.0);
+        self.hydro_valid = false;
+        self.brownian = None;
+    }
+
+    /// Merges what touches through sticky materials after a step (docs/physics.md §9).
+    fn merge_sticky(&mut self) {
+        let Some(contact) = self.force::<crate::contact::Contact>() else { return };
+        if !contact.has_sticky() {
+            return;
+        }
+        let pairs = contact.sticky_contacts(&self.system);
+        if pairs.is_empty() {
+            return;
+        }
+        let merges = crate::merge::merge_touching(&mut self.system, &pairs);
+        if !merges.is_empty() {
+            self.merges.extend(merges);
+            self.rebuild();
         }
     }
 
@@ -148,6 +181,8 @@ impl Simulation {
             self.system.state.clone_from(&self.saved);
             self.system.kinematics = kinematics;
             self.hydro_valid = false;
+        } else {
+            self.merge_sticky();
         }
         result
     }

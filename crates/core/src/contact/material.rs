@@ -15,6 +15,9 @@ pub struct Material {
     pub friction: f64,
     /// Viscous tangential coefficient `gamma_t`, N s/m.
     pub tangential_damping: f64,
+    /// Two free spheres of sticky materials that touch merge into one rigid body (perfectly inelastic,
+    /// docs/physics.md §9) instead of bouncing.
+    pub sticky: bool,
 }
 
 /// A wall that spheres touch: a plane (its normal points to where the particles live) and its material.

@@ -141,14 +141,44 @@ impl Contact {
 
     fn pair(&self, sys: &System, i: usize, j: usize) -> Option<Pair> {
         let (mi, mj) = (self.materials[i].as_ref()?, self.materials[j].as_ref()?);
-        // members of one rigid body cannot approach each other (§9)
+        // members of one rigid body cannot approach each other, and sticky spheres merge instead (§9)
         if sys.kinematics.body_of(i).is_some() && sys.kinematics.body_of(i) == sys.kinematics.body_of(j) {
+            return None;
+        }
+        if self.glue(sys, i, j) {
             return None;
         }
         let (pi, pj) = (&sys.particles[i], &sys.particles[j]);
         let r_eff = pi.radius * pj.radius / (pi.radius + pj.radius);
         let m_eff = pi.mass() * pj.mass() / (pi.mass() + pj.mass());
         Some(Pair::new(mi, mj, r_eff, m_eff))
+    }
+
+    /// Whether spheres `i` and `j` merge when they touch: both sticky and neither fixed.
+    fn glue(&self, sys: &System, i: usize, j: usize) -> bool {
+        let sticky = |k: usize| self.materials[k].as_ref().is_some_and(|m| m.sticky) && !sys.kinematics.is_fixed(k);
+        sticky(i) && sticky(j)
+    }
+
+    /// Whether any sphere has a sticky material.
+    pub fn has_sticky(&self) -> bool {
+        self.materials.iter().flatten().any(|m| m.sticky)
+    }
+
+    /// The pairs of sticky spheres of different bodies (or free) that touch or overlap, in a fixed order:
+    /// the merges of [`crate::simulation::Simulation`].
+    pub fn sticky_contacts(&self, sys: &System) -> Vec<(usize, usize)> {
+        let s = &sys.state;
+        let a = |i: usize| sys.particles[i].radius;
+        let amax = sys.particles.iter().map(|p| p.radius).fold(0.0, f64::max);
+        let mut cells = self.cells.lock().unwrap_or_else(|e| e.into_inner());
+        let kin = &sys.kinematics;
+        cells
+            .pairs_within(&s.positions, 2.0 * amax, |i, j| a(i) + a(j))
+            .iter()
+            .copied()
+            .filter(|&(i, j)| self.glue(sys, i, j) && (kin.body_of(i).is_none() || kin.body_of(i) != kin.body_of(j)))
+            .collect()
     }
 
     fn wall_pair(&self, sys: &System, i: usize, w: &Wall) -> Option<Pair> {

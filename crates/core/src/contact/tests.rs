@@ -8,11 +8,11 @@ use crate::system::{Fluid, Particle};
 use std::f64::consts::PI;
 
 fn glass() -> Material {
-    Material { young: 6e10, poisson: 0.23, damping: 0.0, friction: 0.4, tangential_damping: 2e-4 }
+    Material { young: 6e10, poisson: 0.23, damping: 0.0, friction: 0.4, tangential_damping: 2e-4, sticky: false }
 }
 
 fn steel() -> Material {
-    Material { young: 2e11, poisson: 0.3, damping: 0.0, friction: 0.2, tangential_damping: 6e-4 }
+    Material { young: 2e11, poisson: 0.3, damping: 0.0, friction: 0.2, tangential_damping: 6e-4, sticky: false }
 }
 
 /// Two spheres (radii `a`, `b`) at centre distance `r` along x, with 6N velocity `v`.

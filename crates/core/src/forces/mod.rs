@@ -125,7 +125,8 @@ mod tests {
         let positions = vec![Vector3::new(0.0, 0.0, -0.1e-6), Vector3::new(2.1e-6, 0.3e-6, -0.1e-6)];
         let mut system = System::at_rest(fluid, spheres, positions);
         system.gravity = Vector3::new(0.3, 0.0, -9.81);
-        let m = Material { young: 1e7, poisson: 0.3, damping: 1e-6, friction: 0.0, tangential_damping: 0.0 };
+        let m =
+            Material { young: 1e7, poisson: 0.3, damping: 1e-6, friction: 0.0, tangential_damping: 0.0, sticky: false };
         let plane = crate::geometry::Plane { point: Vector3::new(0.0, 0.0, -1.05e-6), normal: Vector3::z() };
         let wall = Wall { plane, material: m.clone() };
         let contact = Contact::new(vec![Some(m.clone()), Some(m)], vec![wall], 50.0);

@@ -25,9 +25,48 @@ pub struct Checkpoint {
     pub frames: u64,
     /// Lengths in bytes of the output files at this checkpoint, to truncate to on resume.
     pub file_lengths: Vec<(String, u64)>,
-    /// Centre of mass and orientation `(x, y, z, w)` of every rigid body.
+    /// Every rigid body, exactly (sticky merges change them during a run).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub bodies: Vec<([f64; 3], [f64; 4])>,
+    pub bodies: Vec<BodyRecord>,
+}
+
+/// A rigid body in a checkpoint: [`dhd_core::body::BodyParts`] as plain numbers.
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+pub struct BodyRecord {
+    pub members: Vec<usize>,
+    pub offsets: Vec<[f64; 3]>,
+    pub mass: f64,
+    pub moments: [f64; 3],
+    pub centre: [f64; 3],
+    /// (x, y, z, w)
+    pub orientation: [f64; 4],
+}
+
+impl BodyRecord {
+    pub fn of(b: &dhd_core::body::RigidBody) -> Self {
+        let p = b.parts();
+        let q = p.orientation.quaternion();
+        BodyRecord {
+            members: p.members,
+            offsets: p.offsets.iter().map(|s| [s.x, s.y, s.z]).collect(),
+            mass: p.mass,
+            moments: [p.moments.x, p.moments.y, p.moments.z],
+            centre: [p.centre.x, p.centre.y, p.centre.z],
+            orientation: [q.i, q.j, q.k, q.w],
+        }
+    }
+
+    pub fn body(&self) -> dhd_core::body::RigidBody {
+        let [x, y, z, w] = self.orientation;
+        dhd_core::body::RigidBody::from_parts(dhd_core::body::BodyParts {
+            members: self.members.clone(),
+            offsets: self.offsets.iter().map(|s| Vector3::from(*s)).collect(),
+            mass: self.mass,
+            moments: Vector3::from(self.moments),
+            centre: Vector3::from(self.centre),
+            orientation: UnitQuaternion::new_unchecked(Quaternion::new(w, x, y, z)),
+        })
+    }
 }
 
 impl Checkpoint {

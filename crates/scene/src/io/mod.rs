@@ -6,7 +6,9 @@
 
 pub mod bodies;
 pub mod checkpoint;
+pub mod clusters;
 pub mod contacts;
+pub mod events;
 #[cfg(feature = "hdf5")]
 pub mod h5md;
 pub mod observables;
@@ -63,6 +65,8 @@ pub struct Frame<'a> {
     /// The Brownian stresslets `-kT div (R_SU R_FU^-1)` (same layout, one random finite difference), with
     /// `kT > 0` (docs/physics.md §12).
     pub brownian: Option<&'a [f64]>,
+    /// Every sticky merge of the run so far (since the start or the resume), in order.
+    pub merges: &'a [dhd_core::merge::Merge],
 }
 
 /// One output of a run (a trajectory, a time series, a figure), fed every frame.

@@ -115,6 +115,9 @@ pub struct MaterialSpec {
     pub friction: f64,
     /// Viscous tangential coefficient gamma_t, N s/m; default 0.
     pub tangential_damping: f64,
+    /// Free spheres of sticky materials merge into one rigid body when they touch; default false.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub sticky: bool,
 }
 
 /// `[[walls]]`.
@@ -255,6 +258,7 @@ impl Scene {
                 damping: m.damping,
                 friction: m.friction,
                 tangential_damping: m.tangential_damping,
+                sticky: m.sticky,
             }
         };
         let materials: Vec<Option<Material>> = self.particles.iter().map(|p| p.material.as_deref().map(mat)).collect();

@@ -271,6 +271,7 @@ fn read_materials(root: &Tab) -> Result<std::collections::BTreeMap<String, Mater
             damping: non_negative(&m, "damping", m.f64_or("damping", 0.0)?, "dissipative constant A in s")?,
             friction: non_negative(&m, "friction", m.f64_or("friction", 0.0)?, "Coulomb coefficient")?,
             tangential_damping: non_negative(&m, "tangential_damping", m.f64_or("tangential_damping", 0.0)?, "N s/m")?,
+            sticky: m.bool_or("sticky", false)?,
         };
         m.finish()?;
         out.insert(name, spec);
