@@ -75,7 +75,14 @@ fn measure(model: Model, scheme: &str, n: usize, temperature: f64, steps: usize,
     let sys = lattice_system(n, temperature);
     let mut forces = forces::for_system(&sys);
     if contact {
-        let m = Material { young: 1e8, poisson: 0.3, damping: 1e-7, friction: 0.3, tangential_damping: 1e-3, sticky: false };
+        let m = Material {
+            young: 1e8,
+            poisson: 0.3,
+            damping: 1e-7,
+            friction: 0.3,
+            tangential_damping: 1e-3,
+            sticky: false,
+        };
         let plane = Plane { point: Vector3::new(0.0, 0.0, -1.0e-6), normal: Vector3::z() };
         let wall = Wall { plane, material: m.clone() };
         forces.push(Box::new(Contact::new(vec![Some(m); n], vec![wall], 50.0)));

@@ -59,6 +59,7 @@ pub fn open(
                 Some(_) => ClustersWriter::resume(&p, len_of("clusters.csv"))?,
                 None => ClustersWriter::create(&p)?,
             }));
+            outputs.push(Box::new(ClusterPlot { csv: p, png: path("clusters.png") }));
         }
         if sim.system.kinematics.has_bodies() || sim.force::<Contact>().is_some_and(|c| c.has_sticky()) {
             let p = path("bodies.csv");
@@ -155,6 +156,43 @@ impl Output for ForceNetwork {
         );
         if let Err(e) = crate::plot::force_network(&self.path, &title, &discs, &segments) {
             eprintln!("warning: force network plot failed: {e}");
+        }
+        Ok(())
+    }
+}
+
+/// `clusters.png`: the number of clusters and their weight-average size against time, drawn at the end from
+/// `clusters.csv` (so a resumed run draws the whole run).
+pub struct ClusterPlot {
+    csv: PathBuf,
+    png: PathBuf,
+}
+
+impl Output for ClusterPlot {
+    fn write(&mut self, _: &Frame) -> Result<()> {
+        Ok(())
+    }
+
+    /// A failure to draw is a warning, not a failed run (the data is in clusters.csv).
+    fn finish(&mut self) -> Result<()> {
+        use crate::plot::{xy_chart, Axes, Series, Style};
+        let text = std::fs::read_to_string(&self.csv).unwrap_or_default();
+        let rows: Vec<Vec<f64>> =
+            text.lines().skip(1).map(|l| l.split(',').filter_map(|v| v.parse().ok()).collect()).collect();
+        let column = |c: usize| rows.iter().filter(|r| r.len() == 6).map(|r| (r[1], r[c])).collect::<Vec<_>>();
+        let axes = Axes {
+            title: "Sticky aggregation: clusters and their weight-average size".into(),
+            x_label: "time (s)".into(),
+            y_label: "clusters; weight-average size (spheres)".into(),
+            log_x: false,
+            log_y: true,
+        };
+        let series = [
+            Series::new("clusters", column(2), Style::Line),
+            Series::new("weight-average size", column(5), Style::Dashed),
+        ];
+        if let Err(e) = xy_chart(&self.png, &axes, &series) {
+            eprintln!("warning: cluster plot failed: {e}");
         }
         Ok(())
     }
