@@ -121,26 +121,31 @@ fn resume_refuses_another_scene() {
     assert!(!o.status.success() && err.contains("different scene"), "{err}");
 }
 
+/// Runs `scene` with `sets` uninterrupted and killed after its first checkpoint then resumed, and returns
+/// both runs' outputs (`None` if the run finished before the kill landed).
+fn killed_and_resumed(scene: &str, sets: &[&str], name: &str) -> Option<(Vec<String>, Vec<String>)> {
+    let reference = tmp(&format!("{name}-reference"));
+    let o = dhd().args(args_for(scene, sets, &reference)).output().expect("run");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let killed = tmp(&format!("{name}-killed"));
+    let o = start_and_stop_args(args_for(scene, sets, &killed), &killed, |c| c.kill().expect("SIGKILL"));
+    if o.status.success() {
+        return None; // finished before the signal arrived: nothing to test on this machine
+    }
+    let mut args = args_for(scene, sets, &killed);
+    args.push("--resume".into());
+    let o = dhd().args(&args).output().expect("resume");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    Some((outputs(&killed), outputs(&reference)))
+}
+
 /// A rigid body resumes bit for bit: its centre and orientation are in the checkpoint, not only its members'
 /// positions (`bodies.csv` compared too).
 #[test]
 fn killed_and_resumed_body_run_is_bit_identical() {
     let sets =
         ["--set", "integrator.steps=40000", "--set", "output.every=500", "--set", "output.checkpoint_every=2000"];
-    let scene = "configs/settling_rigid_trimer.toml";
-    let reference = tmp("body-reference");
-    let o = dhd().args(args_for(scene, &sets, &reference)).output().expect("run");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let killed = tmp("body-killed");
-    let o = start_and_stop_args(args_for(scene, &sets, &killed), &killed, |c| c.kill().expect("SIGKILL"));
-    if o.status.success() {
-        return; // finished before the signal arrived: nothing to test on this machine
-    }
-    let mut args = args_for(scene, &sets, &killed);
-    args.push("--resume".into());
-    let o = dhd().args(&args).output().expect("resume");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let (a, b) = (outputs(&killed), outputs(&reference));
+    let Some((a, b)) = killed_and_resumed("configs/settling_rigid_trimer.toml", &sets, "body") else { return };
     assert_eq!(a.len(), 3, "trajectory, observables and bodies");
     same(&a, &b);
 }
@@ -150,20 +155,7 @@ fn killed_and_resumed_body_run_is_bit_identical() {
 #[test]
 fn killed_and_resumed_sticky_run_is_bit_identical() {
     let sets = ["--set", "integrator.steps=3000", "--set", "output.every=100", "--set", "output.checkpoint_every=1000"];
-    let scene = "configs/sticky_colloids.toml";
-    let reference = tmp("sticky-reference");
-    let o = dhd().args(args_for(scene, &sets, &reference)).output().expect("run");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let killed = tmp("sticky-killed");
-    let o = start_and_stop_args(args_for(scene, &sets, &killed), &killed, |c| c.kill().expect("SIGKILL"));
-    if o.status.success() {
-        return; // finished before the signal arrived: nothing to test on this machine
-    }
-    let mut args = args_for(scene, &sets, &killed);
-    args.push("--resume".into());
-    let o = dhd().args(&args).output().expect("resume");
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let (a, b) = (outputs(&killed), outputs(&reference));
+    let Some((a, b)) = killed_and_resumed("configs/sticky_colloids.toml", &sets, "sticky") else { return };
     assert_eq!(a.len(), 5, "trajectory, observables, bodies, events and clusters");
     assert!(b[3].lines().count() > 5, "merges happened");
     same(&a, &b);
