@@ -110,6 +110,9 @@ pub struct RandomFiniteDifference {
     w: Vec<f64>,
     pw: Vec<f64>,
     mw: Vec<f64>,
+    /// Per block of six degrees of freedom: whether the mobility depends on its rotation (a rigid body,
+    /// whose `K` turns with it; a sphere's friction does not depend on its orientation).
+    turns: Vec<bool>,
 }
 
 impl RandomFiniteDifference {
@@ -122,6 +125,7 @@ impl RandomFiniteDifference {
             w: vec![0.0; n],
             pw: vec![0.0; n],
             mw: vec![0.0; n],
+            turns: (0..n / 6).map(|k| system.kinematics.bodies().any(|(o, _)| o == 6 * k)).collect(),
         }
     }
 
@@ -140,9 +144,13 @@ impl RandomFiniteDifference {
         out: &mut [f64],
     ) -> Result<(), SchemeError> {
         noise.fill_normal(&mut self.w);
-        for block in self.w.chunks_mut(6) {
-            // M does not depend on orientations: rotational components of W would only add variance
-            block[3..].fill(0.0);
+        for (block, turns) in self.w.chunks_mut(6).zip(&self.turns) {
+            // a sphere's M does not depend on its orientation: its rotational components of W would only
+            // add variance; a body's does (the drift of an asymmetric body is the axial vector of its
+            // coupling's antisymmetric part)
+            if !turns {
+                block[3..].fill(0.0);
+            }
         }
         pair(&self.w, &mut self.pw);
         out.fill(0.0);
