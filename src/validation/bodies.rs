@@ -300,9 +300,7 @@ fn equipartition(effort: Effort, rep: &mut Report) {
         }
         let s = &sim.system.state;
         for (k, (_, body)) in sim.system.kinematics.bodies().enumerate() {
-            let i = body.members[0];
-            let w = s.angular(i);
-            let u = s.translational(i) - w.cross(&body.arm(0));
+            let (u, w) = body.velocity(s);
             trans[k] += 0.5 * body.mass() * u.norm_squared() / (1.5 * kt);
             rot[k] += 0.5 * w.dot(&(body.inertia() * w)) / (1.5 * kt);
         }

@@ -112,6 +112,14 @@ impl RigidBody {
         self.axes() * self.offsets[k]
     }
 
+    /// The body's lab-frame velocity `(U_b, W_b)` from its members' in `state` (its first member's:
+    /// `W_b = W_i`, `U_b = U_i - W_b x r_i`).
+    pub fn velocity(&self, state: &crate::system::State) -> (Vector3<f64>, Vector3<f64>) {
+        let i = self.members[0];
+        let w = state.angular(i);
+        (state.translational(i) - w.cross(&self.arm(0)), w)
+    }
+
     /// Places the members (`positions` of every sphere) at `X_b + Q s_i`.
     pub fn place(&self, positions: &mut [Vector3<f64>]) {
         for (k, &i) in self.members.iter().enumerate() {
@@ -121,24 +129,26 @@ impl RigidBody {
 
     /// `(F_b, Q^T T_b) = K^T q` from the generalised forces of every sphere (6N, `(F_i, T_i)` per sphere).
     pub fn gather(&self, sphere: &[f64]) -> Vector6<f64> {
+        let q = self.axes();
         let (mut force, mut torque) = (Vector3::zeros(), Vector3::zeros());
-        for (k, &i) in self.members.iter().enumerate() {
+        for (&i, s) in self.members.iter().zip(&self.offsets) {
             let f = Vector3::from_column_slice(&sphere[6 * i..6 * i + 3]);
             let t = Vector3::from_column_slice(&sphere[6 * i + 3..6 * i + 6]);
             force += f;
-            torque += t + self.arm(k).cross(&f);
+            torque += t + (q * s).cross(&f);
         }
-        let t = self.axes().transpose() * torque;
+        let t = q.transpose() * torque;
         Vector6::new(force.x, force.y, force.z, t.x, t.y, t.z)
     }
 
     /// `u = K V`: the members' velocities (their rows of the 6N `sphere`) for body velocity
     /// `V = (U_b, Q^T W_b)`.
     pub fn spread(&self, v: &Vector6<f64>, sphere: &mut [f64]) {
+        let q = self.axes();
         let u = v.fixed_rows::<3>(0).into_owned();
-        let w = self.axes() * v.fixed_rows::<3>(3);
-        for (k, &i) in self.members.iter().enumerate() {
-            sphere[6 * i..6 * i + 3].copy_from_slice((u + w.cross(&self.arm(k))).as_slice());
+        let w = q * v.fixed_rows::<3>(3);
+        for (&i, s) in self.members.iter().zip(&self.offsets) {
+            sphere[6 * i..6 * i + 3].copy_from_slice((u + w.cross(&(q * s))).as_slice());
             sphere[6 * i + 3..6 * i + 6].copy_from_slice(w.as_slice());
         }
     }
@@ -160,7 +170,7 @@ impl RigidBody {
     pub fn kinematic_block(&self, k: usize) -> Matrix6<f64> {
         let q = self.axes();
         let mut b = Matrix6::identity();
-        b.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-cross_matrix(&self.arm(k)) * q));
+        b.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-cross_matrix(&(q * self.offsets[k])) * q));
         b.fixed_view_mut::<3, 3>(3, 3).copy_from(&q);
         b
     }

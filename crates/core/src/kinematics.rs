@@ -151,9 +151,7 @@ impl Kinematics {
     pub fn velocity_of(&self, state: &State, dof: &mut [f64]) {
         self.gather_free(&state.velocity, dof);
         for (o, body) in &self.bodies {
-            let i = body.members[0];
-            let w = state.angular(i);
-            let u = state.translational(i) - w.cross(&body.arm(0));
+            let (u, w) = body.velocity(state);
             let w = body.to_body(&w);
             dof[*o..o + 6].copy_from_slice(&[u.x, u.y, u.z, w.x, w.y, w.z]);
         }

@@ -173,9 +173,7 @@ impl System {
             er += 0.5 * p.inertia() * w.norm_squared();
         }
         for (_, body) in self.kinematics.bodies() {
-            let i = body.members[0];
-            let mut w = self.state.angular(i);
-            let mut u = self.state.translational(i) - w.cross(&body.arm(0));
+            let (mut u, mut w) = body.velocity(&self.state);
             if !still {
                 u -= self.flow.velocity(&body.centre);
                 w -= self.flow.angular_velocity(&body.centre);

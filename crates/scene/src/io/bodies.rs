@@ -31,9 +31,7 @@ impl BodiesWriter {
         let s = &system.state;
         let mut b = String::new();
         for (k, (_, body)) in system.kinematics.bodies().enumerate() {
-            let i = body.members[0];
-            let w = s.angular(i);
-            let v = s.translational(i) - w.cross(&body.arm(0));
+            let (v, w) = body.velocity(s);
             let (x, q) = (body.centre, body.orientation.quaternion());
             b.push_str(&format!(
                 "{},{:e},{k},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}\n",
