@@ -36,6 +36,21 @@ impl Checkpointer {
             // the bodies as they were (sticky merges may have changed them since the start)
             let kin = &sim.system.kinematics;
             let fixed: Vec<bool> = (0..sim.system.len()).map(|i| kin.is_fixed(i)).collect();
+            // a damaged or edited checkpoint must not panic: every member a moving sphere, in one body
+            let mut seen = vec![false; fixed.len()];
+            for b in &ck.bodies {
+                let ok = !b.members.is_empty()
+                    && b.offsets.len() == b.members.len()
+                    && b.members.iter().all(|&i| i < seen.len() && !fixed[i] && !std::mem::replace(&mut seen[i], true));
+                if !ok {
+                    return Err(RunError::Resume(format!(
+                        "{}: a body's members {:?} are not moving spheres of this scene, each in one body; the \
+                         checkpoint is damaged: run again without --resume",
+                        path.display(),
+                        b.members
+                    )));
+                }
+            }
             let bodies = ck.bodies.iter().map(|b| b.body()).collect();
             sim.system.kinematics = std::sync::Arc::new(crate::kinematics::Kinematics::with_bodies(&fixed, bodies));
             sim.rebuild();
