@@ -168,6 +168,15 @@ fn cmd_chart(out: &Path, quick: bool) -> Result<(), String> {
             p.cluster, p.model, p.velocity, p.error, p.cost
         );
     }
+    eprintln!("chart: distance joints ...");
+    let joints = dhd::chart::joints::run();
+    files.extend(dhd::chart::joints::write(&joints, out)?);
+    for p in &joints {
+        println!(
+            "{:6} {:14} {:14} dt/tau = {:7.0e}  settling velocity error {:9.2e}  cost {:9.2e} s/s  {}",
+            p.solver, p.model, p.scheme, p.ratio, p.error, p.cost, p.status
+        );
+    }
     eprintln!("wrote {} in {}", files.join(", "), out.display());
     Ok(())
 }

@@ -179,7 +179,7 @@ fn check_reports_plan_and_bad_scenes_exit_non_zero() {
     let (ok, out, _) = run(&["check", "configs/settling_doublet.toml"]);
     assert!(ok && out.contains("ok") && out.contains("no Brownian force"), "{out}");
     let (ok, out, _) = run(&["check", "configs/settling_rigid_trimer.toml"]);
-    assert!(ok && out.contains("1 rigid body (6 degrees of freedom") && out.contains("trimer: 3 spheres"), "{out}");
+    assert!(ok && out.contains("1 body (6 degrees of freedom") && out.contains("trimer (rigid): 3 spheres"), "{out}");
     let text = std::fs::read_to_string("configs/settling_doublet.toml").expect("scene").replacen(
         "radius = 1.0e-5",
         "radius = -1.0e-5",

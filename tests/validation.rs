@@ -104,3 +104,8 @@ fn pair_equilibrium() {
 fn rigid_bodies() {
     case("rigid_bodies");
 }
+
+#[test]
+fn distance_joints() {
+    case("distance_joints");
+}

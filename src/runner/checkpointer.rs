@@ -41,6 +41,7 @@ impl Checkpointer {
             for b in &ck.bodies {
                 let ok = !b.members.is_empty()
                     && b.offsets.len() == b.members.len()
+                    && (b.joint == "rigid" || b.joint == "distance")
                     && b.members.iter().all(|&i| i < seen.len() && !fixed[i] && !std::mem::replace(&mut seen[i], true));
                 if !ok {
                     return Err(RunError::Resume(format!(

@@ -4,6 +4,7 @@
 mod checkpointer;
 pub mod outputs;
 mod plan;
+mod snapshots;
 
 pub use checkpointer::Checkpointer;
 pub use plan::{available_memory, check_memory, matrix_bytes, plan};

@@ -1,6 +1,8 @@
 //! The outputs a scene asks for (`output.format`, docs/outputs.md), opened fresh or resumed, and the
-//! force-network figure drawn at the end of a run with contacts.
+//! figures drawn at the end of a run: the force network of a run with contacts, the clusters of sticky
+//! aggregation and the member snapshots of a small body ([`super::snapshots`]).
 
+use super::snapshots::{MemberPlot, MAX_MEMBERS};
 use super::RunError;
 use crate::contact::{Contact, ContactRecord};
 use crate::io::bodies::BodiesWriter;
@@ -104,6 +106,15 @@ pub fn open(
     let _ = resolved;
     if sim.force::<Contact>().is_some() {
         outputs.push(Box::new(ForceNetwork::new(path("force_network.png"), scene.output.network_time)));
+    }
+    let small_body = sim.system.kinematics.bodies().next().is_some_and(|(_, b)| b.members.len() <= MAX_MEMBERS);
+    if wants("xyz") && small_body {
+        outputs.push(Box::new(MemberPlot {
+            xyz: path("trajectory.xyz"),
+            png: path("members.png"),
+            masses: sim.system.particles.iter().map(|p| p.mass()).collect(),
+            gravity: sim.system.gravity,
+        }));
     }
     Ok(outputs)
 }

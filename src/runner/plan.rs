@@ -15,15 +15,20 @@ pub fn plan(scene: &Scene) -> Vec<String> {
     if !scene.bodies.is_empty() {
         let system = scene.system();
         let mut line = format!(
-            "{} rigid bod{} ({} degrees of freedom in all; members do not contact each other; bodies.csv):",
+            "{} bod{} ({} degrees of freedom in all; members do not contact each other; bodies.csv):",
             scene.bodies.len(),
             if scene.bodies.len() == 1 { "y" } else { "ies" },
             system.kinematics.dofs()
         );
-        for ((name, _), (_, body)) in scene.bodies.iter().zip(system.kinematics.bodies()).take(5) {
+        let framed = scene.bodies.iter().filter(|(_, b)| b.joint_solver != "seed");
+        for ((name, _), (_, body)) in framed.zip(system.kinematics.bodies()).take(5) {
             let j = body.moments();
+            let (joint, frame) = match body.joint() {
+                crate::body::Joint::Rigid => ("rigid", "principal moments"),
+                crate::body::Joint::Distance => ("distance joint, members spin freely", "frame's orbital moments"),
+            };
             line.push_str(&format!(
-                " {name}: {} spheres, mass {:.3e} kg, principal moments ({:.3e}, {:.3e}, {:.3e}) kg m^2;",
+                " {name} ({joint}): {} spheres, mass {:.3e} kg, {frame} ({:.3e}, {:.3e}, {:.3e}) kg m^2;",
                 body.members.len(),
                 body.mass(),
                 j.x,
@@ -35,6 +40,16 @@ pub fn plan(scene: &Scene) -> Vec<String> {
             line.push_str(" ...");
         }
         p.push(line);
+        let seed: Vec<&str> =
+            scene.bodies.iter().filter(|(_, b)| b.joint_solver == "seed").map(|(n, _)| n.as_str()).collect();
+        if !seed.is_empty() {
+            p.push(format!(
+                "joint_solver = \"seed\" ({}): members are free spheres whose distances the seed's HydroRattle \
+                 restores after every sub-step, its impulses weighted by mass alone: right for dt << tau, wrong \
+                 beyond (dhd chart, joints.png); not in bodies.csv",
+                seed.join(", ")
+            ));
+        }
     }
     if sticky(scene) {
         p.push(

@@ -20,22 +20,36 @@ use nalgebra::{DMatrix, DVector, Vector3};
 use std::f64::consts::PI;
 use std::path::Path;
 
-const A: f64 = 1e-5;
-const MU: f64 = 1e-3;
-const RHO: f64 = 2500.0;
-const G: f64 = 9.81;
-const ROUGHNESS: f64 = 1e-3;
+pub(super) const A: f64 = 1e-5;
+pub(super) const MU: f64 = 1e-3;
+pub(super) const RHO: f64 = 2500.0;
+pub(super) const G: f64 = 9.81;
+pub(super) const ROUGHNESS: f64 = 1e-3;
 
 /// The body velocity `(U_b, W_b)` of a settling rigid doublet with centre distance `r` (radii) along
 /// `axis`, with torque `torque` (N m) on each member, after one long step: the mean of its members'
 /// velocities and their common angular velocity (the step has turned the body, so the members' own
 /// velocities are those of its new orientation).
 fn program(model: &str, r: f64, axis: Vector3<f64>, torque: Vector3<f64>) -> DVector<f64> {
-    let tau = 2.0 * RHO * A * A / (9.0 * MU);
-    let x1 = axis.normalize() * r * A;
-    let member = |x: Vector3<f64>| {
+    let s = doublet_step(model, "rigid", [A, A], axis.normalize() * r * A, torque);
+    let (u, w) = ((s.translational(0) + s.translational(1)) / 2.0, s.angular(0));
+    DVector::from_column_slice(&[u.x, u.y, u.z, w.x, w.y, w.z])
+}
+
+/// The state after one drag-implicit step of `1e8 tau` from rest (the overdamped velocities to
+/// `O(tau / dt)`) of a doublet body with `joint` of spheres of `radii` (density `RHO`, settling), the
+/// second at `offset` from the first, with torque `torque` (N m) on each member.
+pub(super) fn doublet_step(
+    model: &str,
+    joint: &str,
+    radii: [f64; 2],
+    offset: Vector3<f64>,
+    torque: Vector3<f64>,
+) -> crate::system::State {
+    let tau = 2.0 * RHO * radii[0] * radii[0] / (9.0 * MU);
+    let member = |x: Vector3<f64>, a: f64| {
         format!(
-            "[[particles]]\nposition = [{:e}, {:e}, {:e}]\nradius = {A:e}\ndensity = {RHO}\nbody = \"doublet\"\n\
+            "[[particles]]\nposition = [{:e}, {:e}, {:e}]\nradius = {a:e}\ndensity = {RHO}\nbody = \"doublet\"\n\
              torque = [{:e}, {:e}, {:e}]\n",
             x.x, x.y, x.z, torque.x, torque.y, torque.z
         )
@@ -43,16 +57,14 @@ fn program(model: &str, r: f64, axis: Vector3<f64>, torque: Vector3<f64>) -> DVe
     let text = format!(
         "[fluid]\nviscosity = {MU:e}\ndensity = 1000.0\n[gravity]\nacceleration = [0.0, 0.0, -{G}]\n\
          [hydrodynamics]\nmodel = \"{model}\"\nroughness = {ROUGHNESS:e}\n[integrator]\nscheme = \"drag-implicit\"\n\
-         dt = {:e}\nsteps = 1\n[bodies.doublet]\njoint = \"rigid\"\n{}{}",
+         dt = {:e}\nsteps = 1\n[bodies.doublet]\njoint = \"{joint}\"\n{}{}",
         1e8 * tau,
-        member(Vector3::zeros()),
-        member(x1)
+        member(Vector3::zeros(), radii[0]),
+        member(offset, radii[1])
     );
-    let mut sim = Scene::parse(&text, "validation/rigid_doublet", &[]).expect("doublet scene").simulation();
+    let mut sim = Scene::parse(&text, "validation/doublet", &[]).expect("doublet scene").simulation();
     sim.step().expect("doublet step");
-    let s = &sim.system.state;
-    let (u, w) = ((s.translational(0) + s.translational(1)) / 2.0, s.angular(0));
-    DVector::from_column_slice(&[u.x, u.y, u.z, w.x, w.y, w.z])
+    sim.system.state
 }
 
 /// `(K^T R K)^-1 K^T q` with the exact pair resistance at the program's regularised gap.
@@ -157,7 +169,7 @@ pub fn rigid_bodies(effort: Effort, _out: Option<&Path>) -> Report {
     let mut rep = Report::new("rigid_bodies");
     doublet(&mut rep);
     free_body(&mut rep);
-    equipartition(effort, &mut rep);
+    equipartition(effort, &mut rep, "rigid");
     diffusion(effort, &mut rep);
     rep
 }
@@ -262,11 +274,11 @@ fn free_body(rep: &mut Report) {
     ));
 }
 
-/// Sixteen Brownian rigid trimers of unequal spheres (free-draining: the bodies are independent, each with
-/// the friction `K^T R K` of its members' Stokes drags), exponential scheme (exact for a constant friction)
-/// at dt = tau / 10: body kinetic energies against `3 kT / 2`, standard errors from the spread of the
-/// bodies' time averages.
-fn equipartition(effort: Effort, rep: &mut Report) {
+/// Sixteen Brownian trimers of unequal spheres held by `joint` (free-draining: the bodies are independent,
+/// each with the friction `K^T R K` of its members' Stokes drags), exponential scheme (exact for a constant
+/// friction) at dt = tau / 10: body kinetic energies against `3 kT / 2` (and, for a distance joint, the
+/// members' spins each), standard errors from the spread of the bodies' time averages.
+pub(super) fn equipartition(effort: Effort, rep: &mut Report, joint: &str) {
     let a = 1e-6;
     let bodies = 16;
     let steps: u64 = if effort == Effort::Quick { 4000 } else { 40000 };
@@ -276,7 +288,7 @@ fn equipartition(effort: Effort, rep: &mut Report) {
     );
     for b in 0..bodies {
         let x = Vector3::new((b % 4) as f64, (b / 4) as f64, 0.0) * 20.0 * a;
-        text.push_str(&format!("[bodies.b{b:02}]\n"));
+        text.push_str(&format!("[bodies.b{b:02}]\njoint = \"{joint}\"\n"));
         for (d, r) in [(Vector3::zeros(), 1.0), (Vector3::new(2.6, 0.0, 0.0), 1.5), (Vector3::new(0.2, 2.1, 0.4), 0.8)]
         {
             let p = x + d * a;
@@ -291,7 +303,7 @@ fn equipartition(effort: Effort, rep: &mut Report) {
     }
     let mut sim = Scene::parse(&text, "validation/brownian_bodies", &[]).expect("brownian bodies").simulation();
     let kt = K_B * 300.0;
-    let (mut trans, mut rot) = (vec![0.0; bodies], vec![0.0; bodies]);
+    let (mut trans, mut rot, mut spin) = (vec![0.0; bodies], vec![0.0; bodies], vec![0.0; bodies]);
     let burn = steps / 10;
     for step in 0..steps {
         sim.step().expect("brownian body step");
@@ -303,15 +315,24 @@ fn equipartition(effort: Effort, rep: &mut Report) {
             let (u, w) = body.velocity(s);
             trans[k] += 0.5 * body.mass() * u.norm_squared() / (1.5 * kt);
             rot[k] += 0.5 * w.dot(&(body.inertia() * w)) / (1.5 * kt);
+            if body.joint() == crate::body::Joint::Distance {
+                let p = &sim.system.particles;
+                let e: f64 = body.members.iter().map(|&i| 0.5 * p[i].inertia() * s.angular(i).norm_squared()).sum();
+                spin[k] += e / (1.5 * kt * body.members.len() as f64);
+            }
         }
     }
     let n = (steps - burn) as f64;
-    for (name, v) in [("translational", &mut trans), ("rotational", &mut rot)] {
+    let mut parts = vec![("translational", &mut trans), ("rotational", &mut rot)];
+    if joint == "distance" {
+        parts.push(("member spin (mean of the members')", &mut spin));
+    }
+    for (name, v) in parts {
         v.iter_mut().for_each(|x| *x /= n);
         let (mean, se) = mean_se(v);
         rep.checks.push(Check::new(
             format!(
-                "Brownian rigid trimers: body {name} kinetic energy / (3 kT / 2) ({bodies} bodies x {} steps)",
+                "Brownian {joint} trimers: {name} kinetic energy / (3 kT / 2) ({bodies} bodies x {} steps)",
                 steps - burn
             ),
             1.0,

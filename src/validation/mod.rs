@@ -10,6 +10,7 @@ mod coupled;
 mod drag;
 mod equilibrium;
 mod fractal;
+mod joints;
 mod nearfield;
 mod ou;
 mod pair;
@@ -94,7 +95,7 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 19] = [
+pub const CASES: [(&str, &str, CaseFn); 20] = [
     (
         "stokes_drag",
         "terminal velocity, angular velocity and settling of one sphere; discrete relaxation",
@@ -177,6 +178,11 @@ pub const CASES: [(&str, &str, CaseFn); 19] = [
         "rigid_bodies",
         "rigid bodies: a doublet against the exact pair projected and Stimson-Jeffery, a free body in vacuum, Brownian equipartition",
         bodies::rigid_bodies,
+    ),
+    (
+        "distance_joints",
+        "distance joints: an unequal doublet against the constrained pair's saddle point, the joint over long Brownian runs, equipartition with spins",
+        joints::distance_joints,
     ),
 ];
 

@@ -5,17 +5,15 @@
 //!
 //! A sphere is free (its own six degrees of freedom, `K` the identity on its block), fixed (none: it stays
 //! where it is, but takes part in hydrodynamics and contact, e.g. a collector grain or an obstacle), or a
-//! member of a rigid body ([`RigidBody`]: six degrees of freedom shared by its members, rows of `K` of the
-//! form `U_b + W_b x r_i`). The kinematics owns the bodies, because their orientation is part of `K`; the
+//! member of a body ([`Body`]: the degrees of freedom of its frame shared by its members, rows of `K` of the
+//! form `U_b + W_b x r_i`, and for a distance joint each member's own spin). The kinematics owns the
+//! bodies, because their orientation is part of `K`; the
 //! schemes see only the degrees of freedom, and the configuration moves through [`Kinematics::advance`]
 //! and [`Kinematics::displace`].
 
-use crate::body::RigidBody;
+use crate::body::{Body, DofBlock, Joint};
 use crate::system::State;
-use nalgebra::{Matrix6, UnitQuaternion, Vector3, Vector6};
-
-/// A block of six degrees of freedom: its offset, and the spheres it moves with their blocks of `K`.
-type DofBlock = (usize, Vec<(usize, Matrix6<f64>)>);
+use nalgebra::{Matrix6, UnitQuaternion, Vector3};
 
 /// What moves a sphere.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -28,13 +26,13 @@ enum Role {
 }
 
 /// The map between degrees of freedom and sphere velocities. Generalised vectors of the degrees of freedom
-/// follow the spheres: six components for each free sphere and for each body (at its first member), in
-/// the order of the spheres.
+/// follow the spheres: six components for each free sphere and [`Body::width`] for each body (at its
+/// first member), in the order of the spheres.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Kinematics {
     role: Vec<Role>,
-    /// The bodies and the offsets of their six components.
-    bodies: Vec<(usize, RigidBody)>,
+    /// The bodies and the offsets of their components.
+    bodies: Vec<(usize, Body)>,
     dofs: usize,
 }
 
@@ -49,9 +47,9 @@ impl Kinematics {
         Self::with_bodies(fixed, Vec::new())
     }
 
-    /// Fixed spheres, rigid bodies (whose members must be neither fixed nor in another body) and free
-    /// spheres (the rest).
-    pub fn with_bodies(fixed: &[bool], bodies: Vec<RigidBody>) -> Self {
+    /// Fixed spheres, bodies (whose members must be neither fixed nor in another body) and free spheres
+    /// (the rest).
+    pub fn with_bodies(fixed: &[bool], bodies: Vec<Body>) -> Self {
         let mut role: Vec<Role> = fixed.iter().map(|&f| if f { Role::Fixed } else { Role::Free(0) }).collect();
         for (b, body) in bodies.iter().enumerate() {
             for &i in &body.members {
@@ -69,7 +67,7 @@ impl Kinematics {
                 }
                 Role::Member(b) if offsets[*b].is_none() => {
                     offsets[*b] = Some(dofs);
-                    dofs += 6;
+                    dofs += bodies[*b].width();
                 }
                 _ => {}
             }
@@ -100,8 +98,8 @@ impl Kinematics {
         }
     }
 
-    /// The rigid bodies, with the offsets of their six components.
-    pub fn bodies(&self) -> impl Iterator<Item = (usize, &RigidBody)> + '_ {
+    /// The bodies, with the offsets of their components.
+    pub fn bodies(&self) -> impl Iterator<Item = (usize, &Body)> + '_ {
         self.bodies.iter().map(|(o, b)| (*o, b))
     }
 
@@ -127,7 +125,7 @@ impl Kinematics {
             dof[o..o + 6].copy_from_slice(&sphere[6 * i..6 * i + 6]);
         }
         for (o, body) in &self.bodies {
-            dof[*o..o + 6].copy_from_slice(body.gather(sphere).as_slice());
+            body.gather(sphere, &mut dof[*o..o + body.width()]);
         }
     }
 
@@ -142,19 +140,30 @@ impl Kinematics {
             sphere[6 * i..6 * i + 6].copy_from_slice(&dof[o..o + 6]);
         }
         for (o, body) in &self.bodies {
-            body.spread(&Vector6::from_column_slice(&dof[*o..o + 6]), sphere);
+            body.spread(&dof[*o..o + body.width()], sphere);
         }
     }
 
-    /// The generalised velocity of the state (`U` with `K U = u`): a body's from its first member,
-    /// `W_b = W_i`, `U_b = U_i - W_b x r_i`.
+    /// The generalised velocity of the state (`U` with `K U = u`; a body's by [`Body::velocity_of`]).
     pub fn velocity_of(&self, state: &State, dof: &mut [f64]) {
         self.gather_free(&state.velocity, dof);
         for (o, body) in &self.bodies {
-            let (u, w) = body.velocity(state);
-            let w = body.to_body(&w);
-            dof[*o..o + 6].copy_from_slice(&[u.x, u.y, u.z, w.x, w.y, w.z]);
+            body.velocity_of(state, &mut dof[*o..o + body.width()]);
         }
+    }
+
+    /// Per degree of freedom, whether the mobility depends on it: translations, and a body frame's
+    /// rotations (its `K` turns with it); not the rotation of a sphere, free or spinning in a distance
+    /// joint (a sphere's friction does not depend on its orientation).
+    pub fn moves_mobility(&self) -> Vec<bool> {
+        let mut out = vec![true; self.dofs];
+        for (_, o) in self.free_spheres() {
+            out[o + 3..o + 6].fill(false);
+        }
+        for (o, body) in &self.bodies {
+            out[o + body.frame_width()..o + body.width()].fill(false);
+        }
+        out
     }
 
     /// The free spheres' rows of a sphere vector (a selection, `K^T` restricted to them).
@@ -174,7 +183,10 @@ impl Kinematics {
         if let Some((i, o)) = self.free_spheres().find(|&(_, o)| (o..o + 6).contains(&dof)) {
             return 6 * i + dof - o;
         }
-        self.bodies.iter().find(|(o, _)| (*o..o + 6).contains(&dof)).map_or(dof, |(o, b)| 6 * b.members[0] + dof - o)
+        self.bodies
+            .iter()
+            .find(|(o, b)| (*o..o + b.width()).contains(&dof))
+            .map_or(dof, |(o, b)| 6 * b.members[0] + (dof - o).min(5))
     }
 
     /// `K^T R K` (lower triangle into `out`, `dofs` square) of the sphere resistance whose lower triangle is
@@ -182,24 +194,25 @@ impl Kinematics {
     pub fn project_lower(&self, r: faer::MatRef<'_, f64>, mut out: faer::MatMut<'_, f64>) {
         let sym = |i: usize, j: usize| if i >= j { r[(i, j)] } else { r[(j, i)] };
         // each block of degrees of freedom: its offset and the spheres it moves with their K blocks
-        let mut blocks: Vec<DofBlock> = self.free_spheres().map(|(i, o)| (o, vec![(i, Matrix6::identity())])).collect();
+        let mut blocks: Vec<DofBlock> = self
+            .free_spheres()
+            .map(|(i, o)| DofBlock { offset: o, width: 6, spheres: vec![(i, Matrix6::identity())] })
+            .collect();
         for (o, body) in &self.bodies {
-            blocks.push((*o, body.members.iter().enumerate().map(|(k, &i)| (i, body.kinematic_block(k))).collect()));
+            blocks.extend(body.blocks(*o));
         }
-        for (oa, a) in &blocks {
-            for (ob, b) in blocks.iter().filter(|(ob, _)| ob <= oa) {
+        for a in &blocks {
+            for b in blocks.iter().filter(|b| b.offset <= a.offset) {
                 let mut block = Matrix6::<f64>::zeros();
-                for (i, ki) in a {
-                    for (j, kj) in b {
+                for (i, ki) in &a.spheres {
+                    for (j, kj) in &b.spheres {
                         let rij = Matrix6::from_fn(|p, q| sym(6 * i + p, 6 * j + q));
                         block += ki.transpose() * rij * kj;
                     }
                 }
-                for p in 0..6 {
-                    for q in 0..6 {
-                        if oa + p >= ob + q {
-                            out[(oa + p, ob + q)] = block[(p, q)];
-                        }
+                for p in 0..a.width {
+                    for q in (0..b.width).filter(|q| a.offset + p >= b.offset + q) {
+                        out[(a.offset + p, b.offset + q)] = block[(p, q)];
                     }
                 }
             }
@@ -207,9 +220,10 @@ impl Kinematics {
     }
 
     /// Sets the velocities from the generalised velocities `u` and moves the configuration over `dt`
-    /// with them (§1): free spheres by `x' = x + U dt`, `q' = exp(W dt) q`; bodies by
-    /// [`RigidBody::advance`] with their angular momentum `L = J W` held, their members placed from the
-    /// body frame and turned with it, and their angular velocity taken at the new orientation.
+    /// with them (§1): free spheres by `x' = x + U dt`, `q' = exp(W dt) q`; body frames by
+    /// [`Body::advance`] with their angular momentum `L = J W` held, their members placed from the
+    /// body frame and turned with it (rigid) or by their own spin (distance), and the frame's angular
+    /// velocity taken at the new orientation.
     pub fn advance(&mut self, state: &mut State, u: &[f64], dt: f64) {
         self.spread(u, &mut state.velocity);
         for (i, r) in self.role.iter().enumerate() {
@@ -219,24 +233,30 @@ impl Kinematics {
                 state.orientations[i] = UnitQuaternion::from_scaled_axis(w * dt) * state.orientations[i];
             }
         }
+        let mut v = Vec::new();
         for (o, body) in &mut self.bodies {
-            let v = &u[*o..*o + 6];
-            let w = body.to_lab(&Vector3::new(v[3], v[4], v[5]));
+            v.clear();
+            v.extend_from_slice(&u[*o..*o + body.width()]);
+            let (centre, w) = body.frame_motion(&v);
             let l = body.inertia() * w;
             let before = body.orientation;
-            let w = body.advance(&Vector3::new(v[0], v[1], v[2]), &l, dt);
+            let w = body.advance(&centre, &l, dt);
+            let w = body.to_body(&w);
             let turn = body.orientation * before.inverse();
             body.place(&mut state.positions);
-            let w = body.to_body(&w);
-            body.spread(&Vector6::new(v[0], v[1], v[2], w.x, w.y, w.z), &mut state.velocity);
+            v[3..body.frame_width()].copy_from_slice(&w.as_slice()[..body.turning()]);
+            body.spread(&v, &mut state.velocity);
             for &i in &body.members {
-                state.orientations[i] = turn * state.orientations[i];
+                state.orientations[i] = match body.joint() {
+                    Joint::Rigid => turn,
+                    Joint::Distance => UnitQuaternion::from_scaled_axis(state.angular(i) * dt),
+                } * state.orientations[i];
             }
         }
     }
 
     /// Moves the configuration by the generalised displacement `d`: translations and rotation vectors (a
-    /// body's in its frame), `x' = x + d`, `q' = exp(theta) q`.
+    /// body frame's on its axes), `x' = x + d`, `q' = exp(theta) q`.
     pub fn displace(&mut self, state: &mut State, d: &[f64]) {
         for (i, o) in self.free_spheres().collect::<Vec<_>>() {
             state.positions[i] += Vector3::from_column_slice(&d[o..o + 3]);
@@ -244,12 +264,16 @@ impl Kinematics {
             state.orientations[i] = UnitQuaternion::from_scaled_axis(th) * state.orientations[i];
         }
         for (o, body) in &mut self.bodies {
-            let theta = body.to_lab(&Vector3::from_column_slice(&d[*o + 3..*o + 6]));
-            body.displace(&Vector3::from_column_slice(&d[*o..*o + 3]), &theta);
+            let d = &d[*o..*o + body.width()];
+            let (shift, theta) = body.frame_motion(d);
+            body.displace(&shift, &theta);
             body.place(&mut state.positions);
-            let turn = UnitQuaternion::from_scaled_axis(theta);
-            for &i in &body.members {
-                state.orientations[i] = turn * state.orientations[i];
+            for (k, &i) in body.members.iter().enumerate() {
+                let theta = match body.joint() {
+                    Joint::Rigid => theta,
+                    Joint::Distance => Vector3::from_column_slice(&d[body.frame_width() + 3 * k..][..3]),
+                };
+                state.orientations[i] = UnitQuaternion::from_scaled_axis(theta) * state.orientations[i];
             }
         }
     }

@@ -19,5 +19,6 @@ pub mod integrate;
 pub mod kinematics;
 pub mod mass;
 pub mod merge;
+pub mod rattle;
 pub mod simulation;
 pub mod system;

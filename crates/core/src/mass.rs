@@ -5,8 +5,8 @@ use crate::system::System;
 /// `M_m`, in the order of the degrees of freedom ([`crate::kinematics::Kinematics`]).
 ///
 /// Diagonal: a sphere has `m_i` on its three translations and `J_i = 2/5 m_i a_i^2` on its three
-/// rotations, a rigid body its mass and its principal moments (its angular velocity is stepped on its
-/// principal axes). The schemes use `M_m` only through the operations below (products, solves and the
+/// rotations, a body its mass and its frame's principal moments (its angular velocity is stepped on its
+/// principal axes), and a distance-jointed body's member `J_i` on each spin. The schemes use `M_m` only through the operations below (products, solves and the
 /// square root that takes them to mass-weighted coordinates); the dense formations in
 /// [`crate::hydro::Hydrodynamics`] read [`diagonal`](Self::diagonal).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -27,7 +27,11 @@ impl Mass {
         }
         for (o, body) in kin.bodies() {
             let (m, j) = (body.mass(), body.moments());
-            diagonal[o..o + 6].copy_from_slice(&[m, m, m, j.x, j.y, j.z]);
+            diagonal[o..o + 3].fill(m);
+            diagonal[o + 3..o + body.frame_width()].copy_from_slice(&j.as_slice()[..body.turning()]);
+            for (k, &i) in body.members.iter().enumerate().filter(|_| body.width() > body.frame_width()) {
+                diagonal[o + body.frame_width() + 3 * k..][..3].fill(system.particles[i].inertia());
+            }
         }
         Mass { diagonal }
     }

@@ -6,7 +6,7 @@
 //! part and its spin: for merging bodies, `L_a + L_b` about the joint centre), with the full inertia
 //! tensor: `U = P / m`, `W = J^-1 L`. The kinetic energy lost is reported.
 
-use crate::body::RigidBody;
+use crate::body::{Body, Joint};
 use crate::kinematics::Kinematics;
 use crate::system::{Particle, State, System};
 use nalgebra::Vector3;
@@ -62,7 +62,7 @@ pub fn merge_touching(system: &mut System, pairs: &[(usize, usize)]) -> Vec<Merg
     }
     let (s, particles) = (&system.state, &system.particles);
     // bodies no pair touched keep their pose; every joined group is a new body
-    let mut bodies: Vec<RigidBody> = kin
+    let mut bodies: Vec<Body> = kin
         .bodies()
         .filter(|(_, b)| !first_pair.contains_key(&root(&mut parent, b.members[0])))
         .map(|(_, b)| b.clone())
@@ -71,16 +71,14 @@ pub fn merge_touching(system: &mut System, pairs: &[(usize, usize)]) -> Vec<Merg
     let mut velocity = system.state.velocity.clone();
     for (&r, &spheres) in &first_pair {
         let members: Vec<usize> = (0..n).filter(|&i| root(&mut parent, i) == r).collect();
-        let body = RigidBody::new(members.clone(), particles, &s.positions);
+        let body = Body::new(members.clone(), Joint::Rigid, particles, &s.positions);
         let (mut p, mut l) = (Vector3::zeros(), Vector3::zeros());
         for &i in &members {
             let (m, u) = (particles[i].mass(), s.translational(i));
             p += u * m;
             l += (s.positions[i] - body.centre).cross(&u) * m + s.angular(i) * particles[i].inertia();
         }
-        let w = body.to_body(&body.angular_velocity(&l));
-        let u = p / body.mass();
-        body.spread(&nalgebra::Vector6::new(u.x, u.y, u.z, w.x, w.y, w.z), &mut velocity);
+        body.spread(&body.moving(&(p / body.mass()), &body.angular_velocity(&l)), &mut velocity);
         let before = kinetic(s, particles, &members);
         merges.push((members, spheres, before));
         bodies.push(body);

@@ -15,6 +15,8 @@ pub enum FailureKind {
     Scheme(SchemeError),
     /// A NaN or infinity appeared in the state.
     NonFinite { particle: usize, quantity: &'static str },
+    /// The seed's distance-joint iteration ([`crate::rattle`]) did not converge for this pair.
+    Constraint { pair: (usize, usize), error: f64 },
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -34,6 +36,12 @@ impl std::fmt::Display for StepFailure {
                 f,
                 "the {quantity} of particle {particle} is not finite; the step is unstable or a force diverged: \
                  reduce integrator.dt or check the forces on that particle"
+            ),
+            FailureKind::Constraint { pair, error } => write!(
+                f,
+                "the seed's joint iteration did not converge for particles {} and {} (distance off by {error:.1e}, \
+                 relative); reduce integrator.dt or use the default joint_solver = \"frame\"",
+                pair.0, pair.1
             ),
         }
     }
@@ -79,6 +87,8 @@ pub struct Simulation {
     brownian: Option<Box<BrownianStress>>,
     /// Every sticky merge so far ([`crate::merge`]), in order.
     pub merges: Vec<crate::merge::Merge>,
+    /// Distance joints held by the seed's iteration after every sub-step, if any ([`crate::rattle`]).
+    pub rattle: Option<crate::rattle::Rattle>,
 }
 
 impl Simulation {
@@ -121,6 +131,7 @@ impl Simulation {
             seed,
             brownian: None,
             merges: Vec::new(),
+            rattle: None,
         }
     }
 
@@ -233,9 +244,16 @@ impl Simulation {
                 self.hydro.flow_velocity(&self.u_inf, &mut self.u_inf_dof);
             }
             let (qp, u_inf) = (&self.qp_dof, &self.u_inf_dof);
+            if let Some(r) = &mut self.rattle {
+                r.remember(&self.system.state.positions);
+            }
             self.integrator
                 .integrate(&mut self.system, &mut self.hydro, qp, u_inf, h, &mut self.noise)
                 .map_err(|e| fail(FailureKind::Scheme(e)))?;
+            if let Some(r) = &self.rattle {
+                r.correct(&mut self.system.state, h)
+                    .map_err(|e| fail(FailureKind::Constraint { pair: e.pair, error: e.error }))?;
+            }
             if let Some(kind) = non_finite(&self.system) {
                 return Err(fail(kind));
             }

@@ -180,6 +180,15 @@ impl System {
             }
             et += 0.5 * body.mass() * u.norm_squared();
             er += 0.5 * w.dot(&(body.inertia() * w));
+            if body.joint() == crate::body::Joint::Distance {
+                for &i in &body.members {
+                    let mut w = self.state.angular(i);
+                    if !still {
+                        w -= self.flow.angular_velocity(&self.state.positions[i]);
+                    }
+                    er += 0.5 * self.particles[i].inertia() * w.norm_squared();
+                }
+            }
         }
         (et, er)
     }

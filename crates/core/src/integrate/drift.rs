@@ -110,9 +110,10 @@ pub struct RandomFiniteDifference {
     w: Vec<f64>,
     pw: Vec<f64>,
     mw: Vec<f64>,
-    /// Per block of six degrees of freedom: whether the mobility depends on its rotation (a rigid body,
-    /// whose `K` turns with it; a sphere's friction does not depend on its orientation).
-    turns: Vec<bool>,
+    /// Per degree of freedom, whether the mobility depends on it ([`Kinematics::moves_mobility`]).
+    ///
+    /// [`Kinematics::moves_mobility`]: crate::kinematics::Kinematics::moves_mobility
+    moves: Vec<bool>,
 }
 
 impl RandomFiniteDifference {
@@ -125,7 +126,7 @@ impl RandomFiniteDifference {
             w: vec![0.0; n],
             pw: vec![0.0; n],
             mw: vec![0.0; n],
-            turns: (0..n / 6).map(|k| system.kinematics.bodies().any(|(o, _)| o == 6 * k)).collect(),
+            moves: system.kinematics.moves_mobility(),
         }
     }
 
@@ -144,12 +145,12 @@ impl RandomFiniteDifference {
         out: &mut [f64],
     ) -> Result<(), SchemeError> {
         noise.fill_normal(&mut self.w);
-        for (block, turns) in self.w.chunks_mut(6).zip(&self.turns) {
+        for (w, moves) in self.w.iter_mut().zip(&self.moves) {
             // a sphere's M does not depend on its orientation: its rotational components of W would only
-            // add variance; a body's does (the drift of an asymmetric body is the axial vector of its
+            // add variance; a body frame's does (the drift of an asymmetric body is the axial vector of its
             // coupling's antisymmetric part)
-            if !turns {
-                block[3..].fill(0.0);
+            if !moves {
+                *w = 0.0;
             }
         }
         pair(&self.w, &mut self.pw);

@@ -1,6 +1,6 @@
-//! `bodies.csv`: the rigid bodies, one row per body per frame: centre of mass, orientation (the rotation
-//! from the body's principal axes to the lab, `x, y, z, w`), velocity of the centre of mass and angular
-//! velocity, lab frame, SI units.
+//! `bodies.csv`: the bodies, one row per body per frame: centre of mass, orientation (the rotation from the
+//! body's principal axes to the lab, `x, y, z, w`), velocity of the centre of mass and angular velocity of
+//! the frame (a distance joint's members spin on their own: `trajectory.xyz`), lab frame, SI units.
 
 use super::{at, create, Result};
 use dhd_core::system::System;

@@ -30,10 +30,13 @@ pub struct Checkpoint {
     pub bodies: Vec<BodyRecord>,
 }
 
-/// A rigid body in a checkpoint: [`dhd_core::body::BodyParts`] as plain numbers.
+/// A body in a checkpoint: [`dhd_core::body::BodyParts`] as plain numbers.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
 pub struct BodyRecord {
     pub members: Vec<usize>,
+    /// `"rigid"` or `"distance"` (checkpoints without it hold rigid bodies).
+    #[serde(default = "rigid")]
+    pub joint: String,
     pub offsets: Vec<[f64; 3]>,
     pub mass: f64,
     pub moments: [f64; 3],
@@ -42,12 +45,17 @@ pub struct BodyRecord {
     pub orientation: [f64; 4],
 }
 
+fn rigid() -> String {
+    "rigid".into()
+}
+
 impl BodyRecord {
-    pub fn of(b: &dhd_core::body::RigidBody) -> Self {
+    pub fn of(b: &dhd_core::body::Body) -> Self {
         let p = b.parts();
         let q = p.orientation.quaternion();
         BodyRecord {
             members: p.members,
+            joint: p.joint.name().into(),
             offsets: p.offsets.iter().map(|s| [s.x, s.y, s.z]).collect(),
             mass: p.mass,
             moments: [p.moments.x, p.moments.y, p.moments.z],
@@ -56,10 +64,12 @@ impl BodyRecord {
         }
     }
 
-    pub fn body(&self) -> dhd_core::body::RigidBody {
+    pub fn body(&self) -> dhd_core::body::Body {
+        use dhd_core::body::Joint;
         let [x, y, z, w] = self.orientation;
-        dhd_core::body::RigidBody::from_parts(dhd_core::body::BodyParts {
+        dhd_core::body::Body::from_parts(dhd_core::body::BodyParts {
             members: self.members.clone(),
+            joint: if self.joint == "distance" { Joint::Distance } else { Joint::Rigid },
             offsets: self.offsets.iter().map(|s| Vector3::from(*s)).collect(),
             mass: self.mass,
             moments: Vector3::from(self.moments),

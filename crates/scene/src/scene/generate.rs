@@ -132,14 +132,18 @@ pub fn random(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
     Ok(out)
 }
 
+/// A jointed aggregate's body: its name and its joint (`"rigid"` or `"distance"`).
+pub type JointedAggregate = (String, String);
+
 /// `[[aggregate]]`: `count`, `radius`, `density`, `fractal_dimension` (default 1.8), `prefactor` (default 1.3),
 /// `centre` (m, its centre of mass; default the origin), `seed` (default 1), `method` (`"cluster-cluster"`,
-/// the default, or `"particle-cluster"`), `material`, `joint` (`"rigid"`: one rigid body, named
+/// the default, or `"particle-cluster"`), `material`, `joint` (`"rigid"` or `"distance"`: one body, named
 /// `aggregate.K` for the K-th aggregate): touching spheres with `count = prefactor (R_g /
-/// radius)^fractal_dimension` (docs/physics.md §9, `dhd_core::geometry::fractal`).
-pub fn aggregates(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
+/// radius)^fractal_dimension` (docs/physics.md §9, `dhd_core::geometry::fractal`). Returns the spheres and
+/// the jointed aggregates' bodies with their joints.
+pub fn aggregates(tabs: &[Tab]) -> Result<(Vec<ParticleSpec>, Vec<JointedAggregate>), SceneError> {
     use dhd_core::geometry::fractal;
-    let mut out = Vec::new();
+    let (mut out, mut bodies) = (Vec::new(), Vec::new());
     for (k, t) in tabs.iter().enumerate() {
         let count = t.u64_or("count", 0)? as usize;
         if count == 0 {
@@ -156,16 +160,19 @@ pub fn aggregates(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
         let method = t.str_or("method", "cluster-cluster")?;
         let material = t.opt_str("material")?;
         // a jointed aggregate is one body of its own (docs/scenes.md)
-        let body = match t.opt_str("joint")?.as_deref() {
-            None => None,
-            Some("rigid") => Some(format!("aggregate.{k}")),
-            Some("distance") => {
-                return Err(t.error("joint", "distance joints are not available yet; use \"rigid\" or remove the key"))
-            }
-            Some(_) => {
-                return Err(t.error("joint", "unknown; use \"rigid\" (one rigid body) or remove the key (free spheres)"))
-            }
-        };
+        let body =
+            match t.opt_str("joint")? {
+                None => None,
+                Some(joint) if joint == "rigid" || joint == "distance" => {
+                    bodies.push((format!("aggregate.{k}"), joint));
+                    Some(format!("aggregate.{k}"))
+                }
+                Some(_) => return Err(t.error(
+                    "joint",
+                    "unknown; use \"rigid\" (one rigid body), \"distance\" (fixed distances, free spins) or remove \
+                     the key (free spheres)",
+                )),
+            };
         t.finish()?;
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let x = match method.as_str() {
@@ -178,5 +185,5 @@ pub fn aggregates(tabs: &[Tab]) -> Result<Vec<ParticleSpec>, SceneError> {
             out.push(particle([centre[0] + p.x, centre[1] + p.y, centre[2] + p.z], radius, density, &material, &body));
         }
     }
-    Ok(out)
+    Ok((out, bodies))
 }

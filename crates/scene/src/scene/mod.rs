@@ -173,8 +173,12 @@ pub struct ParticleSpec {
 /// `[bodies.NAME]`: a rigid body of the particles with `body = "NAME"` (docs/physics.md §9).
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct BodySpec {
-    /// `"rigid"`: the members are glued, one rigid body.
+    /// `"rigid"`: the members are glued, one rigid body; `"distance"`: every centre distance fixed, each
+    /// member spinning freely.
     pub joint: String,
+    /// How a distance joint is held: `"frame"` (the default: frame coordinates and free spins, exact at any
+    /// step) or `"seed"` (the seed's HydroRattle iteration on free spheres, for comparison).
+    pub joint_solver: String,
     /// Velocity of the centre of mass, m/s.
     pub velocity: [f64; 3],
     /// Angular velocity, rad/s.
@@ -304,7 +308,18 @@ impl Scene {
         );
         sim.refresh = self.integrator.hydro_refresh;
         sim.reuse = self.hydrodynamics.reuse_distance;
+        let seed: Vec<Vec<usize>> =
+            self.bodies.iter().filter(|(_, b)| b.joint_solver == "seed").map(|(name, _)| self.members(name)).collect();
+        if !seed.is_empty() {
+            let s = &sim.system;
+            sim.rattle = Some(dhd_core::rattle::Rattle::new(&seed, &s.particles, &s.state.positions));
+        }
         sim
+    }
+
+    /// The particles with `body = name`, in order.
+    fn members(&self, name: &str) -> Vec<usize> {
+        (0..self.particles.len()).filter(|&i| self.particles[i].body.as_deref() == Some(name)).collect()
     }
 
     /// The resolved scene as TOML: loading it gives the same scene.
@@ -355,20 +370,19 @@ impl Scene {
         };
         let fixed: Vec<bool> = self.particles.iter().map(|p| p.fixed).collect();
         let mut state = state;
-        let bodies: Vec<_> = self
-            .bodies
-            .iter()
-            .map(|(name, spec)| {
-                let members = (0..self.particles.len())
-                    .filter(|&i| self.particles[i].body.as_deref() == Some(name.as_str()))
-                    .collect();
-                let body = dhd_core::body::RigidBody::new(members, &particles, &state.positions);
-                let w = body.to_body(&v3(spec.angular_velocity));
-                let v = nalgebra::Vector6::new(spec.velocity[0], spec.velocity[1], spec.velocity[2], w.x, w.y, w.z);
-                body.spread(&v, &mut state.velocity);
-                body
-            })
-            .collect();
+        let mut bodies = Vec::new();
+        for (name, spec) in &self.bodies {
+            let joint = match spec.joint.as_str() {
+                "distance" => dhd_core::body::Joint::Distance,
+                _ => dhd_core::body::Joint::Rigid,
+            };
+            let body = dhd_core::body::Body::new(self.members(name), joint, &particles, &state.positions);
+            body.spread(&body.moving(&v3(spec.velocity), &v3(spec.angular_velocity)), &mut state.velocity);
+            // the seed's solver holds its members as free spheres ([`Scene::simulation`])
+            if spec.joint_solver != "seed" {
+                bodies.push(body);
+            }
+        }
         let kinematics = std::sync::Arc::new(dhd_core::kinematics::Kinematics::with_bodies(&fixed, bodies));
         System { fluid, flow, kinematics, gravity: v3(self.gravity.acceleration), particles, state }
     }

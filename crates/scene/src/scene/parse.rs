@@ -120,9 +120,10 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     }
     particles.extend(generate::lattices(&root.tables("lattice")?)?);
     particles.extend(generate::random(&root.tables("random")?)?);
-    particles.extend(generate::aggregates(&root.tables("aggregate")?)?);
+    let (aggregates, aggregate_bodies) = generate::aggregates(&root.tables("aggregate")?)?;
+    particles.extend(aggregates);
     let materials = read_materials(root)?;
-    let bodies = read_bodies(root, &particles)?;
+    let bodies = read_bodies(root, &particles, aggregate_bodies)?;
     let walls = read_walls(root)?;
     let forces = read_forces(root)?;
     if particles.is_empty() {
@@ -279,25 +280,40 @@ fn read_materials(root: &Tab) -> Result<std::collections::BTreeMap<String, Mater
     Ok(out)
 }
 
-/// `[bodies.NAME]` (`joint = "rigid"`, `velocity`, `angular_velocity`), checked against the particles that
-/// name them; a `[[aggregate]]` with `joint = "rigid"` brings its own body `aggregate.K`.
+/// `[bodies.NAME]` (`joint = "rigid"` or `"distance"`, `velocity`, `angular_velocity`), checked against the
+/// particles that name them; a jointed `[[aggregate]]` brings its own body `aggregate.K` (`aggregates`).
 fn read_bodies(
     root: &Tab,
     particles: &[ParticleSpec],
+    aggregates: Vec<generate::JointedAggregate>,
 ) -> Result<std::collections::BTreeMap<String, BodySpec>, SceneError> {
     let mut out = std::collections::BTreeMap::new();
     if let Some(t) = root.table("bodies")? {
         for (name, b) in t.any_tables()? {
             let joint = b.str_or("joint", "rigid")?;
-            match joint.as_str() {
-                "rigid" => {}
-                "distance" => {
-                    return Err(b.error("joint", "distance joints are not available yet; use \"rigid\""));
-                }
-                _ => return Err(b.error("joint", "unknown; use \"rigid\" (the members glued into one rigid body)")),
+            if joint != "rigid" && joint != "distance" {
+                return Err(b.error(
+                    "joint",
+                    "unknown; use \"rigid\" (the members glued into one rigid body) or \"distance\" (every centre \
+                     distance fixed, each member spinning freely)",
+                ));
+            }
+            let joint_solver = b.str_or("joint_solver", "frame")?;
+            if joint_solver != "frame" && joint_solver != "seed" {
+                return Err(b.error(
+                    "joint_solver",
+                    "unknown; use \"frame\" (the default, exact at any dt) or \"seed\" (the seed's HydroRattle)",
+                ));
+            }
+            if joint_solver == "seed" && joint != "distance" {
+                return Err(b.error(
+                    "joint_solver",
+                    "only distance joints have a solver; set joint = \"distance\" or remove it",
+                ));
             }
             let spec = BodySpec {
                 joint,
+                joint_solver,
                 velocity: b.vec3_or("velocity", [0.0; 3])?,
                 angular_velocity: b.vec3_or("angular_velocity", [0.0; 3])?,
             };
@@ -313,6 +329,10 @@ fn read_bodies(
             out.insert(name, spec);
         }
     }
+    for (name, joint) in aggregates {
+        let spec = BodySpec { joint, joint_solver: "frame".into(), velocity: [0.0; 3], angular_velocity: [0.0; 3] };
+        out.entry(name).or_insert(spec);
+    }
     for (i, p) in particles.iter().enumerate() {
         let Some(name) = &p.body else { continue };
         let at = |key: &str, message: String| {
@@ -323,12 +343,6 @@ fn read_bodies(
                 message,
             )
         };
-        if name.starts_with("aggregate.") && !out.contains_key(name) {
-            out.insert(
-                name.clone(),
-                BodySpec { joint: "rigid".into(), velocity: [0.0; 3], angular_velocity: [0.0; 3] },
-            );
-        }
         if !out.contains_key(name) {
             let known = out.keys().map(|k| k.as_str()).collect::<Vec<_>>().join(", ");
             let other = if known.is_empty() { String::new() } else { format!(", or use one of {known}") };

@@ -331,8 +331,11 @@ fn aggregates_expand_into_touching_spheres_with_the_fractal_law() {
     assert_eq!(rigid.bodies.len(), 1);
     assert!(rigid.particles.iter().all(|p| p.body.as_deref() == Some("aggregate.0")));
     assert_eq!(rigid.system().kinematics.dofs(), 6);
-    let e = err(&format!("{AGGREGATE}joint = \"distance\"\n"), &[]);
-    assert!(e.contains("aggregate.0.joint") && e.contains("not available yet"), "{e}");
+    let jointed = Scene::parse(&format!("{AGGREGATE}joint = \"distance\"\n"), "agg.toml", &[]).expect("jointed");
+    assert_eq!(jointed.bodies["aggregate.0"].joint, "distance");
+    assert_eq!(jointed.system().kinematics.dofs(), 6 + 3 * jointed.particles.len());
+    let e = err(&format!("{AGGREGATE}joint = \"glued\"\n"), &[]);
+    assert!(e.contains("aggregate.0.joint") && e.contains("unknown"), "{e}");
 }
 
 /// `[bodies.NAME]` with `body = "NAME"` members: one body of six degrees of freedom whose members move
@@ -359,6 +362,23 @@ fn bodies_group_their_members() {
     assert!(e.contains("particles.0.body") && e.contains("remove fixed"), "{e}");
     let e = err(&dimer.replacen("body = \"dimer\"", "body = \"dimer\"\nvelocity = [1.0, 0.0, 0.0]", 1), &[]);
     assert!(e.contains("particles.0.body") && e.contains("bodies.dimer.velocity"), "{e}");
+    // a distance-jointed dimer: a frame of five degrees of freedom (none about its line) and two spins,
+    // each member spinning at the body's angular velocity to start
+    let jointed =
+        Scene::parse(&dimer.replace("joint = \"rigid\"", "joint = \"distance\""), "d.toml", &[]).expect("jointed");
+    let system = jointed.system();
+    assert_eq!(system.kinematics.dofs(), 11);
+    assert!((system.state.translational(1) - u1).norm() < 1e-18);
+    assert!((system.state.angular(1) - nalgebra::Vector3::new(0.0, 0.0, 0.5)).norm() < 1e-15);
+    // the seed's solver: free spheres held by its iteration
+    let seed = dimer.replace("joint = \"rigid\"", "joint = \"distance\"\njoint_solver = \"seed\"");
+    let seeded = Scene::parse(&seed, "s.toml", &[]).expect("seed solver");
+    assert_eq!(seeded.system().kinematics.dofs(), 12);
+    assert!(seeded.simulation().rattle.is_some() && jointed.simulation().rattle.is_none());
+    let e = err(&dimer.replace("joint = \"rigid\"", "joint = \"rigid\"\njoint_solver = \"seed\""), &[]);
+    assert!(e.contains("bodies.dimer.joint_solver") && e.contains("only distance joints"), "{e}");
+    let e = err(&seed.replace("\"seed\"", "\"shake\""), &[]);
+    assert!(e.contains("bodies.dimer.joint_solver") && e.contains("unknown"), "{e}");
     let e = err(&dimer.replace("joint = \"rigid\"", "joint = \"glued\""), &[]);
     assert!(e.contains("bodies.dimer.joint") && e.contains("unknown"), "{e}");
 }
