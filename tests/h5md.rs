@@ -48,19 +48,30 @@ print("ok")
 
 #[test]
 fn h5md_resume_is_bit_identical() {
-    let base = std::env::temp_dir().join(format!("dhd-h5md-resume-{}", std::process::id()));
+    let keys = ["particles/all/position/value", "particles/all/velocity/value", "particles/all/position/step"];
+    resumed_equals_uninterrupted("configs/colloid_cloud.toml", 60, &keys, "cloud");
+    // sticky merges change the bodies from frame to frame: their rows and offsets continue where they were cut
+    let keys =
+        ["bodies/offset", "bodies/members", "bodies/position", "bodies/angular_velocity", "particles/all/body/value"];
+    resumed_equals_uninterrupted("configs/sticky_colloids.toml", 3000, &keys, "sticky");
+}
+
+/// A run of `scene` killed after its first checkpoint and resumed gives the same datasets `keys` (and
+/// `observables/temperature_kinetic/value`) as an uninterrupted one.
+fn resumed_equals_uninterrupted(scene: &str, steps: u64, keys: &[&str], name: &str) {
+    let base = std::env::temp_dir().join(format!("dhd-h5md-resume-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&base);
     let args = |out: &std::path::Path| -> Vec<String> {
-        let mut v: Vec<String> = ["run", "configs/colloid_cloud.toml", "--out"].iter().map(|s| s.to_string()).collect();
+        let mut v: Vec<String> = ["run", scene, "--out"].iter().map(|s| s.to_string()).collect();
         v.push(out.to_str().expect("utf8").into());
         for s in [
-            "integrator.steps=60",
-            "output.every=5",
-            "output.checkpoint_every=10",
-            "output.format=[\"xyz\", \"csv\", \"h5md\"]",
+            format!("integrator.steps={steps}"),
+            format!("output.every={}", steps / 12),
+            format!("output.checkpoint_every={}", steps / 6),
+            "output.format=[\"xyz\", \"csv\", \"h5md\"]".to_string(),
         ] {
             v.push("--set".into());
-            v.push(s.into());
+            v.push(s);
         }
         v
     };
@@ -87,7 +98,7 @@ fn h5md_resume_is_bit_identical() {
     let script = r#"
 import sys, h5py, numpy as np
 a, b = h5py.File(sys.argv[1], 'r'), h5py.File(sys.argv[2], 'r')
-for k in ['particles/all/position/value', 'particles/all/velocity/value', 'particles/all/position/step', 'observables/temperature_kinetic/value']:
+for k in sys.argv[3:] + ['observables/temperature_kinetic/value']:
     assert a[k].shape == b[k].shape, (k, a[k].shape, b[k].shape)
     assert np.array_equal(a[k][()], b[k][()]), k
 print("ok")
@@ -99,6 +110,7 @@ print("ok")
             a.join("trajectory.h5").to_str().expect("utf8"),
             b.join("trajectory.h5").to_str().expect("utf8"),
         ])
+        .args(keys)
         .output()
         .expect("python3");
     assert!(o.status.success(), "{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
@@ -136,6 +148,41 @@ rows = [l.split()[-6:] for l in open(sys.argv[1] + '/trajectory.xyz') if l.start
 xyz = np.array(rows, float).reshape(3, 2, 6)
 assert np.array_equal(xyz, s[:]), (xyz, s[:])
 assert abs(s[0, 0, 3]) > 0
+print("ok")
+"#;
+    let o = Command::new("python3").args(["-c", script, out.to_str().expect("utf8")]).output().expect("python3");
+    assert!(
+        o.status.success(),
+        "h5py check failed: {}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// A distance-jointed dimer's H5MD file holds its body rows (`/bodies`) equal to `bodies.csv`, and every
+/// sphere's body index.
+#[test]
+fn h5md_holds_the_bodies() {
+    let out = std::env::temp_dir().join(format!("dhd-h5md-bodies-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let o = Command::new(env!("CARGO_BIN_EXE_dhd"))
+        .args(["run", "configs/settling_distance_dimer.toml", "--out", out.to_str().expect("utf8")])
+        .args(["--set", "integrator.steps=60", "--set", "output.every=20", "--set"])
+        .arg("output.format=[\"csv\", \"h5md\"]")
+        .output()
+        .expect("run");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let script = r#"
+import sys, h5py, numpy as np
+f = h5py.File(sys.argv[1] + '/trajectory.h5', 'r')
+b = f['bodies']
+assert list(b['offset'][:]) == [0, 1, 2, 3], list(b['offset'][:])
+assert list(b['members'][:]) == [2] * 4 and list(b['joint'][:]) == [1] * 4
+assert b['joint'].attrs['legend'] in (b'0 rigid, 1 distance', '0 rigid, 1 distance')
+csv = np.loadtxt(sys.argv[1] + '/bodies.csv', delimiter=',', skiprows=1)
+for name, cols in [('position', slice(4, 7)), ('orientation', slice(7, 11)), ('velocity', slice(11, 14)), ('angular_velocity', slice(14, 17))]:
+    assert np.allclose(b[name][:], csv[:, cols], rtol=1e-14, atol=0), name
+assert (f['particles/all/body/value'][:] == 0).all() and f['particles/all/body/value'].shape == (4, 2)
 print("ok")
 "#;
     let o = Command::new("python3").args(["-c", script, out.to_str().expect("utf8")]).output().expect("python3");

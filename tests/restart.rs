@@ -139,15 +139,18 @@ fn killed_and_resumed(scene: &str, sets: &[&str], name: &str) -> Option<(Vec<Str
     Some((outputs(&killed), outputs(&reference)))
 }
 
-/// A rigid body resumes bit for bit: its centre and orientation are in the checkpoint, not only its members'
-/// positions (`bodies.csv` compared too).
+/// A rigid body and a distance-jointed one resume bit for bit: their joint, centre and orientation are in the
+/// checkpoint, not only their members' positions (`bodies.csv` compared too).
 #[test]
 fn killed_and_resumed_body_run_is_bit_identical() {
     let sets =
         ["--set", "integrator.steps=40000", "--set", "output.every=500", "--set", "output.checkpoint_every=2000"];
-    let Some((a, b)) = killed_and_resumed("configs/settling_rigid_trimer.toml", &sets, "body") else { return };
-    assert_eq!(a.len(), 3, "trajectory, observables and bodies");
-    same(&a, &b);
+    for joint in ["rigid", "distance"] {
+        let scene = format!("configs/settling_{joint}_trimer.toml");
+        let Some((a, b)) = killed_and_resumed(&scene, &sets, &format!("{joint}-body")) else { continue };
+        assert_eq!(a.len(), 3, "trajectory, observables and bodies");
+        same(&a, &b);
+    }
 }
 
 /// Sticky merges resume bit for bit: the bodies they made are in the checkpoint (their members, frames and

@@ -31,6 +31,8 @@ pub fn open(
     let len_of = |name: &str| ck.and_then(|c| c.file_lengths.iter().find(|f| f.0 == name).map(|f| f.1)).unwrap_or(0);
     let mut outputs: Vec<Box<dyn Output>> = Vec::new();
     let path = |name: &str| dir.join(name);
+    // bodies now, or made by sticky merges later
+    let bodies = sim.system.kinematics.has_bodies() || sim.force::<Contact>().is_some_and(|c| c.has_sticky());
     if wants("xyz") {
         let p = path("trajectory.xyz");
         outputs.push(Box::new(match ck {
@@ -63,7 +65,7 @@ pub fn open(
             }));
             outputs.push(Box::new(ClusterPlot { csv: p, png: path("clusters.png") }));
         }
-        if sim.system.kinematics.has_bodies() || sim.force::<Contact>().is_some_and(|c| c.has_sticky()) {
+        if bodies {
             let p = path("bodies.csv");
             outputs.push(Box::new(match ck {
                 Some(_) => BodiesWriter::resume(&p, len_of("bodies.csv"))?,
@@ -97,7 +99,7 @@ pub fn open(
                     ("fluid_density", scene.fluid.density.to_string()),
                 ];
                 let (contacts, stresslets) = (sim.force::<Contact>().is_some(), sim.hydro.has_stresslets());
-                H5mdWriter::create(&p, &sim.system, resolved, &parameters, contacts, stresslets)
+                H5mdWriter::create(&p, &sim.system, resolved, &parameters, contacts, stresslets, bodies)
             }
         };
         outputs.push(Box::new(writer.map_err(RunError::Hdf5)?));

@@ -7,7 +7,11 @@
 //! `/parameters` with the resolved scene as the text attribute `scene` and scalar attributes; and for
 //! scenes with contact `/contacts/{step, time, offset, pair, overlap, normal_force, tangential_force}`:
 //! the contacts of frame k are rows `offset[k] .. offset[k+1]` (or to the end) of the flat arrays,
-//! `pair` holding `(i, j)` with `j = -1 - wall` for walls. The file is flushed after every frame.
+//! `pair` holding `(i, j)` with `j = -1 - wall` for walls. Scenes with bodies (or sticky materials) add the
+//! time-dependent `/particles/all/body` (each sphere's body index, -1 for none, as in `trajectory.xyz`) and
+//! `/bodies/{step, time, offset, members, joint, position, orientation, velocity, angular_velocity}`, the rows of
+//! `bodies.csv` laid out like the contacts (frame k: rows `offset[k] ..`; `joint` 0 rigid, 1 distance;
+//! the frame's motion, lab frame, SI). The file is flushed after every frame.
 
 use dhd_core::contact::ContactRecord;
 use dhd_core::system::System;
@@ -60,7 +64,23 @@ pub struct H5mdWriter {
     observables: Vec<Element>,
     contacts: Option<[Dataset; 7]>,
     contact_rows: usize,
+    /// `particles/all/body` and the `/bodies` datasets, for scenes with bodies.
+    bodies: Option<(Element, [Dataset; 9])>,
+    body_rows: usize,
 }
+
+/// The `/bodies` datasets: step, time, offset, members, joint, then the rows' vectors of widths 3, 4, 3, 3.
+const BODY_SETS: [(&str, usize); 9] = [
+    ("step", 0),
+    ("time", 0),
+    ("offset", 0),
+    ("members", 0),
+    ("joint", 0),
+    ("position", 3),
+    ("orientation", 4),
+    ("velocity", 3),
+    ("angular_velocity", 3),
+];
 
 /// Names and units of the observables, in the order of `io::observables::observe`.
 const OBSERVABLES: [(&str, &str); 11] = [
@@ -86,6 +106,7 @@ impl H5mdWriter {
         parameters: &[(&str, String)],
         with_contacts: bool,
         with_stresslets: bool,
+        with_bodies: bool,
     ) -> Result<Self> {
         let err = e(path);
         let file = File::create(path).map_err(&err)?;
@@ -151,6 +172,32 @@ impl H5mdWriter {
             } else {
                 None
             };
+            let bodies = if with_bodies {
+                let index = all.create_group("body")?;
+                let el = Element {
+                    step: index.new_dataset::<i64>().chunk(64).shape(0..).create("step")?,
+                    time: index.new_dataset::<f64>().chunk(64).shape(0..).create("time")?,
+                    value: index.new_dataset::<i64>().chunk((1, n)).shape((0.., n)).create("value")?,
+                    width: 1,
+                };
+                let b = file.create_group("bodies")?;
+                let mut sets = Vec::new();
+                for (k, (name, width)) in BODY_SETS.iter().enumerate() {
+                    let d = match (k, width) {
+                        (1, _) => b.new_dataset::<f64>().chunk(64).shape(0..).create(*name)?,
+                        (_, 0) => b.new_dataset::<i64>().chunk(64).shape(0..).create(*name)?,
+                        _ => b.new_dataset::<f64>().chunk((256, *width)).shape((0.., *width)).create(*name)?,
+                    };
+                    sets.push(d);
+                }
+                text_attr(&sets[4], "legend", "0 rigid, 1 distance")?;
+                for (k, unit) in [(5, "m"), (7, "m s-1"), (8, "rad s-1")] {
+                    text_attr(&sets[k], "unit", unit)?;
+                }
+                Some((el, sets.try_into().expect("nine datasets")))
+            } else {
+                None
+            };
             Ok(H5mdWriter {
                 file: file.clone(),
                 path: path.to_path_buf(),
@@ -160,6 +207,8 @@ impl H5mdWriter {
                 observables,
                 contacts,
                 contact_rows: 0,
+                bodies,
+                body_rows: 0,
             })
         };
         build().map_err(&err)
@@ -231,6 +280,28 @@ impl H5mdWriter {
             } else {
                 (None, 0)
             };
+            let (bodies, body_rows) = if file.link_exists("bodies") {
+                let index = el("particles/all/body", 1)?;
+                index.step.resize(frames)?;
+                index.time.resize(frames)?;
+                index.value.resize((frames, n))?;
+                let sets: Vec<Dataset> = BODY_SETS
+                    .iter()
+                    .map(|(name, _)| file.dataset(&format!("bodies/{name}")))
+                    .collect::<hdf5::Result<_>>()?;
+                let offsets: Vec<i64> = sets[2].read_raw()?;
+                let rows = offsets.get(frames).map_or(sets[3].shape()[0], |&o| o as usize);
+                for (k, (_, width)) in BODY_SETS.iter().enumerate() {
+                    match (k, width) {
+                        (0..=2, _) => sets[k].resize(frames)?,
+                        (_, 0) => sets[k].resize(rows)?,
+                        _ => sets[k].resize((rows, *width))?,
+                    }
+                }
+                (Some((index, sets.try_into().expect("nine datasets"))), rows)
+            } else {
+                (None, 0)
+            };
             Ok(H5mdWriter {
                 file: file.clone(),
                 path: path.to_path_buf(),
@@ -240,6 +311,8 @@ impl H5mdWriter {
                 observables,
                 contacts,
                 contact_rows: rows,
+                bodies,
+                body_rows,
             })
         };
         open().map_err(&err)
@@ -316,6 +389,48 @@ impl H5mdWriter {
                     ctf.write_slice(&Array2::from_shape_vec((m, 3), t).expect("tangential"), s![r0..r0 + m, ..])?;
                 }
                 self.contact_rows += m;
+            }
+            if let Some((index, sets)) = &self.bodies {
+                let kin = &system.kinematics;
+                let of: Vec<i64> = (0..n).map(|i| kin.body_of(i).map_or(-1, |b| b as i64)).collect();
+                index.step.resize(k + 1)?;
+                index.step.write_slice(&[step], s![k..k + 1])?;
+                index.time.resize(k + 1)?;
+                index.time.write_slice(&[time], s![k..k + 1])?;
+                index.value.resize((k + 1, n))?;
+                index.value.write_slice(&Array2::from_shape_vec((1, n), of).expect("row"), s![k..k + 1, ..])?;
+                let (r0, m) = (self.body_rows, kin.bodies().count());
+                sets[0].resize(k + 1)?;
+                sets[0].write_slice(&[step], s![k..k + 1])?;
+                sets[1].resize(k + 1)?;
+                sets[1].write_slice(&[time], s![k..k + 1])?;
+                sets[2].resize(k + 1)?;
+                sets[2].write_slice(&[r0 as i64], s![k..k + 1])?;
+                if m > 0 {
+                    let mut counts = (Vec::new(), Vec::new());
+                    let mut vectors: [Vec<f64>; 4] = Default::default();
+                    for (_, body) in kin.bodies() {
+                        counts.0.push(body.members.len() as i64);
+                        counts.1.push(i64::from(body.joint() == dhd_core::body::Joint::Distance));
+                        let (v, w) = body.velocity(s);
+                        let q = body.orientation.coords;
+                        vectors[0].extend(body.centre.iter());
+                        vectors[1].extend(q.iter());
+                        vectors[2].extend(v.iter());
+                        vectors[3].extend(w.iter());
+                    }
+                    for (d, c) in [(&sets[3], counts.0), (&sets[4], counts.1)] {
+                        d.resize(r0 + m)?;
+                        d.write_slice(&Array1::from(c), s![r0..r0 + m])?;
+                    }
+                    for (j, values) in vectors.into_iter().enumerate() {
+                        let width = BODY_SETS[5 + j].1;
+                        sets[5 + j].resize((r0 + m, width))?;
+                        let a = Array2::from_shape_vec((m, width), values).expect("body rows");
+                        sets[5 + j].write_slice(&a, s![r0..r0 + m, ..])?;
+                    }
+                }
+                self.body_rows += m;
             }
             self.file.flush()
         };
