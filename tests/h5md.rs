@@ -3,6 +3,13 @@
 
 use std::process::Command;
 
+/// Runs the Python `script` with `args` (the independent reader) and fails with its output unless it passes.
+fn h5py(script: &str, args: &[&str]) {
+    let o = Command::new("python3").arg("-c").arg(script).args(args).output().expect("python3");
+    let (out, err) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    assert!(o.status.success(), "h5py check failed: {out}{err}");
+}
+
 #[test]
 fn h5md_file_reads_back_with_h5py() {
     let out = std::env::temp_dir().join(format!("dhd-h5md-{}", std::process::id()));
@@ -34,16 +41,7 @@ assert c['pair'].shape[1] == 2 and c['pair'].shape[0] == c['normal_force'].shape
 assert (c['pair'][:, 1] == -1).any()   # a wall contact
 print("ok")
 "#;
-    let o = Command::new("python3")
-        .args(["-c", script, out.join("trajectory.h5").to_str().expect("utf8")])
-        .output()
-        .expect("python3");
-    assert!(
-        o.status.success(),
-        "h5py check failed: {}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
+    h5py(script, &[out.join("trajectory.h5").to_str().expect("utf8")]);
 }
 
 #[test]
@@ -103,17 +101,9 @@ for k in sys.argv[3:] + ['observables/temperature_kinetic/value']:
     assert np.array_equal(a[k][()], b[k][()]), k
 print("ok")
 "#;
-    let o = Command::new("python3")
-        .args([
-            "-c",
-            script,
-            a.join("trajectory.h5").to_str().expect("utf8"),
-            b.join("trajectory.h5").to_str().expect("utf8"),
-        ])
-        .args(keys)
-        .output()
-        .expect("python3");
-    assert!(o.status.success(), "{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    let (fa, fb) = (a.join("trajectory.h5"), b.join("trajectory.h5"));
+    let files = [fa.to_str().expect("utf8"), fb.to_str().expect("utf8")];
+    h5py(script, &[&files[..], keys].concat());
 }
 
 /// With `stokesian` the H5MD file holds each sphere's stresslet, `(xx, yy, zz, xy, xz, yz)` in N m, equal to
@@ -150,13 +140,7 @@ assert np.array_equal(xyz, s[:]), (xyz, s[:])
 assert abs(s[0, 0, 3]) > 0
 print("ok")
 "#;
-    let o = Command::new("python3").args(["-c", script, out.to_str().expect("utf8")]).output().expect("python3");
-    assert!(
-        o.status.success(),
-        "h5py check failed: {}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
+    h5py(script, &[out.to_str().expect("utf8")]);
 }
 
 /// A distance-jointed dimer's H5MD file holds its body rows (`/bodies`) equal to `bodies.csv`, and every
@@ -185,11 +169,5 @@ for name, cols in [('position', slice(4, 7)), ('orientation', slice(7, 11)), ('v
 assert (f['particles/all/body/value'][:] == 0).all() and f['particles/all/body/value'].shape == (4, 2)
 print("ok")
 "#;
-    let o = Command::new("python3").args(["-c", script, out.to_str().expect("utf8")]).output().expect("python3");
-    assert!(
-        o.status.success(),
-        "h5py check failed: {}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
+    h5py(script, &[out.to_str().expect("utf8")]);
 }
