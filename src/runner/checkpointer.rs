@@ -42,6 +42,7 @@ impl Checkpointer {
                 let ok = !b.members.is_empty()
                     && b.offsets.len() == b.members.len()
                     && (b.joint == "rigid" || b.joint == "distance")
+                    && b.own_friction.as_ref().is_none_or(|d| d.len() == 36)
                     && b.members.iter().all(|&i| i < seen.len() && !fixed[i] && !std::mem::replace(&mut seen[i], true));
                 if !ok {
                     return Err(RunError::Resume(format!(

@@ -40,6 +40,16 @@ pub fn plan(scene: &Scene) -> Vec<String> {
             line.push_str(" ...");
         }
         p.push(line);
+        let converged: Vec<&str> =
+            scene.bodies.iter().filter(|(_, b)| b.friction == "converged").map(|(n, _)| n.as_str()).collect();
+        if !converged.is_empty() {
+            p.push(format!(
+                "friction = \"converged\" ({}): each body's own friction computed once, alone, with multiblob (162 \
+                 blobs per sphere, 42 from 25 members) and turned with it; the model couples it to the rest \
+                 (docs/physics.md §9)",
+                converged.join(", ")
+            ));
+        }
         let seed: Vec<&str> =
             scene.bodies.iter().filter(|(_, b)| b.joint_solver == "seed").map(|(n, _)| n.as_str()).collect();
         if !seed.is_empty() {
@@ -164,8 +174,15 @@ fn largest_close_cluster(scene: &Scene) -> usize {
         }
         i
     }
+    // members of one body with a converged own friction do not over-count each other
+    let converged = |i: usize| {
+        ps[i].body.as_ref().filter(|b| scene.bodies.get(b.as_str()).is_some_and(|s| s.friction == "converged"))
+    };
     for i in 0..ps.len() {
         for j in 0..i {
+            if converged(i).is_some() && converged(i) == converged(j) {
+                continue;
+            }
             let d2: f64 = (0..3).map(|k| (ps[i].position[k] - ps[j].position[k]).powi(2)).sum();
             let (a, b) = (ps[i].radius, ps[j].radius);
             if d2.sqrt() - a - b < 0.05 * (a + b) {

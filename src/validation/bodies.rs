@@ -171,7 +171,85 @@ pub fn rigid_bodies(effort: Effort, _out: Option<&Path>) -> Report {
     free_body(&mut rep);
     equipartition(effort, &mut rep, "rigid");
     diffusion(effort, &mut rep);
+    own_friction(effort, &mut rep);
     rep
+}
+
+/// The drag per sphere (units of `6 pi mu a U`) of a rigid body of equal spheres at `positions` (radius
+/// `clusters`' 1 um) settling along `axis` with `model` and `friction`, from one long step: the cluster's
+/// weight over its settling speed (the clusters are symmetric: no translation-rotation coupling).
+fn body_drag(model: &str, friction: &str, positions: &[Vector3<f64>], axis: usize) -> f64 {
+    let a = 1e-6;
+    let tau = 2.0 * RHO * a * a / (9.0 * MU);
+    let mut gravity = [0.0; 3];
+    gravity[axis] = -G;
+    let mut text = format!(
+        "[fluid]\nviscosity = {MU:e}\ndensity = 1000.0\n[gravity]\nacceleration = [{:e}, {:e}, {:e}]\n\
+         [hydrodynamics]\nmodel = \"{model}\"\n[integrator]\nscheme = \"drag-implicit\"\ndt = {:e}\nsteps = 1\n\
+         [bodies.c]\njoint = \"rigid\"\nfriction = \"{friction}\"\n",
+        gravity[0],
+        gravity[1],
+        gravity[2],
+        1e8 * tau
+    );
+    for x in positions {
+        text.push_str(&format!(
+            "[[particles]]\nposition = [{:e}, {:e}, {:e}]\nradius = {a:e}\ndensity = {RHO}\nbody = \"c\"\n",
+            x.x, x.y, x.z
+        ));
+    }
+    let mut sim = Scene::parse(&text, "validation/own_friction", &[]).expect("cluster scene").simulation();
+    sim.step().expect("cluster step");
+    let (_, body) = sim.system.kinematics.bodies().next().expect("one body");
+    let u = body.velocity(&sim.system.state).0[axis];
+    let weight = 4.0 / 3.0 * PI * a.powi(3) * (RHO - 1000.0) * G;
+    weight / (6.0 * PI * MU * a * -u)
+}
+
+/// Rigid touching clusters with `friction = "converged"`: the drag per sphere of `rpy+lubrication` and
+/// `stokesian` bodies against the bare shells extrapolated to an infinitely fine shell (the `clusters`
+/// case's reference), and the table of every model with and without it.
+fn own_friction(effort: Effort, rep: &mut Report) {
+    use super::clusters::{chain, shells, tetrahedron, triangle};
+    let mut cases = vec![("chain of 3", chain(3), 0, "along"), ("chain of 3", chain(3), 1, "across")];
+    if effort == Effort::Full {
+        for n in [5, 10] {
+            cases.push((if n == 5 { "chain of 5" } else { "chain of 10" }, chain(n), 0, "along"));
+            cases.push((if n == 5 { "chain of 5" } else { "chain of 10" }, chain(n), 1, "across"));
+        }
+        cases.push(("triangle", triangle(), 0, "in plane"));
+        cases.push(("tetrahedron", tetrahedron(), 0, "along x"));
+    }
+    let mut table = vec![
+        "| cluster | direction | rpy+lubrication | with converged own friction | stokesian | with converged own friction | extrapolated shells |".to_string(),
+        "|---|---|---|---|---|---|---|".to_string(),
+    ];
+    for (name, x, axis, direction) in cases {
+        let reference = shells(&x, axis)[2];
+        let mut row = format!("| {name} | {direction} |");
+        for model in ["rpy+lubrication", "stokesian"] {
+            let plain = body_drag(model, "model", &x, axis);
+            let converged = body_drag(model, "converged", &x, axis);
+            row.push_str(&format!(
+                " {:+.2} % | {:+.3} % |",
+                100.0 * (plain / reference - 1.0),
+                100.0 * (converged / reference - 1.0)
+            ));
+            rep.checks.push(Check::new(
+                format!("rigid {name} {direction}, {model} with a converged own friction: drag per sphere against the extrapolated shells"),
+                reference,
+                converged,
+                5e-3,
+                "multiblob's target of 0.5 % (issue #13); 162 blobs per sphere",
+            ));
+        }
+        row.push_str(&format!(" {reference:.5} |"));
+        table.push(row);
+    }
+    rep.notes.push(format!(
+        "rigid touching clusters, drag per sphere (error against the bare shells extrapolated from 42 and 162 blobs):\n\n{}",
+        table.join("\n")
+    ));
 }
 
 fn doublet(rep: &mut Report) {

@@ -138,7 +138,7 @@ pub fn shells_settling(shell: Shell, positions: &[Vector3<f64>], axis: usize) ->
 }
 
 /// The bare shells' drags at 42 and 162 blobs and their extrapolation to an infinitely fine shell.
-fn shells(positions: &[Vector3<f64>], axis: usize) -> [f64; 3] {
+pub fn shells(positions: &[Vector3<f64>], axis: usize) -> [f64; 3] {
     let f42 = shells_drag(Shell::B42, positions, axis);
     let f162 = shells_drag(Shell::B162, positions, axis);
     [f42, f162, (162.0 * f162 - 42.0 * f42) / 120.0]

@@ -69,6 +69,10 @@ pub struct Body {
     /// The number of the frame's rotational degrees of freedom (3; 2 for collinear distance members, 0
     /// for a distance body of one sphere).
     turning: usize,
+    /// A rigid body's own friction correction `R_converged - R_model` of the body alone, in body-frame
+    /// coordinates (translations and rotations on the principal axes), added to `K^T R K` every step
+    /// ([`crate::hydro::own_friction`]).
+    own_friction: Option<Matrix6<f64>>,
     /// Centre of mass `X_b`, m.
     pub centre: Vector3<f64>,
     /// Rotation from the body frame to the lab frame.
@@ -86,6 +90,7 @@ pub struct BodyParts {
     pub moments: Vector3<f64>,
     pub centre: Vector3<f64>,
     pub orientation: UnitQuaternion<f64>,
+    pub own_friction: Option<Matrix6<f64>>,
 }
 
 /// Frame moments below this fraction of the largest are axes about which no centre moves (collinear
@@ -133,14 +138,14 @@ impl Body {
         let orientation = UnitQuaternion::from_matrix(&axes);
         let offsets = arms.iter().map(|r| orientation.inverse() * r).collect();
         let turning = turning(joint, &moments);
-        Body { members, offsets, mass, moments, joint, turning, centre, orientation }
+        Body { members, offsets, mass, moments, joint, turning, own_friction: None, centre, orientation }
     }
 
     /// A body from its parts, as [`parts`](Self::parts) gives them (a checkpoint's).
     pub fn from_parts(parts: BodyParts) -> Self {
-        let BodyParts { members, joint, offsets, mass, moments, centre, orientation } = parts;
+        let BodyParts { members, joint, offsets, mass, moments, centre, orientation, own_friction } = parts;
         let turning = turning(joint, &moments);
-        Body { members, offsets, mass, moments, joint, turning, centre, orientation }
+        Body { members, offsets, mass, moments, joint, turning, own_friction, centre, orientation }
     }
 
     /// Everything that defines the body, exactly.
@@ -153,7 +158,32 @@ impl Body {
             moments: self.moments,
             centre: self.centre,
             orientation: self.orientation,
+            own_friction: self.own_friction,
         }
+    }
+
+    /// `P = blockdiag(Q, I)`: from body-frame coordinates to the degrees of freedom (translations in the
+    /// lab, rotations on the principal axes).
+    fn to_dofs(&self) -> Matrix6<f64> {
+        let mut p = Matrix6::identity();
+        p.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.axes());
+        p
+    }
+
+    /// Sets a rigid body's own friction correction from `delta`, given in its degrees of freedom at its
+    /// current pose (stored in the body frame, `P^T delta P`, so that it turns with the body).
+    pub fn set_own_friction(&mut self, delta: &Matrix6<f64>) {
+        assert_eq!(self.joint, Joint::Rigid, "an own friction is a rigid body's");
+        let p = self.to_dofs();
+        self.own_friction = Some(p.transpose() * delta * p);
+    }
+
+    /// The own friction correction in the degrees of freedom at the current pose, `P delta_body P^T`.
+    pub fn own_friction(&self) -> Option<Matrix6<f64>> {
+        self.own_friction.map(|d| {
+            let p = self.to_dofs();
+            p * d * p.transpose()
+        })
     }
 
     pub fn joint(&self) -> Joint {

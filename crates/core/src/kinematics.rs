@@ -217,6 +217,16 @@ impl Kinematics {
                 }
             }
         }
+        // a rigid body's own friction, computed once with a converged model and turned with it
+        for (o, body) in &self.bodies {
+            if let Some(d) = body.own_friction() {
+                for p in 0..6 {
+                    for q in 0..=p {
+                        out[(o + p, o + q)] += d[(p, q)];
+                    }
+                }
+            }
+        }
     }
 
     /// Sets the velocities from the generalised velocities `u` and moves the configuration over `dt`

@@ -10,6 +10,7 @@ pub mod lubrication;
 pub mod mobility;
 pub mod multiblob;
 pub mod overlap;
+pub mod own_friction;
 pub mod piecewise;
 pub mod rpy;
 pub mod shell_lubrication;

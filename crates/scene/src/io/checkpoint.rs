@@ -43,6 +43,9 @@ pub struct BodyRecord {
     pub centre: [f64; 3],
     /// (x, y, z, w)
     pub orientation: [f64; 4],
+    /// A rigid body's own friction correction in its frame (36 numbers, column-major), if it has one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub own_friction: Option<Vec<f64>>,
 }
 
 fn rigid() -> String {
@@ -61,6 +64,7 @@ impl BodyRecord {
             moments: [p.moments.x, p.moments.y, p.moments.z],
             centre: [p.centre.x, p.centre.y, p.centre.z],
             orientation: [q.i, q.j, q.k, q.w],
+            own_friction: p.own_friction.map(|d| d.as_slice().to_vec()),
         }
     }
 
@@ -75,6 +79,11 @@ impl BodyRecord {
             moments: Vector3::from(self.moments),
             centre: Vector3::from(self.centre),
             orientation: UnitQuaternion::new_unchecked(Quaternion::new(w, x, y, z)),
+            own_friction: self
+                .own_friction
+                .as_ref()
+                .filter(|d| d.len() == 36)
+                .map(|d| nalgebra::Matrix6::from_column_slice(d)),
         })
     }
 }

@@ -179,6 +179,10 @@ pub struct BodySpec {
     /// How a distance joint is held: `"frame"` (the default: frame coordinates and free spins, exact at any
     /// step) or `"seed"` (the seed's HydroRattle iteration on free spheres, for comparison).
     pub joint_solver: String,
+    /// A rigid body's own friction: `"model"` (the default: `K^T R K` of the scene's model every step) or
+    /// `"converged"` (computed once for the body alone with `multiblob` and turned with it; the model's
+    /// couples it to the rest: docs/physics.md §9).
+    pub friction: String,
     /// Velocity of the centre of mass, m/s.
     pub velocity: [f64; 3],
     /// Angular velocity, rad/s.
@@ -280,7 +284,8 @@ impl Scene {
 
     /// The simulation this scene describes, at time 0.
     pub fn simulation(&self) -> dhd_core::simulation::Simulation {
-        let system = self.system();
+        let mut system = self.system();
+        self.converge_own_frictions(&mut system);
         let mut forces = dhd_core::forces::for_system(&system);
         for f in &self.forces {
             match f {
@@ -315,6 +320,31 @@ impl Scene {
             sim.rattle = Some(dhd_core::rattle::Rattle::new(&seed, &s.particles, &s.state.positions));
         }
         sim
+    }
+
+    /// Gives the rigid bodies with `friction = "converged"` their own friction ([`dhd_core::hydro::own_friction`]);
+    /// a body whose computation fails keeps the model's, with a warning.
+    fn converge_own_frictions(&self, system: &mut System) {
+        let framed = self.bodies.values().filter(|b| b.joint_solver != "seed");
+        let converged: Vec<bool> = framed.map(|b| b.friction == "converged").collect();
+        if !converged.contains(&true) {
+            return;
+        }
+        let mut bodies: Vec<_> = system.kinematics.bodies().map(|(_, b)| b.clone()).collect();
+        for (body, _) in bodies.iter_mut().zip(&converged).filter(|(_, &c)| c) {
+            if body.members.len() > 10 {
+                eprintln!(
+                    "dhd: computing the own friction of a body of {} spheres with multiblob ...",
+                    body.members.len()
+                );
+            }
+            let at = dhd_core::hydro::own_friction::set_converged(system, body, self.model(), self.lubrication());
+            if let Err(e) = at {
+                eprintln!("warning: a body keeps the model's own friction: {e}");
+            }
+        }
+        let fixed: Vec<bool> = (0..system.len()).map(|i| system.kinematics.is_fixed(i)).collect();
+        system.kinematics = std::sync::Arc::new(dhd_core::kinematics::Kinematics::with_bodies(&fixed, bodies));
     }
 
     /// The particles with `body = name`, in order.

@@ -123,7 +123,7 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     let (aggregates, aggregate_bodies) = generate::aggregates(&root.tables("aggregate")?)?;
     particles.extend(aggregates);
     let materials = read_materials(root)?;
-    let bodies = read_bodies(root, &particles, aggregate_bodies)?;
+    let bodies = read_bodies(root, &particles, aggregate_bodies, flow.is_some())?;
     let walls = read_walls(root)?;
     let forces = read_forces(root)?;
     if particles.is_empty() {
@@ -286,6 +286,7 @@ fn read_bodies(
     root: &Tab,
     particles: &[ParticleSpec],
     aggregates: Vec<generate::JointedAggregate>,
+    flow: bool,
 ) -> Result<std::collections::BTreeMap<String, BodySpec>, SceneError> {
     let mut out = std::collections::BTreeMap::new();
     if let Some(t) = root.table("bodies")? {
@@ -311,9 +312,34 @@ fn read_bodies(
                     "only distance joints have a solver; set joint = \"distance\" or remove it",
                 ));
             }
+            let friction = b.str_or("friction", "model")?;
+            if friction != "model" && friction != "converged" {
+                return Err(b.error(
+                    "friction",
+                    "unknown; use \"model\" (the default) or \"converged\" (the body's own friction from multiblob)",
+                ));
+            }
+            if friction == "converged" && joint != "rigid" {
+                return Err(b.error("friction", "only a rigid body has a friction of its own; set joint = \"rigid\""));
+            }
+            if friction == "converged" && flow {
+                return Err(b.error(
+                    "friction",
+                    "a converged own friction is not available with a [flow] yet (the flow's drag would miss it); \
+                     remove the flow or use friction = \"model\"",
+                ));
+            }
+            let members = particles.iter().filter(|p| p.body.as_deref() == Some(name.as_str())).count();
+            if friction == "converged" && dhd_core::hydro::own_friction::converged_shell(members).is_none() {
+                return Err(b.error(
+                    "friction",
+                    format!("{members} members: a converged own friction is built for up to 95; use \"model\""),
+                ));
+            }
             let spec = BodySpec {
                 joint,
                 joint_solver,
+                friction,
                 velocity: b.vec3_or("velocity", [0.0; 3])?,
                 angular_velocity: b.vec3_or("angular_velocity", [0.0; 3])?,
             };
@@ -330,7 +356,13 @@ fn read_bodies(
         }
     }
     for (name, joint) in aggregates {
-        let spec = BodySpec { joint, joint_solver: "frame".into(), velocity: [0.0; 3], angular_velocity: [0.0; 3] };
+        let spec = BodySpec {
+            joint,
+            joint_solver: "frame".into(),
+            friction: "model".into(),
+            velocity: [0.0; 3],
+            angular_velocity: [0.0; 3],
+        };
         out.entry(name).or_insert(spec);
     }
     for (i, p) in particles.iter().enumerate() {

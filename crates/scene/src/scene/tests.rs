@@ -379,6 +379,16 @@ fn bodies_group_their_members() {
     assert!(e.contains("bodies.dimer.joint_solver") && e.contains("only distance joints"), "{e}");
     let e = err(&seed.replace("\"seed\"", "\"shake\""), &[]);
     assert!(e.contains("bodies.dimer.joint_solver") && e.contains("unknown"), "{e}");
+    // a converged own friction: rigid bodies only, no flow
+    let own = dimer.replace("joint = \"rigid\"", "joint = \"rigid\"\nfriction = \"converged\"");
+    let own_scene = Scene::parse(&own, "o.toml", &[]).expect("converged friction");
+    assert!(own_scene.simulation().system.kinematics.bodies().all(|(_, b)| b.own_friction().is_some()));
+    let e = err(&own.replace("\"rigid\"", "\"distance\""), &[]);
+    assert!(e.contains("bodies.dimer.friction") && e.contains("only a rigid body"), "{e}");
+    let e = err(&own.replace("\"converged\"", "\"exact\""), &[]);
+    assert!(e.contains("bodies.dimer.friction") && e.contains("unknown"), "{e}");
+    let e = err(&(own.clone() + "\n[flow]\nkind = \"uniform\"\nvelocity = [1e-6, 0.0, 0.0]\n"), &[]);
+    assert!(e.contains("bodies.dimer.friction") && e.contains("flow"), "{e}");
     let e = err(&dimer.replace("joint = \"rigid\"", "joint = \"glued\""), &[]);
     assert!(e.contains("bodies.dimer.joint") && e.contains("unknown"), "{e}");
 }
