@@ -139,7 +139,7 @@ pub fn plan(scene: &Scene) -> Vec<String> {
     let scheme = scene.integrator.scheme.build();
     if scene.fluid.temperature == 0.0 {
         p.push("temperature = 0: no Brownian force, no factor of R".into());
-    } else if model.near_field() {
+    } else if drift_needed(scene) {
         match scheme.drift_method() {
             None => p.push("drift kT div M (docs/physics.md §5.5): none needed (the scheme resolves tau)".into()),
             Some(m) if scene.integrator.drift_correction => {
@@ -215,7 +215,7 @@ pub fn matrix_bytes(scene: &Scene) -> u64 {
         // and the shifted factor
         count += 4;
     }
-    if model.near_field() && brownian && scene.integrator.drift_correction {
+    if drift_needed(scene) && brownian && scene.integrator.drift_correction {
         if let Some(m) = scheme.drift_method() {
             count += m.copies as u64 * Hydrodynamics::dense_matrices(model, m.copies_factor_r, fixed);
         }
@@ -262,6 +262,21 @@ pub fn check_memory(scene: &Scene) -> Result<(), String> {
 }
 
 /// Whether some particle has a sticky material (its merges make rigid bodies during the run).
+/// Whether the mobility of the scene's degrees of freedom has a divergence, the scene-level mirror of
+/// `integrate::drift::needed`: a near field, or a body frame of two or more members that turns its `K`
+/// (present, or made by sticky merges; the seed's HydroRattle keeps free spheres).
+fn drift_needed(scene: &Scene) -> bool {
+    let model = scene.model();
+    let mut members = std::collections::HashMap::new();
+    for p in &scene.particles {
+        if let Some(b) = p.body.as_ref().filter(|b| scene.bodies[b.as_str()].joint_solver != "seed") {
+            *members.entry(b.as_str()).or_insert(0usize) += 1;
+        }
+    }
+    let turning = members.values().any(|&n| n > 1) || sticky(scene);
+    model.near_field() || (turning && model != Model::None)
+}
+
 pub fn sticky(scene: &Scene) -> bool {
     scene.particles.iter().any(|p| p.material.as_ref().is_some_and(|m| scene.materials[m].sticky))
 }

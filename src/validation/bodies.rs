@@ -7,7 +7,8 @@
 //!   it tumbles, its kinetic energy to the rotation step's second-order error;
 //! - Brownian rigid bodies: equipartition of the body's translational and rotational kinetic energy, each
 //!   `3 kT / 2` with its full inertia tensor (the noise `K^T B dW` has covariance `2 kT K^T R K`); and a
-//!   touching Brownian doublet's translational and rotational diffusion against `kT (K^T R2B K)^-1`.
+//!   touching Brownian doublet's translational and rotational diffusion against `kT (K^T R2B K)^-1`;
+//! - the drift of a body tracked away from its centre of mobility (`body_drift`).
 
 use super::nearfield::stimson_jeffery;
 use super::{Check, Effort, Report};
@@ -171,6 +172,7 @@ pub fn rigid_bodies(effort: Effort, _out: Option<&Path>) -> Report {
     free_body(&mut rep);
     equipartition(effort, &mut rep, "rigid");
     diffusion(effort, &mut rep);
+    super::body_drift::centre_of_mobility(effort, &mut rep);
     own_friction(effort, &mut rep);
     rep
 }
@@ -355,7 +357,7 @@ fn free_body(rep: &mut Report) {
 /// Sixteen Brownian trimers of unequal spheres held by `joint` (free-draining: the bodies are independent,
 /// each with the friction `K^T R K` of its members' Stokes drags), exponential scheme (exact for a constant
 /// friction) at dt = tau / 10: body kinetic energies against `3 kT / 2` (and, for a distance joint, the
-/// members' spins each), standard errors from the spread of the bodies' time averages.
+/// members' spins each), standard errors from the spread of block averages (ten per body).
 pub(super) fn equipartition(effort: Effort, rep: &mut Report, joint: &str) {
     let a = 1e-6;
     let bodies = 16;
@@ -381,26 +383,32 @@ pub(super) fn equipartition(effort: Effort, rep: &mut Report, joint: &str) {
     }
     let mut sim = Scene::parse(&text, "validation/brownian_bodies", &[]).expect("brownian bodies").simulation();
     let kt = K_B * 300.0;
-    let (mut trans, mut rot, mut spin) = (vec![0.0; bodies], vec![0.0; bodies], vec![0.0; bodies]);
-    let burn = steps / 10;
+    // per body and per block of a tenth of the sampled steps (each 36 or 360 tau, far longer than the
+    // energies' correlation times): 160 nearly independent averages, whose spread gives a standard error
+    // steadier than the 16 bodies' alone
+    let (blocks, burn) = (10, steps / 10);
+    let per_block = (steps - burn) / blocks;
+    let (mut trans, mut rot, mut spin) =
+        (vec![0.0; bodies * blocks as usize], vec![0.0; bodies * blocks as usize], vec![0.0; bodies * blocks as usize]);
     for step in 0..steps {
         sim.step().expect("brownian body step");
         if step < burn {
             continue;
         }
+        let block = (((step - burn) / per_block).min(blocks - 1) * bodies as u64) as usize;
         let s = &sim.system.state;
         for (k, (_, body)) in sim.system.kinematics.bodies().enumerate() {
             let (u, w) = body.velocity(s);
-            trans[k] += 0.5 * body.mass() * u.norm_squared() / (1.5 * kt);
-            rot[k] += 0.5 * w.dot(&(body.inertia() * w)) / (1.5 * kt);
+            trans[block + k] += 0.5 * body.mass() * u.norm_squared() / (1.5 * kt);
+            rot[block + k] += 0.5 * w.dot(&(body.inertia() * w)) / (1.5 * kt);
             if body.joint() == crate::body::Joint::Distance {
                 let p = &sim.system.particles;
                 let e: f64 = body.members.iter().map(|&i| 0.5 * p[i].inertia() * s.angular(i).norm_squared()).sum();
-                spin[k] += e / (1.5 * kt * body.members.len() as f64);
+                spin[block + k] += e / (1.5 * kt * body.members.len() as f64);
             }
         }
     }
-    let n = (steps - burn) as f64;
+    let n = per_block as f64;
     let mut parts = vec![("translational", &mut trans), ("rotational", &mut rot)];
     if joint == "distance" {
         parts.push(("member spin (mean of the members')", &mut spin));
@@ -416,7 +424,7 @@ pub(super) fn equipartition(effort: Effort, rep: &mut Report, joint: &str) {
             1.0,
             mean,
             3.5 * se,
-            format!("3.5 SE (SE {se:.1e} from the bodies' time averages)"),
+            format!("3.5 SE (SE {se:.1e} from {} block averages)", v.len()),
         ));
     }
 }

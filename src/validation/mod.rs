@@ -3,6 +3,7 @@
 //! `validation/*.toml` at the top of the repository and are compiled in.
 
 mod bodies;
+mod body_drift;
 mod brownian_stress;
 mod clusters;
 mod contact;

@@ -107,6 +107,12 @@ impl Kinematics {
         !self.bodies.is_empty()
     }
 
+    /// Whether a body frame turns (a body of two or more members): its `K`, and so its mobility in the
+    /// lab frame, then depends on its orientation, even where the spheres' mobility is divergence-free.
+    pub fn has_turning_frames(&self) -> bool {
+        self.bodies.iter().any(|(_, b)| b.turning() > 0)
+    }
+
     /// The spheres with six degrees of freedom of their own and their offsets (free spheres only).
     pub fn free_spheres(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         self.role.iter().enumerate().filter_map(|(i, r)| match r {

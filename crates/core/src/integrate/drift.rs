@@ -31,17 +31,22 @@
 //! along the line of centres (the stiff squeeze mode). Weighting by the force's modes made
 //! `exponential` at `dt / tau = 0.1` spend 1.6 times too long at contact (`pair_equilibrium`).
 //!
-//! Both are only built when the mobility depends on the configuration through a near field and `kT > 0`
-//! (RPY in unbounded fluid is divergence-free, and without noise there is no drift).
+//! Both are only built when `kT > 0` and the mobility of the degrees of freedom depends on the
+//! configuration: through a near field or a non-free-space far field, or through a turning body frame.
+//! RPY in unbounded fluid is divergence-free for spheres, but a rigid body's `K^T R K` turns with it, and
+//! its divergence over the frame's rotations is `kT` times the axial vector of the antisymmetric part of
+//! its translation-rotation coupling (docs/physics.md §9): zero where the body is tracked at its centre
+//! of mobility, `-2 D_r d` for a centre of mass `d` away from it.
 
 use super::{Noise, SchemeError};
-use crate::hydro::{Displaced, Hydrodynamics};
+use crate::hydro::{Displaced, Hydrodynamics, Model};
 use crate::mass::Mass;
 use crate::system::System;
 
-/// Whether a scheme stepping over `tau` misses a drift in this system.
+/// Whether a scheme stepping over `tau` misses a drift in this system (module docs).
 pub fn needed(system: &System, hydro: &Hydrodynamics) -> bool {
-    hydro.has_divergence() && system.fluid.kt() > 0.0
+    let turning = system.kinematics.has_turning_frames() && hydro.model() != Model::None;
+    (hydro.has_divergence() || turning) && system.fluid.kt() > 0.0
 }
 
 /// The correction `make` builds, if the system needs one and the scene has not turned it off.
