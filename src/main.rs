@@ -168,6 +168,15 @@ fn cmd_chart(out: &Path, quick: bool) -> Result<(), String> {
             p.cluster, p.model, p.velocity, p.error, p.cost
         );
     }
+    eprintln!("chart: rigid bodies' own friction ...");
+    let bodies = dhd::chart::bodies::run();
+    files.extend(dhd::chart::bodies::write(&bodies, out)?);
+    for p in &bodies {
+        println!(
+            "{:20} {:32} drag per sphere {:.5}  error {:9.2e}  cost {:9.2e} s/step  set-up {:.2e} s",
+            p.cluster, p.alternative, p.drag, p.error, p.cost, p.setup
+        );
+    }
     eprintln!("chart: distance joints ...");
     let joints = dhd::chart::joints::run();
     files.extend(dhd::chart::joints::write(&joints, out)?);

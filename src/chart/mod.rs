@@ -9,6 +9,7 @@
 //! scheme refused the step or the state blew up, "biased" if its error exceeds both 3 standard errors and
 //! 1 %, else "accurate".
 
+pub mod bodies;
 pub mod joints;
 pub mod models;
 pub mod pair;

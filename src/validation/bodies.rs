@@ -177,10 +177,15 @@ pub fn rigid_bodies(effort: Effort, _out: Option<&Path>) -> Report {
     rep
 }
 
-/// The drag per sphere (units of `6 pi mu a U`) of a rigid body of equal spheres at `positions` (radius
-/// `clusters`' 1 um) settling along `axis` with `model` and `friction`, from one long step: the cluster's
-/// weight over its settling speed (the clusters are symmetric: no translation-rotation coupling).
-fn body_drag(model: &str, friction: &str, positions: &[Vector3<f64>], axis: usize) -> f64 {
+/// A rigid body of equal 1 um spheres (`clusters`' radius) at `positions`, settling along `axis` under
+/// `model` with its own friction from `friction` (`"model"` or `"converged"`), stepped drag-implicitly with
+/// `dt = 1e8 tau` (one step from rest gives the overdamped velocity to `O(tau / dt)`), `kT = 0`.
+pub(crate) fn settling_cluster(
+    model: &str,
+    friction: &str,
+    positions: &[Vector3<f64>],
+    axis: usize,
+) -> crate::simulation::Simulation {
     let a = 1e-6;
     let tau = 2.0 * RHO * a * a / (9.0 * MU);
     let mut gravity = [0.0; 3];
@@ -200,12 +205,24 @@ fn body_drag(model: &str, friction: &str, positions: &[Vector3<f64>], axis: usiz
             x.x, x.y, x.z
         ));
     }
-    let mut sim = Scene::parse(&text, "validation/own_friction", &[]).expect("cluster scene").simulation();
-    sim.step().expect("cluster step");
+    Scene::parse(&text, "validation/own_friction", &[]).expect("cluster scene").simulation()
+}
+
+/// The drag per sphere (units of `6 pi mu a U`) of a [`settling_cluster`] after its step: its weight over
+/// its settling speed (the clusters are symmetric: no translation-rotation coupling).
+pub(crate) fn drag_per_sphere(sim: &crate::simulation::Simulation, axis: usize) -> f64 {
+    let a: f64 = 1e-6;
     let (_, body) = sim.system.kinematics.bodies().next().expect("one body");
     let u = body.velocity(&sim.system.state).0[axis];
     let weight = 4.0 / 3.0 * PI * a.powi(3) * (RHO - 1000.0) * G;
     weight / (6.0 * PI * MU * a * -u)
+}
+
+/// [`drag_per_sphere`] of a [`settling_cluster`] after one step.
+fn body_drag(model: &str, friction: &str, positions: &[Vector3<f64>], axis: usize) -> f64 {
+    let mut sim = settling_cluster(model, friction, positions, axis);
+    sim.step().expect("cluster step");
+    drag_per_sphere(&sim, axis)
 }
 
 /// Rigid touching clusters with `friction = "converged"`: the drag per sphere of `rpy+lubrication` and

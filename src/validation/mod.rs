@@ -2,10 +2,10 @@
 //! (docs/physics.md §8), with a tolerance derived from the method's error. The base scenes live in
 //! `validation/*.toml` at the top of the repository and are compiled in.
 
-mod bodies;
+pub(crate) mod bodies;
 mod body_drift;
 mod brownian_stress;
-mod clusters;
+pub(crate) mod clusters;
 mod contact;
 mod coupled;
 mod drag;
