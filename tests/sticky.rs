@@ -76,3 +76,37 @@ fn touching_sticky_spheres_merge_keeping_momentum_and_move_rigidly() {
     let (dp, dl) = ((p2 - p0).norm() / p0.norm(), (l2 - l0).norm() / l0.norm());
     assert!(dp < 1e-13 && dl < 2e-12, "momentum drift {dp:e}, angular {dl:e}");
 }
+
+/// `events.csv` names bodies as `bodies.csv` does: a rigid doublet (body 0) that a third sphere joins
+/// becomes body 0 again (the only body left), while two free spheres elsewhere first make body 1, and the
+/// merge of the two bodies is recorded with both indices.
+#[test]
+fn merges_name_the_bodies_they_join() {
+    let sphere = |x: f64, y: f64, v: f64, body: &str| {
+        format!(
+            "[[particles]]\nposition = [{x:e}, {y:e}, 0.0]\nradius = 1.0e-3\ndensity = 2500.0\nvelocity = [{v:e}, 0.0, 0.0]\n\
+             material = \"glue\"\n{body}"
+        )
+    };
+    let mut text = String::from(
+        "[hydrodynamics]\nmodel = \"none\"\n[integrator]\nscheme = \"explicit\"\ndt = 1.0e-4\nsteps = 4000\n\
+         [materials.glue]\nyoung = 1.0e7\npoisson = 0.3\nsticky = true\n[bodies.d]\njoint = \"rigid\"\n",
+    );
+    // the doublet at rest; a free pair meeting at once 10 mm away, then drifting onto the doublet's far end
+    text += &sphere(0.0, 0.0, 0.0, "body = \"d\"\n");
+    text += &sphere(2.0e-3, 0.0, 0.0, "body = \"d\"\n");
+    text += &sphere(-10.0e-3, 0.0, 0.05, "");
+    text += &sphere(-7.99e-3, 0.0, 0.0, "");
+    let mut sim = Scene::parse(&text, "sticky.toml", &[]).expect("scene").simulation();
+    while sim.merges.len() < 2 {
+        sim.step().expect("step");
+        assert!(sim.system.state.step < 4000, "both merges within 0.4 s");
+    }
+    let (first, second) = (&sim.merges[0], &sim.merges[1]);
+    assert_eq!((first.bodies, first.new_body, first.members), ((None, None), 1, 2), "{first:?}");
+    // the pair (body 1) meets the doublet (body 0): one body left, numbered 0
+    let met = [second.bodies.0, second.bodies.1];
+    assert!(met.contains(&Some(0)) && met.contains(&Some(1)), "{second:?}");
+    assert_eq!((second.new_body, second.members), (0, 4), "{second:?}");
+    assert_eq!(sim.system.kinematics.bodies().count(), 1);
+}

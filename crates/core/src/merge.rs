@@ -19,6 +19,10 @@ pub struct Merge {
     pub time: f64,
     /// The touching pair (the first one found, when several join in one step).
     pub spheres: (usize, usize),
+    /// The bodies of that pair before the merge, as `bodies.csv` numbered them (`None`: a free sphere).
+    pub bodies: (Option<usize>, Option<usize>),
+    /// The merged body's index after the merge (in `bodies.csv` from this step on).
+    pub new_body: usize,
     /// Members of the new body.
     pub members: usize,
     /// Kinetic energy lost, J.
@@ -80,7 +84,8 @@ pub fn merge_touching(system: &mut System, pairs: &[(usize, usize)]) -> Vec<Merg
         }
         body.spread(&body.moving(&(p / body.mass()), &body.angular_velocity(&l)), &mut velocity);
         let before = kinetic(s, particles, &members);
-        merges.push((members, spheres, before));
+        let was = (kin.body_of(spheres.0), kin.body_of(spheres.1));
+        merges.push((members, spheres, was, bodies.len(), before));
         bodies.push(body);
     }
     system.state.velocity = velocity;
@@ -89,9 +94,9 @@ pub fn merge_touching(system: &mut System, pairs: &[(usize, usize)]) -> Vec<Merg
     let (step, time) = (system.state.step, system.state.time);
     merges
         .into_iter()
-        .map(|(members, spheres, before)| {
+        .map(|(members, spheres, bodies, new_body, before)| {
             let energy_lost = before - kinetic(&system.state, &system.particles, &members);
-            Merge { step, time, spheres, members: members.len(), energy_lost }
+            Merge { step, time, spheres, bodies, new_body, members: members.len(), energy_lost }
         })
         .collect()
 }

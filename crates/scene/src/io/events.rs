@@ -1,12 +1,13 @@
 //! `events.csv`: the sticky merges of a run, one row each (docs/physics.md §9): the step and time, the
-//! touching pair that made it, the members of the new body and the kinetic energy lost (J).
+//! bodies of the touching pair before (`-1`: a free sphere) and the new body after, as `bodies.csv`
+//! numbers them, the members of the new body, the touching spheres and the kinetic energy lost (J).
 
 use super::{at, create, Result};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-pub const HEADER: &str = "step,time,i,j,members,energy_lost";
+pub const HEADER: &str = "step,time,body_a,body_b,new_body,members,i,j,energy_lost";
 
 pub struct EventsWriter {
     path: PathBuf,
@@ -32,9 +33,18 @@ impl super::Output for EventsWriter {
     fn write(&mut self, f: &super::Frame) -> Result<()> {
         let mut b = String::new();
         for m in &f.merges[self.written.min(f.merges.len())..] {
+            let id = |b: Option<usize>| b.map_or(-1, |b| b as i64);
             b.push_str(&format!(
-                "{},{:e},{},{},{},{:e}\n",
-                m.step, m.time, m.spheres.0, m.spheres.1, m.members, m.energy_lost
+                "{},{:e},{},{},{},{},{},{},{:e}\n",
+                m.step,
+                m.time,
+                id(m.bodies.0),
+                id(m.bodies.1),
+                m.new_body,
+                m.members,
+                m.spheres.0,
+                m.spheres.1,
+                m.energy_lost
             ));
         }
         self.written = f.merges.len();
