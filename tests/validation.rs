@@ -109,3 +109,8 @@ fn rigid_bodies() {
 fn distance_joints() {
     case("distance_joints");
 }
+
+#[test]
+fn collector_flow() {
+    case("collector_flow");
+}

@@ -1,6 +1,7 @@
 //! Running a scene to its output folder: the loop that steps a [`Simulation`], hands frames to the
 //! [`Output`]s and writes checkpoints ([`Checkpointer`]); the plan and memory check it runs before.
 
+mod cell;
 mod checkpointer;
 pub mod outputs;
 mod plan;
@@ -100,12 +101,18 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let start = Instant::now();
+    let mut watch = cell::CellWatch::new(scene);
     let mut failure = None;
     let mut interrupted = None;
     for step in sim.system.state.step + 1..=spec.steps {
         if let Err(f) = sim.step() {
             failure = Some(f);
             break;
+        }
+        if let Some(w) = &mut watch {
+            for line in w.check(&sim) {
+                bar.suspend(|| eprintln!("note: {line}"));
+            }
         }
         if step % scene.output.every == 0 || step == spec.steps {
             write_frame(&mut sim, &mut outputs)?;
@@ -160,6 +167,7 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
         "substeps": sim.substeps,
         "hydrodynamic_updates_within_steps": sim.refreshes,
         "status": status,
+        "collector_events": watch.map(|w| w.exits),
     });
     io::write_text(&out.join("run.json"), &serde_json::to_string_pretty(&info).expect("json"))?;
     match (failure, interrupted) {

@@ -68,6 +68,18 @@ pub fn plan(scene: &Scene) -> Vec<String> {
                 .into(),
         );
     }
+    if let Some((_, radius, cell)) = scene.flow.as_ref().and_then(crate::scene::FlowSpec::collector) {
+        let form = if cell.is_finite() {
+            format!("Happel's sphere-in-cell flow (cell radius {cell:.4e} m)")
+        } else {
+            "Stokes flow past a fixed sphere".to_string()
+        };
+        p.push(format!(
+            "flow: {form} around a collector of radius {radius:.4e} m (docs/physics.md §10). The collector is in the \
+             flow only: particles do not yet feel its near field or touch it; one that leaves the cell or reaches the \
+             collector is reported (a note, and collector_events in run.json)"
+        ));
+    }
     let model = scene.model();
     if model.near_field() {
         p.push(format!(

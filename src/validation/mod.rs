@@ -6,6 +6,7 @@ pub(crate) mod bodies;
 mod body_drift;
 mod brownian_stress;
 pub(crate) mod clusters;
+mod collector;
 mod contact;
 mod coupled;
 mod drag;
@@ -96,7 +97,7 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 20] = [
+pub const CASES: [(&str, &str, CaseFn); 21] = [
     (
         "stokes_drag",
         "terminal velocity, angular velocity and settling of one sphere; discrete relaxation",
@@ -184,6 +185,11 @@ pub const CASES: [(&str, &str, CaseFn); 20] = [
         "distance_joints",
         "distance joints: an unequal doublet against the constrained pair's saddle point, the joint over long Brownian runs, equipartition with spins",
         joints::distance_joints,
+    ),
+    (
+        "collector_flow",
+        "Happel's sphere-in-cell and Stokes flow past a sphere: boundary conditions, flux, wall shear, tracers on streamlines",
+        collector::collector_flow,
     ),
 ];
 

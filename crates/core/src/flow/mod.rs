@@ -7,9 +7,11 @@
 //! but the rate of strain `E_inf` exerts nothing on it (no stresslet coupling). Strain enters with walls
 //! (a one-body term) and the stresslet-level model; [`Flow::strain_rate`] is there for them.
 
+mod collector;
 mod shear;
 mod uniform;
 
+pub use collector::Collector;
 pub use shear::Shear;
 pub use uniform::Uniform;
 

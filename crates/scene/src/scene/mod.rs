@@ -14,7 +14,7 @@ mod tests;
 
 pub use error::SceneError;
 
-use dhd_core::flow::{Shear, Uniform};
+use dhd_core::flow::{Collector, Shear, Uniform};
 use dhd_core::hydro::lubrication::LubricationParams;
 use dhd_core::hydro::stokes;
 use dhd_core::hydro::twobody::table::XI_MAX;
@@ -47,6 +47,24 @@ pub enum FlowSpec {
     Uniform { velocity: [f64; 3] },
     /// `u_inf = rate ((x - origin) . gradient_direction) velocity_direction` (1/s, unit vectors, m).
     Shear { rate: f64, velocity_direction: [f64; 3], gradient_direction: [f64; 3], origin: [f64; 3] },
+    /// Happel's (1958) sphere-in-cell flow past a collector of `radius` at `centre` in a bed of `porosity`,
+    /// approach (superficial) `velocity` (m, m, -, m/s; docs/physics.md §10).
+    Happel { centre: [f64; 3], radius: f64, porosity: f64, velocity: [f64; 3] },
+    /// Stokes flow past an isolated fixed sphere (Happel's at porosity 1).
+    Sphere { centre: [f64; 3], radius: f64, velocity: [f64; 3] },
+}
+
+impl FlowSpec {
+    /// A collector flow's `(centre, radius, cell radius)` (infinite cell for `sphere`).
+    pub fn collector(&self) -> Option<([f64; 3], f64, f64)> {
+        match self {
+            FlowSpec::Happel { centre, radius, porosity, .. } => {
+                Some((*centre, *radius, radius / (1.0 - porosity).cbrt()))
+            }
+            FlowSpec::Sphere { centre, radius, .. } => Some((*centre, *radius, f64::INFINITY)),
+            _ => None,
+        }
+    }
 }
 
 /// One `[[forces]]` entry: a force field acting on every particle.
@@ -365,6 +383,12 @@ impl Scene {
         let flow: std::sync::Arc<dyn dhd_core::flow::Flow> = match &self.flow {
             None => std::sync::Arc::new(Uniform { velocity: v3(f.velocity) }),
             Some(FlowSpec::Uniform { velocity }) => std::sync::Arc::new(Uniform { velocity: v3(*velocity) }),
+            Some(FlowSpec::Happel { centre, radius, porosity, velocity }) => {
+                std::sync::Arc::new(Collector::happel(v3(*centre), *radius, *porosity, v3(*velocity)))
+            }
+            Some(FlowSpec::Sphere { centre, radius, velocity }) => {
+                std::sync::Arc::new(Collector::sphere(v3(*centre), *radius, v3(*velocity)))
+            }
             Some(FlowSpec::Shear { rate, velocity_direction, gradient_direction, origin }) => {
                 std::sync::Arc::new(Shear {
                     rate: *rate,
@@ -455,6 +479,24 @@ impl Scene {
                         ),
                     ));
                 }
+            }
+        }
+        if let Some((centre, radius, cell)) = self.flow.as_ref().and_then(FlowSpec::collector) {
+            for (i, q) in self.particles.iter().enumerate() {
+                let dist = (0..3).map(|c| (q.position[c] - centre[c]).powi(2)).sum::<f64>().sqrt();
+                let problem = if dist < radius + q.radius * (1.0 - MAX_INITIAL_OVERLAP) {
+                    format!(
+                        "particle {i} starts overlapping the collector (centre {dist:e} m from the collector's, radii {radius:e} and {:e} m); move it out",
+                        q.radius
+                    )
+                } else if dist > cell {
+                    format!(
+                        "particle {i} starts outside Happel's cell (centre {dist:e} m from the collector's, cell radius {cell:e} m = radius / (1 - porosity)^(1/3)); move it in"
+                    )
+                } else {
+                    continue;
+                };
+                return Err(SceneError::new(file, &format!("particles.{i}.position"), None, problem));
             }
         }
         let p = &self.particles;

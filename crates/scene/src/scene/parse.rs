@@ -436,8 +436,26 @@ fn read_flow(root: &Tab, fluid: &FluidSpec) -> Result<Option<FlowSpec>, SceneErr
                 origin: f.vec3_or("origin", [0.0; 3])?,
             }
         }
-        "" => return Err(f.error("kind", "missing; use kind = \"uniform\" or \"shear\"")),
-        _ => return Err(f.error("kind", "unknown flow; use \"uniform\" or \"shear\"")),
+        kind @ ("happel" | "sphere") => {
+            let centre = f.vec3_or("centre", [0.0; 3])?;
+            let radius =
+                positive(&f, "radius", f.f64_req("radius", "collector radius in m, e.g. radius = 2.5e-4")?, "m")?;
+            let velocity = f.vec3_req("velocity", "approach (superficial) velocity in m/s, e.g. [0.0, 0.0, -1e-4]")?;
+            if velocity.iter().any(|v| !v.is_finite()) || velocity == [0.0; 3] {
+                return Err(f.error("velocity", "must be a finite, non-zero approach velocity in m/s"));
+            }
+            if kind == "sphere" {
+                FlowSpec::Sphere { centre, radius, velocity }
+            } else {
+                let porosity = f.f64_req("porosity", "bed porosity between 0 and 1, e.g. porosity = 0.4")?;
+                if !(porosity > 0.0 && porosity < 1.0) {
+                    return Err(f.error("porosity", "must be between 0 and 1 (exclusive), e.g. 0.4"));
+                }
+                FlowSpec::Happel { centre, radius, porosity, velocity }
+            }
+        }
+        "" => return Err(f.error("kind", "missing; use kind = \"uniform\", \"shear\", \"happel\" or \"sphere\"")),
+        _ => return Err(f.error("kind", "unknown flow; use \"uniform\", \"shear\", \"happel\" or \"sphere\"")),
     };
     f.finish()?;
     Ok(Some(spec))

@@ -392,3 +392,31 @@ fn bodies_group_their_members() {
     let e = err(&dimer.replace("joint = \"rigid\"", "joint = \"glued\""), &[]);
     assert!(e.contains("bodies.dimer.joint") && e.contains("unknown"), "{e}");
 }
+
+#[test]
+fn collector_flows_read_and_keep_particles_in_the_cell() {
+    let happel = |porosity: &str, x: f64| {
+        format!(
+            "[fluid]\nviscosity = 1e-3\n[integrator]\ndt = 1e-3\nsteps = 1\n[flow]\nkind = \"happel\"\nradius = 1e-4\nporosity = {porosity}\nvelocity = [0.0, 0.0, -1e-4]\n\
+             [[particles]]\nposition = [{x:e}, 0.0, 0.0]\nradius = 1e-6\ndensity = 1050.0\n"
+        )
+    };
+    let s = Scene::parse(&happel("0.4", 1.1e-4), "h.toml", &[]).expect("happel");
+    let flow = s.system().flow;
+    assert_eq!(flow.name(), "happel");
+    // the cell radius is a_c / (1 - porosity)^(1/3) = 1.1856 a_c
+    let e = err(&happel("0.4", 1.2e-4), &[]);
+    assert!(e.contains("particles.0.position") && e.contains("outside Happel's cell"), "{e}");
+    let e = err(&happel("0.4", 1.005e-4), &[]);
+    assert!(e.contains("particles.0.position") && e.contains("overlapping the collector"), "{e}");
+    for bad in ["1.0", "0.0", "-0.2"] {
+        let e = err(&happel(bad, 1.1e-4), &[]);
+        assert!(e.contains("flow.porosity") && e.contains("between 0 and 1"), "{e}");
+    }
+    let sphere = happel("0.4", 5e-4).replace("\"happel\"", "\"sphere\"").replace("porosity = 0.4\n", "");
+    assert_eq!(Scene::parse(&sphere, "s.toml", &[]).expect("sphere").system().flow.name(), "sphere");
+    let e = err(&sphere.replace("velocity = [0.0, 0.0, -1e-4]", "velocity = [0.0, 0.0, 0.0]"), &[]);
+    assert!(e.contains("flow.velocity") && e.contains("non-zero"), "{e}");
+    let e = err(&sphere.replace("radius = 1e-4\n", ""), &[]);
+    assert!(e.contains("flow.radius"), "{e}");
+}
