@@ -28,13 +28,8 @@ pub struct CellWatch {
 impl CellWatch {
     /// A watch for scenes with a collector flow.
     pub fn new(scene: &Scene) -> Option<Self> {
-        let (c, radius, cell) = scene.flow.as_ref().and_then(FlowSpec::collector)?;
-        let axis = match scene.flow {
-            Some(FlowSpec::Happel { velocity: u, .. }) | Some(FlowSpec::Sphere { velocity: u, .. }) => {
-                Vector3::new(u[0], u[1], u[2]).normalize()
-            }
-            _ => return None,
-        };
+        let (c, radius, cell, u) = scene.flow.as_ref().and_then(FlowSpec::collector)?;
+        let axis = Vector3::new(u[0], u[1], u[2]).normalize();
         let reported = vec![[false; 2]; scene.particles.len()];
         Some(CellWatch { centre: Vector3::new(c[0], c[1], c[2]), axis, radius, cell, reported, exits: Vec::new() })
     }

@@ -4,6 +4,7 @@
 mod cell;
 mod checkpointer;
 pub mod outputs;
+mod paths;
 mod plan;
 mod snapshots;
 

@@ -2,6 +2,7 @@
 //! figures drawn at the end of a run: the force network of a run with contacts, the clusters of sticky
 //! aggregation and the member snapshots of a small body ([`super::snapshots`]).
 
+use super::paths::PathPlot;
 use super::snapshots::{MemberPlot, MAX_MEMBERS};
 use super::RunError;
 use crate::contact::{Contact, ContactRecord};
@@ -108,6 +109,17 @@ pub fn open(
     let _ = resolved;
     if sim.force::<Contact>().is_some() {
         outputs.push(Box::new(ForceNetwork::new(path("force_network.png"), scene.output.network_time)));
+    }
+    let collector = scene.flow.as_ref().and_then(crate::scene::FlowSpec::collector);
+    if let (true, Some((c, radius, cell, u))) = (wants("xyz"), collector) {
+        outputs.push(Box::new(PathPlot {
+            xyz: path("trajectory.xyz"),
+            png: path("paths.png"),
+            centre: nalgebra::Vector3::new(c[0], c[1], c[2]),
+            axis: nalgebra::Vector3::new(u[0], u[1], u[2]).normalize(),
+            radius,
+            cell,
+        }));
     }
     let small_body = sim.system.kinematics.bodies().next().is_some_and(|(_, b)| b.members.len() <= MAX_MEMBERS);
     if wants("xyz") && small_body {

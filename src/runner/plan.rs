@@ -68,7 +68,7 @@ pub fn plan(scene: &Scene) -> Vec<String> {
                 .into(),
         );
     }
-    if let Some((_, radius, cell)) = scene.flow.as_ref().and_then(crate::scene::FlowSpec::collector) {
+    if let Some((_, radius, cell, _)) = scene.flow.as_ref().and_then(crate::scene::FlowSpec::collector) {
         let form = if cell.is_finite() {
             format!("Happel's sphere-in-cell flow (cell radius {cell:.4e} m)")
         } else {

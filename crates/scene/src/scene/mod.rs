@@ -55,13 +55,13 @@ pub enum FlowSpec {
 }
 
 impl FlowSpec {
-    /// A collector flow's `(centre, radius, cell radius)` (infinite cell for `sphere`).
-    pub fn collector(&self) -> Option<([f64; 3], f64, f64)> {
+    /// A collector flow's `(centre, radius, cell radius, approach velocity)` (infinite cell for `sphere`).
+    pub fn collector(&self) -> Option<([f64; 3], f64, f64, [f64; 3])> {
         match self {
-            FlowSpec::Happel { centre, radius, porosity, .. } => {
-                Some((*centre, *radius, radius / (1.0 - porosity).cbrt()))
+            FlowSpec::Happel { centre, radius, porosity, velocity } => {
+                Some((*centre, *radius, radius / (1.0 - porosity).cbrt(), *velocity))
             }
-            FlowSpec::Sphere { centre, radius, .. } => Some((*centre, *radius, f64::INFINITY)),
+            FlowSpec::Sphere { centre, radius, velocity } => Some((*centre, *radius, f64::INFINITY, *velocity)),
             _ => None,
         }
     }
@@ -481,7 +481,7 @@ impl Scene {
                 }
             }
         }
-        if let Some((centre, radius, cell)) = self.flow.as_ref().and_then(FlowSpec::collector) {
+        if let Some((centre, radius, cell, _)) = self.flow.as_ref().and_then(FlowSpec::collector) {
             for (i, q) in self.particles.iter().enumerate() {
                 let dist = (0..3).map(|c| (q.position[c] - centre[c]).powi(2)).sum::<f64>().sqrt();
                 let problem = if dist < radius + q.radius * (1.0 - MAX_INITIAL_OVERLAP) {
