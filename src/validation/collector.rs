@@ -9,7 +9,7 @@
 //!   largest drift along the paths, first order in `dt`.
 
 use super::{Check, Effort, Report};
-use crate::flow::{Collector, Flow};
+use crate::flow::{central_gradient, Collector, Flow};
 use crate::scene::Scene;
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
@@ -24,16 +24,6 @@ fn at(c: &Collector, r: f64, theta: f64) -> Vector3<f64> {
     let e = c.velocity.normalize();
     let side = e.cross(&Vector3::new(1.0, 0.3, 0.0)).normalize();
     c.centre + (e * theta.cos() + side * theta.sin()) * (r * c.radius)
-}
-
-fn numerical_gradient(c: &Collector, x: &Vector3<f64>) -> Matrix3<f64> {
-    let h = 1e-6 * c.radius;
-    let mut g = Matrix3::zeros();
-    for j in 0..3 {
-        let e = Vector3::ith(j, h);
-        g.set_column(j, &((c.velocity(&(x + e)) - c.velocity(&(x - e))) / (2.0 * h)));
-    }
-    g
 }
 
 /// The tangential part of `(G + G^T) n`: the shear rate on a surface of normal `n`.
@@ -67,7 +57,7 @@ fn closed_forms(rep: &mut Report) {
             .map(|&t| {
                 let x = at(c, 1.0 + 2e-6, t);
                 let n = (x - c.centre).normalize();
-                shear(&numerical_gradient(c, &x), &n) / (1.5 * c.a_s() * U * t.sin() / A_C) - 1.0
+                shear(&central_gradient(c, &x, 1e-6 * A_C), &n) / (1.5 * c.a_s() * U * t.sin() / A_C) - 1.0
             })
             .fold(0.0f64, |m, e| m.max(e.abs()));
         rep.checks.push(Check::new(

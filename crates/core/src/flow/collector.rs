@@ -158,16 +158,6 @@ mod tests {
         c.centre + (e * theta.cos() + side * theta.sin()) * (r * c.radius)
     }
 
-    fn numerical_gradient(c: &Collector, x: &Vector3<f64>) -> Matrix3<f64> {
-        let h = 1e-6 * c.radius;
-        let mut g = Matrix3::zeros();
-        for j in 0..3 {
-            let e = Vector3::ith(j, h);
-            g.set_column(j, &((c.velocity(&(x + e)) - c.velocity(&(x - e))) / (2.0 * h)));
-        }
-        g
-    }
-
     #[test]
     fn the_constants_are_happels() {
         let c = bed();
@@ -234,7 +224,10 @@ mod tests {
             for (r, theta) in [(1.1, 0.4), (1.15, 1.7), (1.05, 3.0), (1.13, 0.0)] {
                 let x = at(&c, r, theta);
                 let g = c.gradient(&x);
-                assert!((g - numerical_gradient(&c, &x)).norm() < 1e-7 * scale, "gradient at {r}, {theta}");
+                assert!(
+                    (g - crate::flow::central_gradient(&c, &x, 1e-6 * c.radius)).norm() < 1e-7 * scale,
+                    "gradient at {r}, {theta}"
+                );
                 // incompressible
                 assert!(g.trace().abs() < 1e-12 * scale);
                 assert!(c.strain_rate(&x).trace().abs() < 1e-12 * scale);

@@ -33,6 +33,17 @@ pub trait Flow: Send + Sync + std::fmt::Debug {
     }
 }
 
+/// The velocity gradient `G_ij = d u_i / d x_j` of `flow` at `x` by central differences of step `h`: the
+/// independent check of a flow's closed-form rotation and strain (second-order accurate).
+pub fn central_gradient(flow: &dyn Flow, x: &Vector3<f64>, h: f64) -> Matrix3<f64> {
+    let mut g = Matrix3::zeros();
+    for j in 0..3 {
+        let e = Vector3::ith(j, h);
+        g.set_column(j, &((flow.velocity(&(x + e)) - flow.velocity(&(x - e))) / (2.0 * h)));
+    }
+    g
+}
+
 /// No flow: the fluid at rest.
 pub fn still() -> std::sync::Arc<dyn Flow> {
     std::sync::Arc::new(Uniform { velocity: Vector3::zeros() })

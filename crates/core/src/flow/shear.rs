@@ -56,13 +56,7 @@ mod tests {
             origin: Vector3::new(0.1, -0.2, 0.3),
         };
         let x = Vector3::new(0.4, 0.5, -0.6);
-        let h = 1e-3;
-        let mut grad = Matrix3::zeros(); // grad[(i, j)] = d u_i / d x_j
-        for j in 0..3 {
-            let e = Vector3::ith(j, h);
-            let d = (s.velocity(&(x + e)) - s.velocity(&(x - e))) / (2.0 * h);
-            grad.set_column(j, &d);
-        }
+        let grad = crate::flow::central_gradient(&s, &x, 1e-3); // grad[(i, j)] = d u_i / d x_j
         let strain = (grad + grad.transpose()) * 0.5;
         let curl = Vector3::new(grad[(2, 1)] - grad[(1, 2)], grad[(0, 2)] - grad[(2, 0)], grad[(1, 0)] - grad[(0, 1)]);
         assert!((strain - s.strain_rate(&x)).norm() < 1e-12);
