@@ -3,7 +3,7 @@
 //! aggregation and the member snapshots of a small body ([`super::snapshots`]).
 
 use super::paths::PathPlot;
-use super::snapshots::{MemberPlot, MAX_MEMBERS};
+use super::snapshots::{AtEnd, MemberPlot, MAX_MEMBERS};
 use super::RunError;
 use crate::contact::{Contact, ContactRecord};
 use crate::io::bodies::BodiesWriter;
@@ -112,23 +112,25 @@ pub fn open(
     }
     let collector = scene.flow.as_ref().and_then(crate::scene::FlowSpec::collector);
     if let (true, Some((c, radius, cell, u))) = (wants("xyz"), collector) {
-        outputs.push(Box::new(PathPlot {
+        let plot = PathPlot {
             xyz: path("trajectory.xyz"),
             png: path("paths.png"),
             centre: nalgebra::Vector3::new(c[0], c[1], c[2]),
             axis: nalgebra::Vector3::new(u[0], u[1], u[2]).normalize(),
             radius,
             cell,
-        }));
+        };
+        outputs.push(Box::new(AtEnd { what: "collector paths", png: plot.png.clone(), draw: move || plot.draw() }));
     }
     let small_body = sim.system.kinematics.bodies().next().is_some_and(|(_, b)| b.members.len() <= MAX_MEMBERS);
     if wants("xyz") && small_body {
-        outputs.push(Box::new(MemberPlot {
+        let plot = MemberPlot {
             xyz: path("trajectory.xyz"),
             png: path("members.png"),
             masses: sim.system.particles.iter().map(|p| p.mass()).collect(),
             gravity: sim.system.gravity,
-        }));
+        };
+        outputs.push(Box::new(AtEnd { what: "member snapshots", png: plot.png.clone(), draw: move || plot.draw() }));
     }
     Ok(outputs)
 }

@@ -3,7 +3,6 @@
 //! velocity downwards, both in collector radii, with the collector and Happel's cell drawn to scale. Drawn
 //! at the end of a run from `trajectory.xyz` (so a resumed run draws its whole history).
 
-use crate::io::{Frame, Output, Result};
 use nalgebra::Vector3;
 use plotters::prelude::*;
 use std::path::PathBuf;
@@ -47,7 +46,7 @@ fn read(text: &str) -> Vec<Vec<Vector3<f64>>> {
 }
 
 impl PathPlot {
-    fn draw(&self) -> std::result::Result<(), String> {
+    pub fn draw(&self) -> std::result::Result<(), String> {
         crate::plot::register_font();
         let text = std::fs::read_to_string(&self.xyz).map_err(|e| e.to_string())?;
         let paths = read(&text);
@@ -99,19 +98,5 @@ impl PathPlot {
                 .map_err(|e| e.to_string())?;
         }
         root.present().map_err(|e| e.to_string())
-    }
-}
-
-impl Output for PathPlot {
-    fn write(&mut self, _: &Frame) -> Result<()> {
-        Ok(())
-    }
-
-    /// A failure to draw is a warning, not a failed run (the data is in trajectory.xyz).
-    fn finish(&mut self) -> Result<()> {
-        if let Err(e) = self.draw() {
-            eprintln!("warning: collector paths ({}) failed: {e}", self.png.display());
-        }
-        Ok(())
     }
 }

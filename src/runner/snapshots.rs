@@ -6,6 +6,7 @@
 use crate::io::{Frame, Output, Result};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use plotters::prelude::*;
+use std::path::Path;
 use std::path::PathBuf;
 
 /// Bodies with more members than this are not drawn (the picture is for small clusters).
@@ -81,7 +82,7 @@ fn view_axes(arms: &[Vector3<f64>], gravity: &Vector3<f64>) -> (Vector3<f64>, Ve
 }
 
 impl MemberPlot {
-    fn draw(&self) -> std::result::Result<(), String> {
+    pub fn draw(&self) -> std::result::Result<(), String> {
         crate::plot::register_font();
         let text = std::fs::read_to_string(&self.xyz).map_err(|e| e.to_string())?;
         let frames = read(&text);
@@ -157,15 +158,22 @@ impl MemberPlot {
     }
 }
 
-impl Output for MemberPlot {
+/// A picture drawn once at the end of a run from what the run wrote (`members.png`, `paths.png`): it
+/// writes nothing per frame, and a failure to draw is a warning, not a failed run (the data stays).
+pub struct AtEnd<D: Fn() -> std::result::Result<(), String>> {
+    pub what: &'static str,
+    pub png: PathBuf,
+    pub draw: D,
+}
+
+impl<D: Fn() -> std::result::Result<(), String>> Output for AtEnd<D> {
     fn write(&mut self, _: &Frame) -> Result<()> {
         Ok(())
     }
 
-    /// A failure to draw is a warning, not a failed run (the data is in trajectory.xyz).
     fn finish(&mut self) -> Result<()> {
-        if let Err(e) = self.draw() {
-            eprintln!("warning: member snapshots ({}) failed: {e}", self.png.display());
+        if let Err(e) = (self.draw)() {
+            eprintln!("warning: {} ({}) failed: {e}", self.what, Path::display(&self.png));
         }
         Ok(())
     }
