@@ -19,6 +19,7 @@ pub mod stokesian;
 pub mod strain_pair;
 pub mod stresslet;
 pub mod twobody;
+pub mod wall;
 
 use crate::dense;
 use crate::mass::Mass;
