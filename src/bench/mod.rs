@@ -28,6 +28,7 @@ pub fn lattice_system(n: usize, temperature: f64) -> System {
         flow: crate::flow::still(),
         kinematics: std::sync::Arc::new(crate::kinematics::Kinematics::free(n)),
         gravity: Vector3::new(0.0, 0.0, -9.81),
+        walls: Vec::new(),
         particles,
         state: State {
             positions,

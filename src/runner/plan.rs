@@ -141,6 +141,23 @@ pub fn plan(scene: &Scene) -> Vec<String> {
             "stresslets at every frame (one hydrodynamic update each; docs/physics.md §12)".into()
         });
     }
+    let walls = scene.walls.iter().filter(|w| w.hydrodynamic).count();
+    if walls > 0 {
+        p.push(format!(
+            "{walls} hydrodynamic wall{}: Rotne-Prager-Blake images in the mobility{}{} (docs/physics.md §10)",
+            if walls > 1 { "s" } else { "" },
+            if model == Model::RpyLubrication {
+                "; the exact sphere-wall resistance within the lubrication cutoff"
+            } else {
+                "; no sphere-wall near field (rpy+lubrication adds it)"
+            },
+            if walls > 1 {
+                "; several walls: each pair sees the wall nearest it, each sphere the superposed resistances of all"
+            } else {
+                ""
+            }
+        ));
+    }
     let fixed = scene.particles.iter().filter(|q| q.fixed).count();
     if fixed > 0 && Hydrodynamics::dense_matrices(model, false, false) > 0 {
         p.push(format!(
@@ -275,8 +292,9 @@ pub fn check_memory(scene: &Scene) -> Result<(), String> {
 
 /// Whether some particle has a sticky material (its merges make rigid bodies during the run).
 /// Whether the mobility of the scene's degrees of freedom has a divergence, the scene-level mirror of
-/// `integrate::drift::needed`: a near field, or a body frame of two or more members that turns its `K`
-/// (present, or made by sticky merges; the seed's HydroRattle keeps free spheres).
+/// `integrate::drift::needed`: a near field, a hydrodynamic wall (the mobility depends on the height), or a
+/// body frame of two or more members that turns its `K` (present, or made by sticky merges; the seed's
+/// HydroRattle keeps free spheres).
 fn drift_needed(scene: &Scene) -> bool {
     let model = scene.model();
     let mut members = std::collections::HashMap::new();
@@ -286,7 +304,8 @@ fn drift_needed(scene: &Scene) -> bool {
         }
     }
     let turning = members.values().any(|&n| n > 1) || sticky(scene);
-    model.near_field() || (turning && model != Model::None)
+    let walls = scene.walls.iter().any(|w| w.hydrodynamic);
+    model.near_field() || walls || (turning && model != Model::None)
 }
 
 pub fn sticky(scene: &Scene) -> bool {

@@ -112,6 +112,9 @@ pub struct System {
     pub flow: Arc<dyn Flow>,
     /// Gravitational acceleration, m/s^2.
     pub gravity: Vector3<f64>,
+    /// No-slip walls that the hydrodynamics sees (docs/physics.md §10; walls for contact are the
+    /// [`Contact`](crate::contact::Contact) force's own).
+    pub walls: Vec<crate::geometry::Plane>,
     pub particles: Vec<Particle>,
     pub state: State,
 }
@@ -135,6 +138,7 @@ impl System {
             kinematics: Arc::new(Kinematics::free(n)),
             flow: crate::flow::still(),
             gravity: Vector3::zeros(),
+            walls: Vec::new(),
             particles,
             state,
         }

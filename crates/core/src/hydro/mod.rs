@@ -85,6 +85,11 @@ impl Model {
     pub fn far_field(self) -> bool {
         matches!(self, Model::Rpy | Model::RpyLubrication | Model::Stokesian | Model::Multiblob(_))
     }
+    /// Whether the model sees hydrodynamic walls (`[[walls]] hydrodynamic = true`, docs/physics.md §10):
+    /// the Rotne-Prager-Blake far field, and with `rpy+lubrication` the exact sphere-wall near field.
+    pub fn sees_walls(self) -> bool {
+        matches!(self, Model::Rpy | Model::RpyLubrication)
+    }
     /// Whether the model adds near-field pair corrections (the exact two-sphere resistance).
     pub fn near_field(self) -> bool {
         matches!(self, Model::RpyLubrication | Model::Lubrication | Model::Stokesian | Model::Multiblob(_))
@@ -225,7 +230,18 @@ impl Hydrodynamics {
             }
             _ => {}
         }
+        let walls = &system.walls;
+        assert!(
+            walls.is_empty() || Model::sees_walls(model),
+            "model {model} does not see hydrodynamic walls (the scene checks this)"
+        );
+        if model == Model::RpyLubrication && !walls.is_empty() {
+            corrections.one_body.push(Arc::new(wall::near::WallLubrication::new(walls, lub)));
+        }
         let far_field = match model {
+            Model::Rpy | Model::RpyLubrication if !walls.is_empty() => {
+                Some(Far::Mobility(Arc::new(wall::blake::RpyWalls::new(walls))))
+            }
             Model::Rpy | Model::RpyLubrication => Some(Far::Mobility(Arc::new(far_field::Rpy))),
             Model::Stokesian => Some(Far::Resistance(Arc::new(stokesian::Stokesian::default()))),
             Model::Multiblob(shell) => {

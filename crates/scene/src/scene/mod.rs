@@ -144,7 +144,18 @@ pub struct WallSpec {
     pub point: [f64; 3],
     /// Unit normal pointing into the particles' region (normalised on reading).
     pub normal: [f64; 3],
-    pub material: String,
+    /// The material particles collide with; none: the wall is not a contact wall.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub material: Option<String>,
+    /// A no-slip plane that the hydrodynamics sees (docs/physics.md §10); default false.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub hydrodynamic: bool,
+}
+
+impl WallSpec {
+    pub fn plane(&self) -> dhd_core::geometry::Plane {
+        dhd_core::geometry::Plane { point: Vector3::from(self.point), normal: Vector3::from(self.normal) }
+    }
 }
 
 /// `[output]`.
@@ -275,7 +286,6 @@ impl Scene {
     /// The contact model, if any particle has a material.
     pub fn contact(&self) -> Option<dhd_core::contact::Contact> {
         use dhd_core::contact::{Contact, Material, Wall};
-        use dhd_core::geometry::Plane;
         let mat = |name: &str| {
             let m = &self.materials[name];
             Material {
@@ -291,11 +301,10 @@ impl Scene {
         if materials.iter().all(|m| m.is_none()) {
             return None;
         }
-        let v3 = |a: [f64; 3]| Vector3::new(a[0], a[1], a[2]);
         let walls = self
             .walls
             .iter()
-            .map(|w| Wall { plane: Plane { point: v3(w.point), normal: v3(w.normal) }, material: mat(&w.material) })
+            .filter_map(|w| w.material.as_deref().map(|m| Wall { plane: w.plane(), material: mat(m) }))
             .collect();
         Some(Contact::new(materials, walls, self.integrator.substeps_per_collision))
     }
@@ -438,7 +447,8 @@ impl Scene {
             }
         }
         let kinematics = std::sync::Arc::new(dhd_core::kinematics::Kinematics::with_bodies(&fixed, bodies));
-        System { fluid, flow, kinematics, gravity: v3(self.gravity.acceleration), particles, state }
+        let walls = self.walls.iter().filter(|w| w.hydrodynamic).map(WallSpec::plane).collect();
+        System { fluid, flow, kinematics, gravity: v3(self.gravity.acceleration), walls, particles, state }
     }
 
     /// Two particles that start overlapped by more than [`MAX_INITIAL_OVERLAP`] are an error.
@@ -462,8 +472,8 @@ impl Scene {
             }
         }
         for (k, w) in self.walls.iter().enumerate() {
-            if !self.materials.contains_key(&w.material) {
-                return Err(unknown(format!("walls.{k}.material"), &w.material));
+            if let Some(m) = w.material.as_deref().filter(|m| !self.materials.contains_key(*m)) {
+                return Err(unknown(format!("walls.{k}.material"), m));
             }
             for (i, q) in self.particles.iter().enumerate() {
                 let dist: f64 = (0..3).map(|c| (q.position[c] - w.point[c]) * w.normal[c]).sum();

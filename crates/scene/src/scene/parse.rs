@@ -124,7 +124,7 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     particles.extend(aggregates);
     let materials = read_materials(root)?;
     let bodies = read_bodies(root, &particles, aggregate_bodies, flow.is_some())?;
-    let walls = read_walls(root)?;
+    let walls = read_walls(root, hydrodynamics.model)?;
     let forces = read_forces(root)?;
     if particles.is_empty() {
         return Err(SceneError::new(
@@ -483,7 +483,7 @@ fn read_forces(root: &Tab) -> Result<Vec<ForceSpec>, SceneError> {
     Ok(out)
 }
 
-fn read_walls(root: &Tab) -> Result<Vec<WallSpec>, SceneError> {
+fn read_walls(root: &Tab, model: Model) -> Result<Vec<WallSpec>, SceneError> {
     let mut out = Vec::new();
     for w in root.tables("walls")? {
         let point = w.vec3_req("point", "a point of the plane, m")?;
@@ -492,10 +492,26 @@ fn read_walls(root: &Tab) -> Result<Vec<WallSpec>, SceneError> {
         if len.is_nan() || len <= 0.0 {
             return Err(w.error("normal", "must be a non-zero vector"));
         }
-        let material =
-            w.opt_str("material")?.ok_or_else(|| w.error("material", "missing; name a [materials.NAME] table"))?;
+        let material = w.opt_str("material")?;
+        let hydrodynamic = w.bool_or("hydrodynamic", false)?;
+        if material.is_none() && !hydrodynamic {
+            return Err(w.error(
+                "material",
+                "missing; a wall needs a material (contact), hydrodynamic = true (a no-slip plane the \
+                 hydrodynamics sees), or both",
+            ));
+        }
+        if hydrodynamic && !model.sees_walls() {
+            return Err(w.error(
+                "hydrodynamic",
+                format!(
+                    "hydrodynamics.model = \"{model}\" does not see walls; use \"rpy\" or \"rpy+lubrication\", \
+                     or remove hydrodynamic"
+                ),
+            ));
+        }
         w.finish()?;
-        out.push(WallSpec { point, normal: n.map(|c| c / len), material });
+        out.push(WallSpec { point, normal: n.map(|c| c / len), material, hydrodynamic });
     }
     Ok(out)
 }

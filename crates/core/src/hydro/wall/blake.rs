@@ -55,8 +55,7 @@ impl RpyWalls {
         if self.walls.len() == 1 {
             return one(&self.walls[0], &local[0][j]);
         }
-        let (ft, fr) = self_mobility(a, mu);
-        let m0 = Matrix6::from_diagonal(&nalgebra::Vector6::new(ft, ft, ft, fr, fr, fr));
+        let m0 = bulk_self(a, mu);
         let r0 = m0.try_inverse().expect("diagonal");
         let mut r = -r0 * (self.walls.len() as f64 - 1.0);
         for (w, x) in self.walls.iter().zip(local) {
@@ -85,8 +84,14 @@ impl WallFrame {
     }
 }
 
+/// The free-space self mobility of a sphere, 6x6.
+pub(super) fn bulk_self(a: f64, mu: f64) -> Matrix6<f64> {
+    let (ft, fr) = self_mobility(a, mu);
+    Matrix6::from_diagonal(&nalgebra::Vector6::new(ft, ft, ft, fr, fr, fr))
+}
+
 /// The 6x6 `[[tt, tr], [rt, rr]]`.
-fn blocks6(b: &PairBlocks) -> Matrix6<f64> {
+pub(super) fn blocks6(b: &PairBlocks) -> Matrix6<f64> {
     let mut m = Matrix6::zeros();
     m.fixed_view_mut::<3, 3>(0, 0).copy_from(&b.tt);
     m.fixed_view_mut::<3, 3>(0, 3).copy_from(&b.tr);

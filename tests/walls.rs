@@ -1,0 +1,104 @@
+//! Hydrodynamic walls (`[[walls]] hydrodynamic = true`, docs/physics.md §10) through the whole program: a
+//! scene, the hydrodynamics and one drag-implicit step from rest with `dt = 1e10 tau`, so that the velocity
+//! is `R^-1 Q (1 - O(1e-10))`.
+
+use dhd::hydro::wall::near::exact_resistance;
+use dhd::hydro::wall::sphere_plane::exact;
+use dhd::scene::Scene;
+use nalgebra::{Matrix6, Vector3, Vector6};
+use std::f64::consts::PI;
+
+const MU: f64 = 1e-3;
+const A: f64 = 1e-6;
+
+/// Velocity and spin of one sphere at height `h` above a floor under force `f` and torque `t`.
+fn response(model: &str, h: f64, f: Vector3<f64>, t: Vector3<f64>) -> Vector6<f64> {
+    let tau = 2.0 * 1000.0 * A * A / (9.0 * MU);
+    let text = format!(
+        "[fluid]\nviscosity = {MU:e}\n[hydrodynamics]\nmodel = \"{model}\"\nroughness = 1e-6\n\
+         [integrator]\nscheme = \"drag-implicit\"\ndt = {:e}\nsteps = 1\n\
+         [[walls]]\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\nhydrodynamic = true\n\
+         [[particles]]\nposition = [0, 0, {h:e}]\nradius = {A:e}\ndensity = 1000\nforce = [{:e}, {:e}, {:e}]\n\
+         torque = [{:e}, {:e}, {:e}]\n",
+        1e10 * tau,
+        f.x,
+        f.y,
+        f.z,
+        t.x,
+        t.y,
+        t.z
+    );
+    let mut sim = Scene::parse(&text, "wall", &[]).expect("scene").simulation();
+    sim.step().expect("step");
+    Vector6::from_column_slice(&sim.system.state.velocity[0..6])
+}
+
+/// With `rpy+lubrication` a sphere alone above a wall moves with the exact sphere-plane resistance
+/// (Brenner; O'Neill; Dean & O'Neill; Jeffery): the far field plus the one-body correction is
+/// `R_exact` by construction. Tolerance: the table's 1e-9 and the step's 1e-10.
+#[test]
+fn a_sphere_near_a_wall_moves_with_the_exact_resistance() {
+    let (f, t) = (Vector3::new(1e-12, -0.4e-12, 2e-12), Vector3::new(0.3e-18, 1e-18, -0.5e-18));
+    for xi in [1e-3, 0.03, 0.5, 2.0] {
+        let got = response("rpy+lubrication", A * (1.0 + xi), f, t);
+        let r: Matrix6<f64> = exact_resistance(&exact(xi), A, MU);
+        let want = r.try_inverse().expect("positive definite") * Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z);
+        let err = (got - want).abs().max() / want.abs().max();
+        assert!(err < 1e-8, "xi {xi}: {got} vs {want} (relative {err:e})");
+    }
+}
+
+/// With `rpy` alone the sphere has the Rotne-Prager-Blake self mobility (Swan & Brady 2007): normal
+/// `(1 - 9/8 x + 1/2 x^3 - 1/8 x^5) / (6 pi mu a)`, parallel `(1 - 9/16 x + 1/8 x^3 - 1/16 x^5)` (no
+/// torque, so the coupling only spins it: `W_y = (3/32) x^4 F_x / (6 pi mu a^2)`).
+#[test]
+fn with_rpy_a_sphere_has_the_rotne_prager_blake_mobility() {
+    for h in [1.05 * A, 2.0 * A, 6.0 * A] {
+        let x = A / h;
+        let f = 1e-12;
+        let normal = response("rpy", h, Vector3::new(0.0, 0.0, f), Vector3::zeros());
+        let parallel = response("rpy", h, Vector3::new(f, 0.0, 0.0), Vector3::zeros());
+        let t = f / (6.0 * PI * MU * A);
+        let close = |got: f64, want: f64| assert!((got - want).abs() < 1e-9 * t, "h {h:e}: {got:e} vs {want:e}");
+        close(normal[2], t * (1.0 - 9.0 / 8.0 * x + x.powi(3) / 2.0 - x.powi(5) / 8.0));
+        close(parallel[0], t * (1.0 - 9.0 / 16.0 * x + x.powi(3) / 8.0 - x.powi(5) / 16.0));
+        close(A * parallel[4], t * 3.0 / 32.0 * x.powi(4));
+    }
+}
+
+/// A wall needs a material or `hydrodynamic = true`, and only `rpy` and `rpy+lubrication` see walls.
+#[test]
+fn wall_errors_name_the_key() {
+    let base = "[fluid]\nviscosity = 1e-3\n[integrator]\ndt = 1e-6\nsteps = 1\n\
+                [[particles]]\nposition = [0, 0, 2e-6]\nradius = 1e-6\ndensity = 1000\n";
+    let cases = [
+        ("[[walls]]\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\n", vec!["walls.0.material", "hydrodynamic = true"]),
+        (
+            "[hydrodynamics]\nmodel = \"free-draining\"\n[[walls]]\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\nhydrodynamic = true\n",
+            vec!["walls.0.hydrodynamic", "free-draining", "rpy+lubrication"],
+        ),
+    ];
+    for (extra, words) in cases {
+        let e = Scene::parse(&format!("{base}{extra}"), "wall.toml", &[]).expect_err("must fail").to_string();
+        for w in words {
+            assert!(e.contains(w), "error {e:?} lacks {w:?}");
+        }
+        assert_eq!(e.lines().count(), 1, "{e}");
+    }
+}
+
+/// The mobility near a wall depends on the height, so a Brownian scene needs the drift `kT div M`: the
+/// hydrodynamics says so for `rpy` (whose free-space far field is divergence-free).
+#[test]
+fn a_wall_makes_the_mobility_diverge() {
+    let text = "[fluid]\nviscosity = 1e-3\ntemperature = 300\n[hydrodynamics]\nmodel = \"rpy\"\n\
+                [integrator]\nscheme = \"overdamped\"\ndt = 1e-4\nsteps = 1\n\
+                [[walls]]\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\nhydrodynamic = true\n\
+                [[particles]]\nposition = [0, 0, 2e-6]\nradius = 1e-6\ndensity = 1000\n";
+    let sim = Scene::parse(text, "wall", &[]).expect("scene").simulation();
+    assert!(sim.hydro.has_divergence());
+    let walls = text.find("[[walls]]").expect("walls");
+    let bulk = format!("{}{}", &text[..walls], &text[text.find("[[particles]]").expect("particles")..]);
+    let sim = Scene::parse(&bulk, "bulk", &[]).expect("scene").simulation();
+    assert!(!sim.hydro.has_divergence(), "free-space rpy is divergence-free");
+}
