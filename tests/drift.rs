@@ -14,9 +14,13 @@ use nalgebra::{DMatrix, Vector3};
 use std::sync::Arc;
 
 fn scene(model: &str, body: bool, spheres: &[([f64; 3], f64, f64)]) -> Simulation {
+    scene_with(model, body, spheres, "")
+}
+
+fn scene_with(model: &str, body: bool, spheres: &[([f64; 3], f64, f64)], extra: &str) -> Simulation {
     let mut text = format!(
         "[fluid]\nviscosity = 1e-3\ntemperature = 298.15\n[hydrodynamics]\nmodel = \"{model}\"\n\
-         [integrator]\nscheme = \"overdamped\"\ndt = 1e-4\nsteps = 1\n"
+         [integrator]\nscheme = \"overdamped\"\ndt = 1e-4\nsteps = 1\n{extra}"
     );
     if body {
         text.push_str("[bodies.b]\njoint = \"rigid\"\n");
@@ -40,6 +44,12 @@ fn pair() -> Simulation {
         false,
         &[([0.0; 3], 1e-6, 1050.0), ([1.252201e-6, 0.834800e-6, 0.626100e-6], 0.6e-6, 1050.0)],
     )
+}
+
+/// Spheres near a hydrodynamic floor (docs/physics.md §10.3): the mobility depends on the heights.
+fn near_wall(model: &str) -> Simulation {
+    let floor = "[[walls]]\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\nhydrodynamic = true\n";
+    scene_with(model, false, &[([0.0, 0.0, 1.08e-6], 1e-6, 1050.0), ([2.3e-6, 0.4e-6, 0.9e-6], 0.7e-6, 1050.0)], floor)
 }
 
 /// An L-shaped rigid trimer of 1, 1.5 and 0.8 um spheres, touching, of unequal densities.
@@ -244,4 +254,10 @@ fn a_doublets_drift_points_from_its_centre_of_mass_to_its_centre_of_mobility() {
             }
         }
     }
+}
+
+#[test]
+fn random_finite_differences_give_div_m_near_a_wall() {
+    check(near_wall("rpy+lubrication"), vec![1.0; 12], 4);
+    check(near_wall("rpy"), vec![1.0; 12], 5);
 }

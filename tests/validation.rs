@@ -114,3 +114,23 @@ fn distance_joints() {
 fn collector_flow() {
     case("collector_flow");
 }
+
+#[test]
+fn sphere_wall() {
+    case("sphere_wall");
+}
+
+#[test]
+fn wall_approach() {
+    case("wall_approach");
+}
+
+#[test]
+fn wall_diffusion() {
+    case("wall_diffusion");
+}
+
+#[test]
+fn sedimentation_equilibrium() {
+    case("sedimentation_equilibrium");
+}

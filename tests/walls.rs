@@ -102,3 +102,35 @@ fn a_wall_makes_the_mobility_diverge() {
     let sim = Scene::parse(&bulk, "bulk", &[]).expect("scene").simulation();
     assert!(!sim.hydro.has_divergence(), "free-space rpy is divergence-free");
 }
+
+/// `[double_layer]`: the Debye length of 1 mM of a 1:1 salt at 25 C is 9.61 nm (`0.304 nm / sqrt(I / M)`),
+/// and bad input names the key.
+#[test]
+fn double_layer_keys() {
+    let base = "[fluid]\nviscosity = 1e-3\ntemperature = 298.15\n[integrator]\ndt = 1e-6\nsteps = 1\n\
+                [materials.s]\nyoung = 1e9\npoisson = 0.3\nsurface_potential = -0.05\n\
+                [[particles]]\nposition = [0, 0, 2e-6]\nradius = 1e-6\ndensity = 1000\nmaterial = \"s\"\n";
+    let sc = Scene::parse(&format!("{base}[double_layer]\nionic_strength = 1.0\n"), "dl.toml", &[]).expect("scene");
+    let l = sc.double_layer.as_ref().expect("double layer").debye_length;
+    assert!((l / 9.61e-9 - 1.0).abs() < 2e-3, "{l:e}");
+    let cases = [
+        ("[double_layer]\n", vec!["double_layer.debye_length", "ionic_strength"]),
+        (
+            "[double_layer]\ndebye_length = 1e-8\nionic_strength = 1.0\n",
+            vec!["double_layer.ionic_strength", "not both"],
+        ),
+        ("[double_layer]\ndebye_length = -1e-8\n", vec!["double_layer.debye_length"]),
+    ];
+    for (extra, words) in cases {
+        let e = Scene::parse(&format!("{base}{extra}"), "dl.toml", &[]).expect_err("must fail").to_string();
+        for w in words {
+            assert!(e.contains(w), "error {e:?} lacks {w:?}");
+        }
+        assert_eq!(e.lines().count(), 1, "{e}");
+    }
+    let uncharged = base.replace("surface_potential = -0.05\n", "");
+    let e = Scene::parse(&format!("{uncharged}[double_layer]\ndebye_length = 1e-8\n"), "dl.toml", &[])
+        .expect_err("no charge")
+        .to_string();
+    assert!(e.contains("surface_potential"), "{e}");
+}

@@ -19,6 +19,8 @@ mod pair;
 mod schemes;
 mod shear;
 mod viscosity;
+mod wall_brownian;
+mod walls;
 
 pub use crate::problems::scene;
 pub use crate::problems::stats::mean_se;
@@ -97,7 +99,7 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 21] = [
+pub const CASES: [(&str, &str, CaseFn); 25] = [
     (
         "stokes_drag",
         "terminal velocity, angular velocity and settling of one sphere; discrete relaxation",
@@ -190,6 +192,26 @@ pub const CASES: [(&str, &str, CaseFn); 21] = [
         "collector_flow",
         "Happel's sphere-in-cell and Stokes flow past a sphere: boundary conditions, flux, wall shear, tracers on streamlines",
         collector::collector_flow,
+    ),
+    (
+        "sphere_wall",
+        "one sphere near a hydrodynamic wall: Brenner's table, reflection series, lubrication limits, Rotne-Prager-Blake",
+        walls::sphere_wall,
+    ),
+    (
+        "wall_approach",
+        "a sphere settling onto a wall: time to each gap against Brenner's resistance integrated; rpy alone too soon",
+        walls::wall_approach,
+    ),
+    (
+        "wall_diffusion",
+        "short-time Brownian diffusion normal and parallel to a wall against kT R(h)^-1 (Brenner, O'Neill, Faxen)",
+        wall_brownian::wall_diffusion,
+    ),
+    (
+        "sedimentation_equilibrium",
+        "Brownian spheres settled onto a wall reach the barometric distribution with kT div M, pile up without it",
+        wall_brownian::sedimentation_equilibrium,
     ),
 ];
 

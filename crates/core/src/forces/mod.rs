@@ -1,6 +1,8 @@
 //! Non-hydrodynamic forces and torques `Q_p` (docs/physics.md §1, §7). Each force adds into a 6N vector in the
 //! order of `system`; none knows about hydrodynamics or integrators.
 
+pub mod double_layer;
+
 use crate::system::System;
 
 /// A conservative or external force field. `Any`, so that a simulation can hand a force back by its type

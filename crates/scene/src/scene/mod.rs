@@ -136,6 +136,22 @@ pub struct MaterialSpec {
     /// Free spheres of sticky materials merge into one rigid body when they touch; default false.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub sticky: bool,
+    /// Surface potential for the double layer (`[double_layer]`), V; none: uncharged.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub surface_potential: Option<f64>,
+}
+
+/// `[double_layer]`: the electrolyte of the double-layer repulsion (docs/physics.md §11.1).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct DoubleLayerSpec {
+    /// Debye length, m (from `ionic_strength` if that is given instead).
+    pub debye_length: f64,
+    /// Relative permittivity of the fluid; default 78.5 (water at 25 C).
+    pub relative_permittivity: f64,
+    /// Valence of the symmetric electrolyte's ions; default 1.
+    pub valence: f64,
+    /// Temperature of the ions, K; default the fluid's.
+    pub temperature: f64,
 }
 
 /// `[[walls]]`.
@@ -232,6 +248,8 @@ pub struct Scene {
     pub walls: Vec<WallSpec>,
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub forces: Vec<ForceSpec>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub double_layer: Option<DoubleLayerSpec>,
     pub particles: Vec<ParticleSpec>,
     #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
     pub bodies: std::collections::BTreeMap<String, BodySpec>,
@@ -309,6 +327,22 @@ impl Scene {
         Some(Contact::new(materials, walls, self.integrator.substeps_per_collision))
     }
 
+    /// The double-layer force of `[double_layer]` between the charged materials, if any.
+    pub fn double_layer(&self) -> Option<dhd_core::forces::double_layer::DoubleLayer> {
+        let d = self.double_layer.as_ref()?;
+        let psi = |m: &Option<String>| m.as_ref().and_then(|m| self.materials[m].surface_potential);
+        let potentials = self.particles.iter().map(|p| psi(&p.material)).collect();
+        let walls = self.walls.iter().filter_map(|w| psi(&w.material).map(|v| (w.plane(), v))).collect();
+        Some(dhd_core::forces::double_layer::DoubleLayer::new(
+            d.debye_length,
+            d.relative_permittivity,
+            d.valence,
+            d.temperature,
+            potentials,
+            walls,
+        ))
+    }
+
     /// The simulation this scene describes, at time 0.
     pub fn simulation(&self) -> dhd_core::simulation::Simulation {
         let mut system = self.system();
@@ -323,6 +357,9 @@ impl Scene {
                     }))
                 }
             }
+        }
+        if let Some(d) = self.double_layer() {
+            forces.push(Box::new(d));
         }
         if let Some(c) = self.contact() {
             forces.push(Box::new(c));

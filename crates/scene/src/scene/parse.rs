@@ -126,6 +126,7 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     let bodies = read_bodies(root, &particles, aggregate_bodies, flow.is_some())?;
     let walls = read_walls(root, hydrodynamics.model)?;
     let forces = read_forces(root)?;
+    let double_layer = read_double_layer(root, &fluid, &materials, &particles)?;
     if particles.is_empty() {
         return Err(SceneError::new(
             &root.error("particles", "").source,
@@ -143,7 +144,20 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
         ));
     }
     root.finish()?;
-    Ok(Scene { fluid, gravity, flow, forces, hydrodynamics, integrator, output, materials, walls, particles, bodies })
+    Ok(Scene {
+        fluid,
+        gravity,
+        flow,
+        forces,
+        double_layer,
+        hydrodynamics,
+        integrator,
+        output,
+        materials,
+        walls,
+        particles,
+        bodies,
+    })
 }
 
 fn read_hydro(root: &Tab) -> Result<HydroSpec, SceneError> {
@@ -273,6 +287,7 @@ fn read_materials(root: &Tab) -> Result<std::collections::BTreeMap<String, Mater
             friction: non_negative(&m, "friction", m.f64_or("friction", 0.0)?, "Coulomb coefficient")?,
             tangential_damping: non_negative(&m, "tangential_damping", m.f64_or("tangential_damping", 0.0)?, "N s/m")?,
             sticky: m.bool_or("sticky", false)?,
+            surface_potential: m.opt_f64("surface_potential")?,
         };
         m.finish()?;
         out.insert(name, spec);
@@ -481,6 +496,50 @@ fn read_forces(root: &Tab) -> Result<Vec<ForceSpec>, SceneError> {
         out.push(spec);
     }
     Ok(out)
+}
+
+/// `[double_layer]`: `debye_length` (m) or `ionic_strength` (mol/m^3 of a z:z electrolyte), with
+/// `relative_permittivity`, `valence` and `temperature` (default the fluid's); some particle's material must
+/// carry a `surface_potential`.
+fn read_double_layer(
+    root: &Tab,
+    fluid: &FluidSpec,
+    materials: &std::collections::BTreeMap<String, MaterialSpec>,
+    particles: &[ParticleSpec],
+) -> Result<Option<DoubleLayerSpec>, SceneError> {
+    let Some(d) = root.table("double_layer")? else { return Ok(None) };
+    let relative_permittivity =
+        positive(&d, "relative_permittivity", d.f64_or("relative_permittivity", 78.5)?, "dimensionless")?;
+    let valence = positive(&d, "valence", d.f64_or("valence", 1.0)?, "the ions' charge number")?;
+    let temperature = d.f64_or("temperature", fluid.temperature)?;
+    if temperature.is_nan() || temperature <= 0.0 {
+        return Err(d.error(
+            "temperature",
+            "the ions need a temperature, K: set [fluid] temperature or double_layer.temperature (e.g. 298.15)",
+        ));
+    }
+    let debye_length = match (d.opt_f64("debye_length")?, d.opt_f64("ionic_strength")?) {
+        (Some(l), None) => positive(&d, "debye_length", l, "m, e.g. 1e-8")?,
+        (None, Some(i)) => {
+            let i = positive(&d, "ionic_strength", i, "mol/m^3 (= mM)")?;
+            dhd_core::forces::double_layer::debye_length(i, relative_permittivity, temperature)
+        }
+        (Some(_), Some(_)) => return Err(d.error("ionic_strength", "give debye_length or ionic_strength, not both")),
+        (None, None) => {
+            return Err(d.error("debye_length", "missing; the Debye length in m (or ionic_strength in mol/m^3)"))
+        }
+    };
+    d.finish()?;
+    let charged = particles
+        .iter()
+        .any(|p| p.material.as_ref().is_some_and(|m| materials.get(m).is_some_and(|m| m.surface_potential.is_some())));
+    if !charged {
+        return Err(d.error(
+            "debye_length",
+            "no particle is charged: give its material a surface_potential (V), or remove [double_layer]",
+        ));
+    }
+    Ok(Some(DoubleLayerSpec { debye_length, relative_permittivity, valence, temperature }))
 }
 
 fn read_walls(root: &Tab, model: Model) -> Result<Vec<WallSpec>, SceneError> {

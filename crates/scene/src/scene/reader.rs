@@ -106,6 +106,11 @@ impl<'a> Tab<'a> {
         self.get(key).map_or(Ok(default), |v| self.number(key, v))
     }
 
+    /// An optional number.
+    pub fn opt_f64(&self, key: &'static str) -> Result<Option<f64>, SceneError> {
+        self.get(key).map(|v| self.number(key, v)).transpose()
+    }
+
     /// An array of numbers of any length (a single number counts as an array of one).
     pub fn f64s_or(&self, key: &'static str, default: &[f64]) -> Result<Vec<f64>, SceneError> {
         let Some(v) = self.get(key) else { return Ok(default.to_vec()) };

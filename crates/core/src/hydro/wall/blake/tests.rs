@@ -203,3 +203,20 @@ fn positive_definite_near_walls() {
         assert!(lo > 0.0, "trial {trial} ({} walls): smallest eigenvalue {lo:e}", walls.len());
     }
 }
+
+/// At the centre of a channel 4 radii wide the superposed resistances give a parallel self mobility of
+/// 0.578 of the bulk value; Faxen's series for a sphere midway between two walls,
+/// `1 - 1.004 x + 0.418 x^3 + 0.21 x^4 - 0.169 x^5` (`x = a / half-width = 1/2`), gives 0.558: the
+/// approximation's error there is 3.5 % (docs/physics.md §10.1).
+#[test]
+fn channel_centre_against_faxen() {
+    let (a, mu) = (1.0, 1.0);
+    let floor = Plane { point: Vector3::zeros(), normal: Vector3::z() };
+    let roof = Plane { point: Vector3::new(0.0, 0.0, 4.0), normal: -Vector3::z() };
+    let m = assembled(&[floor, roof], &[Vector3::new(0.0, 0.0, 2.0)], &[a], mu);
+    let got = m[(0, 0)] * 6.0 * PI * mu * a;
+    let x: f64 = 0.5;
+    let faxen = 1.0 - 1.004 * x + 0.418 * x.powi(3) + 0.21 * x.powi(4) - 0.169 * x.powi(5);
+    assert!((got - 0.5778).abs() < 5e-4, "{got}");
+    assert!((got / faxen - 1.0 - 0.035).abs() < 0.005, "{got} vs {faxen}");
+}

@@ -1,0 +1,190 @@
+//! Electrostatic double-layer repulsion (docs/physics.md §11.1) between charged spheres and between a sphere
+//! and a charged wall, in the linear superposition approximation (Bell, Levine & McCartney 1970; Gregory
+//! 1975) with Derjaguin's approximation:
+//! `U(h) = 64 pi eps (kT / (z e))^2 G_i G_j R exp(-kappa h)`, `G = tanh(z e psi / (4 kT))`,
+//! `R = a_i a_j / (a_i + a_j)` for two spheres and `a_i` for a sphere and a wall, `h` the surface gap,
+//! `kappa` the inverse Debye length. Valid for `kappa a >> 1` and gaps beyond a Debye length or so (the
+//! overlap of the two double layers is weak there), for a symmetric `z:z` electrolyte at any surface
+//! potential. At overlap (`h < 0`) the force is held at its contact value. Pairs with gaps beyond
+//! `CUTOFF` Debye lengths (`exp(-CUTOFF)` of the contact value) are skipped.
+
+use super::Force;
+use crate::geometry::{CellList, Plane};
+use crate::system::System;
+use nalgebra::Vector3;
+use std::f64::consts::PI;
+use std::sync::Mutex;
+
+/// Elementary charge, C.
+const E: f64 = 1.602_176_634e-19;
+/// Vacuum permittivity, F/m.
+const EPS0: f64 = 8.854_187_812_8e-12;
+/// Boltzmann's constant, J/K, and Avogadro's number, 1/mol.
+const KB: f64 = 1.380_649e-23;
+const NA: f64 = 6.022_140_76e23;
+
+/// The Debye length of a `z:z` electrolyte of ionic strength `i` (mol/m^3):
+/// `1/kappa = sqrt(eps_r eps0 kT / (2 N_A e^2 I))` with `I = z^2 c`.
+pub fn debye_length(i: f64, eps_r: f64, temperature: f64) -> f64 {
+    (eps_r * EPS0 * KB * temperature / (2.0 * NA * E * E * i)).sqrt()
+}
+/// Gaps beyond `CUTOFF / kappa` are not summed (`exp(-25) = 1.4e-11` of the contact force).
+pub const CUTOFF: f64 = 25.0;
+
+/// The electrolyte and the charged surfaces.
+pub struct DoubleLayer {
+    /// Debye length `1 / kappa`, m.
+    pub debye_length: f64,
+    /// Relative permittivity of the fluid (78.5 for water at 25 C).
+    pub relative_permittivity: f64,
+    /// Valence `z` of the symmetric electrolyte's ions.
+    pub valence: f64,
+    /// Temperature of the ions, K.
+    pub temperature: f64,
+    /// Surface potential of each sphere, V (`None`: uncharged).
+    pub potentials: Vec<Option<f64>>,
+    /// Charged walls and their surface potentials, V.
+    pub walls: Vec<(Plane, f64)>,
+    cells: Mutex<CellList>,
+}
+
+impl DoubleLayer {
+    pub fn new(
+        debye_length: f64,
+        relative_permittivity: f64,
+        valence: f64,
+        temperature: f64,
+        potentials: Vec<Option<f64>>,
+        walls: Vec<(Plane, f64)>,
+    ) -> Self {
+        let cells = Mutex::new(CellList::new());
+        DoubleLayer { debye_length, relative_permittivity, valence, temperature, potentials, walls, cells }
+    }
+
+    /// `kT` of the ions, J.
+    pub fn kt(&self) -> f64 {
+        KB * self.temperature
+    }
+
+    /// `G = tanh(z e psi / (4 kT))`.
+    fn reduced(&self, kt: f64, psi: f64) -> f64 {
+        (self.valence * E * psi / (4.0 * kt)).tanh()
+    }
+
+    /// Energy `U(h)` and repulsive force `-dU/dh` between surfaces of potentials `pi`, `pj` with Derjaguin
+    /// radius `r` at gap `h` (held at contact for `h < 0`), J and N.
+    pub fn law(&self, kt: f64, pi: f64, pj: f64, r: f64, h: f64) -> (f64, f64) {
+        let kappa = 1.0 / self.debye_length;
+        let c = 64.0 * PI * self.relative_permittivity * EPS0 * (kt / (self.valence * E)).powi(2);
+        let u0 = c * self.reduced(kt, pi) * self.reduced(kt, pj) * r;
+        if h < 0.0 {
+            // continuous force, energy continued linearly into the overlap
+            return (u0 * (1.0 - kappa * h), kappa * u0);
+        }
+        let u = u0 * (-kappa * h).exp();
+        (u, kappa * u)
+    }
+
+    /// Calls `f(i, j, U, F, n)` for every sphere pair (`j = Some`) and sphere-wall pair (`j = None`) within
+    /// the cutoff, with `n` the unit normal from the other surface to sphere `i`.
+    pub(crate) fn each(&self, system: &System, mut f: impl FnMut(usize, Option<usize>, f64, f64, Vector3<f64>)) {
+        let kt = self.kt();
+        let x = &system.state.positions;
+        let a = |i: usize| system.particles[i].radius;
+        let reach = CUTOFF * self.debye_length;
+        let amax = system.particles.iter().map(|p| p.radius).fold(0.0, f64::max);
+        let mut cells = self.cells.lock().unwrap_or_else(|e| e.into_inner());
+        let charged = |i: usize| self.potentials[i].is_some();
+        for &(i, j) in cells.pairs_within(x, 2.0 * amax + reach, |i, j| a(i) + a(j) + reach) {
+            let (Some(pi), Some(pj)) = (self.potentials[i], self.potentials[j]) else { continue };
+            let d = x[i] - x[j];
+            let r = d.norm();
+            let (u, force) = self.law(kt, pi, pj, a(i) * a(j) / (a(i) + a(j)), r - a(i) - a(j));
+            f(i, Some(j), u, force, d / r);
+        }
+        for (plane, psi) in &self.walls {
+            for (i, xi) in x.iter().enumerate().filter(|(i, _)| charged(*i)) {
+                let h = plane.height(xi) - a(i);
+                if h < reach {
+                    let (u, force) = self.law(kt, self.potentials[i].expect("charged"), *psi, a(i), h);
+                    f(i, None, u, force, plane.normal);
+                }
+            }
+        }
+    }
+}
+
+impl Force for DoubleLayer {
+    fn name(&self) -> &'static str {
+        "double layer"
+    }
+    fn add(&self, system: &System, q: &mut [f64]) {
+        self.each(system, |i, j, _, force, n| {
+            for k in 0..3 {
+                q[6 * i + k] += force * n[k];
+                if let Some(j) = j {
+                    q[6 * j + k] -= force * n[k];
+                }
+            }
+        });
+    }
+    /// The sum of `U(h)` (zero at infinite separation).
+    fn energy(&self, system: &System) -> f64 {
+        let mut total = 0.0;
+        self.each(system, |_, _, u, _, _| total += u);
+        total
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::system::{Fluid, Particle};
+
+    fn system(x: Vec<Vector3<f64>>, radii: &[f64]) -> System {
+        let fluid = Fluid { viscosity: 1e-3, density: 1000.0, temperature: 298.15 };
+        let particles = radii
+            .iter()
+            .map(|&a| Particle { radius: a, density: 1050.0, force: Vector3::zeros(), torque: Vector3::zeros() })
+            .collect();
+        System::at_rest(fluid, particles, x)
+    }
+
+    /// The force is minus the energy's gradient (central differences), for two unequal spheres and a wall.
+    #[test]
+    fn force_is_the_energy_gradient() {
+        let floor = Plane { point: Vector3::zeros(), normal: Vector3::z() };
+        let dl = DoubleLayer::new(1e-8, 78.5, 1.0, 298.15, vec![Some(-0.03), Some(-0.05)], vec![(floor, -0.04)]);
+        let x = vec![Vector3::new(0.0, 0.0, 1.03e-6), Vector3::new(1.55e-6, 0.2e-6, 0.55e-6)];
+        let mut s = system(x, &[1e-6, 0.5e-6]);
+        let mut q = vec![0.0; 12];
+        dl.add(&s, &mut q);
+        let h = 1e-11;
+        for i in 0..2 {
+            for k in 0..3 {
+                let x0 = s.state.positions[i][k];
+                s.state.positions[i][k] = x0 + h;
+                let up = dl.energy(&s);
+                s.state.positions[i][k] = x0 - h;
+                let down = dl.energy(&s);
+                s.state.positions[i][k] = x0;
+                let want = -(up - down) / (2.0 * h);
+                assert!((q[6 * i + k] - want).abs() < 1e-6 * q.iter().map(|v| v.abs()).fold(0.0, f64::max), "{i} {k}");
+            }
+        }
+    }
+
+    /// At low potentials `64 (kT/e)^2 G^2 -> 4 psi^2`, so the sphere-wall energy is the low-potential
+    /// linear superposition `4 pi eps a psi_1 psi_2 exp(-kappa h)` (Hogg, Healy & Fuerstenau's far limit).
+    #[test]
+    fn low_potential_limit() {
+        let dl = DoubleLayer::new(1e-8, 78.5, 1.0, 298.15, vec![], vec![]);
+        let kt = dl.kt();
+        let (psi1, psi2, a, h) = (1e-4, 2e-4, 1e-6, 3e-8);
+        let (u, f) = dl.law(kt, psi1, psi2, a, h);
+        let want = 4.0 * PI * 78.5 * EPS0 * a * psi1 * psi2 * (-h / 1e-8).exp();
+        // tanh(x) = x (1 - x^2/3 + ...) with x = e psi / 4kT below 2e-3: 1.5e-6 of the energy
+        assert!((u / want - 1.0).abs() < 2e-6, "{u:e} vs {want:e}");
+        assert!((f / (u / 1e-8) - 1.0).abs() < 1e-14);
+    }
+}
