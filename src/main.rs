@@ -264,6 +264,15 @@ fn cmd_bench(sizes: &[usize], out: &Path) -> Result<(), String> {
         t.push('\n');
         t.push_str(&bench::aggregate_table(&agg_rows));
     }
+    let mut wall_rows = Vec::new();
+    for n in [100, 1000].into_iter().filter(|n| sizes.iter().any(|s| s >= n)) {
+        eprintln!("hydrodynamic wall, N = {n}...");
+        wall_rows.push(bench::measure_wall(n));
+    }
+    if !wall_rows.is_empty() {
+        t.push('\n');
+        t.push_str(&bench::wall_table(&wall_rows));
+    }
     let nr = 100.min(*sizes.iter().max().unwrap_or(&100));
     eprintln!("reuse across steps, N = {nr}...");
     t.push('\n');

@@ -13,7 +13,9 @@ use nalgebra::{UnitQuaternion, Vector3};
 use std::time::Instant;
 
 mod studies;
+mod walls;
 pub use studies::*;
+pub use walls::*;
 
 /// A Brownian suspension of `n` unit spheres (radius 1 um) on a cubic lattice of spacing 3 radii.
 pub fn lattice_system(n: usize, temperature: f64) -> System {

@@ -13,13 +13,11 @@
 //! the centre of a channel is in docs/physics.md §10.1.
 
 use super::super::far_field::FarField;
-use super::super::mobility::assemble_rpy_lower;
-use super::super::rpy::{self_mobility, PairBlocks};
+use super::super::mobility::assemble_blocks_lower;
+use super::super::rpy::{pair_blocks, self_mobility, PairBlocks};
 use crate::geometry::Plane;
-use faer::reborrow::ReborrowMut;
 use faer::MatMut;
 use nalgebra::{Matrix3, Matrix6, Vector3};
-use rayon::prelude::*;
 use std::f64::consts::PI;
 
 /// Free-space RPY corrected for no-slip walls. Positive definite, not divergence-free: the mobility
@@ -44,41 +42,37 @@ impl RpyWalls {
         self.walls.iter().map(|w| &w.plane)
     }
 
-    /// What the walls add to the self mobility of sphere `j` (radius `a`; `local[w][j]` its position in
-    /// wall `w`'s frame). One wall: its image term. Several: the resistances superpose,
+    /// What the walls add to the self mobility of a sphere of radius `a` at `x`. One wall: its image term. Several: the resistances superpose,
     /// `R = sum_w R_w - (W - 1) R_0` with `R_w` the self resistance near wall `w` alone and `R_0` the bulk one
     /// (the "linear superposition approximation" of channel experiments): positive definite however close
     /// the walls, where adding the walls' mobility corrections is not (a sphere touching one wall with a
     /// second 4 radii away would get a negative normal mobility).
-    fn self_correction(&self, j: usize, a: f64, local: &[Vec<Vector3<f64>>], mu: f64) -> Matrix6<f64> {
+    fn self_correction(&self, a: f64, x: &Vector3<f64>, mu: f64) -> Matrix6<f64> {
         let one = |w: &WallFrame, x: &Vector3<f64>| blocks6(&w.global(image_blocks(a, a, x, x, mu)));
         if self.walls.len() == 1 {
-            return one(&self.walls[0], &local[0][j]);
+            return one(&self.walls[0], &self.walls[0].local(x, a));
         }
         let m0 = bulk_self(a, mu);
         let r0 = m0.try_inverse().expect("diagonal");
         let mut r = -r0 * (self.walls.len() as f64 - 1.0);
-        for (w, x) in self.walls.iter().zip(local) {
-            r += (m0 + one(w, &x[j])).try_inverse().expect("one wall's self mobility is positive definite");
+        for w in &self.walls {
+            r += (m0 + one(w, &w.local(x, a))).try_inverse().expect("one wall's self mobility is positive definite");
         }
         r.try_inverse().expect("superposed resistances are positive definite") - m0
     }
 }
 
 impl WallFrame {
-    /// Positions in the wall's frame, heights at least the radius.
-    fn local(&self, positions: &[Vector3<f64>], radii: &[f64]) -> Vec<Vector3<f64>> {
-        positions
-            .iter()
-            .zip(radii)
-            .map(|(x, a)| {
-                let l = self.q.transpose() * (x - self.plane.point);
-                Vector3::new(l.x, l.y, l.z.max(*a))
-            })
-            .collect()
+    /// A position in the wall's frame, the height at least the radius `a`.
+    fn local(&self, x: &Vector3<f64>, a: f64) -> Vector3<f64> {
+        let l = self.q.transpose() * (x - self.plane.point);
+        Vector3::new(l.x, l.y, l.z.max(a))
     }
     /// Blocks in the wall's frame turned to the global one.
     fn global(&self, b: PairBlocks) -> PairBlocks {
+        if self.q == Matrix3::identity() {
+            return b;
+        }
         let rot = |m: &Matrix3<f64>| self.q * m * self.q.transpose();
         PairBlocks { tt: rot(&b.tt), tr: rot(&b.tr), rt: rot(&b.rt), rr: rot(&b.rr) }
     }
@@ -100,10 +94,11 @@ pub(super) fn blocks6(b: &PairBlocks) -> Matrix6<f64> {
     m
 }
 
-/// Columns `(t1, t2, n)`, right-handed, for a unit `n`.
+/// Columns `(t1, t2, n)`, right-handed, for a unit `n`; the identity for `n = +z` (the common floor), whose
+/// blocks then need no turning.
 pub fn frame(n: &Vector3<f64>) -> Matrix3<f64> {
     let helper = if n.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
-    let t1 = helper.cross(n).normalize();
+    let t1 = (helper - n * n.dot(&helper)).normalize();
     let t2 = n.cross(&t1);
     Matrix3::from_columns(&[t1, t2, *n])
 }
@@ -112,45 +107,24 @@ impl FarField for RpyWalls {
     fn name(&self) -> &'static str {
         "rpy+walls"
     }
-    fn assemble_lower(&self, mut m: MatMut<'_, f64>, positions: &[Vector3<f64>], radii: &[f64], mu: f64) {
-        assemble_rpy_lower(m.rb_mut(), positions, radii, mu);
-        let n = positions.len();
-        let local: Vec<Vec<Vector3<f64>>> = self.walls.iter().map(|w| w.local(positions, radii)).collect();
-        let add = |(j, mut col): (usize, MatMut<'_, f64>)| {
-            for i in j + 1..n {
-                // the wall nearest the pair (the sum of the two heights)
-                let (w, x) = self
-                    .walls
-                    .iter()
-                    .zip(&local)
-                    .min_by(|(_, x), (_, y)| (x[i].z + x[j].z).total_cmp(&(y[i].z + y[j].z)))
-                    .expect("at least one wall");
-                {
-                    let b = w.global(image_blocks(radii[i], radii[j], &x[i], &x[j], mu));
-                    for k in 0..3 {
-                        for l in 0..3 {
-                            col[(6 * i + k, l)] += b.tt[(k, l)];
-                            col[(6 * i + k, 3 + l)] += b.tr[(k, l)];
-                            col[(6 * i + 3 + k, l)] += b.rt[(k, l)];
-                            col[(6 * i + 3 + k, 3 + l)] += b.rr[(k, l)];
-                        }
-                    }
-                }
-            }
-            let s = self.self_correction(j, radii[j], &local, mu);
-            for k in 0..6 {
-                for l in 0..6 {
-                    col[(6 * j + k, l)] += s[(k, l)];
-                }
-            }
+    fn assemble_lower(&self, m: MatMut<'_, f64>, positions: &[Vector3<f64>], radii: &[f64], mu: f64) {
+        let own = |j: usize| bulk_self(radii[j], mu) + self.self_correction(radii[j], &positions[j], mu);
+        let pair = |i: usize, j: usize| {
+            let free = pair_blocks(radii[i], radii[j], &(positions[i] - positions[j]), mu);
+            // the wall nearest the pair (the sum of the two heights)
+            let w = self
+                .walls
+                .iter()
+                .min_by(|v, w| {
+                    let h = |w: &WallFrame| w.plane.height(&positions[i]) + w.plane.height(&positions[j]);
+                    h(v).total_cmp(&h(w))
+                })
+                .expect("at least one wall");
+            let (xi, xj) = (w.local(&positions[i], radii[i]), w.local(&positions[j], radii[j]));
+            let b = w.global(image_blocks(radii[i], radii[j], &xi, &xj, mu));
+            PairBlocks { tt: free.tt + b.tt, tr: free.tr + b.tr, rt: free.rt + b.rt, rr: free.rr + b.rr }
         };
-        if n < 64 {
-            for j in 0..n {
-                add((j, m.rb_mut().subcols_mut(6 * j, 6)));
-            }
-        } else {
-            m.par_col_chunks_mut(6).enumerate().for_each(add);
-        }
+        assemble_blocks_lower(m, positions.len(), own, pair);
     }
     fn divergence_free(&self) -> bool {
         false
@@ -179,29 +153,36 @@ fn translation(a: f64, b: f64, x: &Vector3<f64>, y: &Vector3<f64>) -> Matrix3<f6
     let rn = r2.sqrt();
     let (r3, r5) = (r2 * rn, r2 * r2 * rn);
     let (r7, r9) = (r5 * r2, r5 * r2 * r2);
-    let (a2, b2, s2) = (a * a, b * b, a * a + b * b);
-    let id = Matrix3::identity();
-    let e = Vector3::z();
-    let rr = r * r.transpose();
-    let (re, er, ee) = (r * e.transpose(), e * r.transpose(), e * e.transpose());
     let rz = r.z;
-    // the image Stokeslet with its Faxen terms
-    let a1 = id * ((1.0 + s2 / (3.0 * r2)) / rn) + rr * ((1.0 - s2 / r2) / r3);
-    // the Stokes doublet and source dipole of Blake's system
-    let a2_ = -ee / rn - re * (x3 / r3) - er * (y3 / r3) + (id / r3 - rr * (3.0 / r5)) * (x3 * y3);
-    // the target's Faxen Laplacian of them
-    let a3 = -ee / r3 + re * (3.0 * rz / r5)
-        - (id * (3.0 * rz / r5) + er * (3.0 / r5) + re * (3.0 / r5) - rr * (15.0 * rz / r7)) * y3;
-    // the source's
-    let a4 = -ee / r3 + er * (3.0 * rz / r5)
-        - (id * (3.0 * rz / r5) + er * (3.0 / r5) + re * (3.0 / r5) - rr * (15.0 * rz / r7)) * x3;
-    // both
-    let a5 = id * (-1.0 / r5 + 5.0 * rz * rz / r7) - ee * (2.0 / r5)
-        + (er + re) * (10.0 * rz / r7)
-        + rr * (5.0 / r7 - 35.0 * rz * rz / r9);
-    let sum = a1 + a2_ * 2.0 + a3 * (2.0 * a2 / 3.0) + a4 * (2.0 * b2 / 3.0) + a5 * (2.0 * a2 * b2 / 3.0);
-    // the image reflects the source's normal component
-    -sum * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0))
+    let (fa, fb) = (2.0 * a * a / 3.0, 2.0 * b * b / 3.0);
+    let fab = fa * b * b;
+    let s2 = a * a + b * b;
+    // Each term of the image system is a combination of five tensors: I, R R, R e, e R, e e (e the normal):
+    // the image Stokeslet with its Faxen terms, twice the Stokes doublet and source dipole of Blake's
+    // system, the target's (fa) and the source's (fb) Faxen Laplacians of them, and both (fab).
+    let c_i = (1.0 + s2 / (3.0 * r2)) / rn + 2.0 * x3 * y3 / r3 - fa * 3.0 * rz * y3 / r5 - fb * 3.0 * rz * x3 / r5
+        + fab * (-1.0 / r5 + 5.0 * rz * rz / r7);
+    let c_rr = (1.0 - s2 / r2) / r3 - 6.0 * x3 * y3 / r5
+        + fa * 15.0 * rz * y3 / r7
+        + fb * 15.0 * rz * x3 / r7
+        + fab * (5.0 / r7 - 35.0 * rz * rz / r9);
+    let c_re = -2.0 * x3 / r3 + fa * 3.0 * (rz - y3) / r5 - fb * 3.0 * x3 / r5 + fab * 10.0 * rz / r7;
+    let c_er = -2.0 * y3 / r3 - fa * 3.0 * y3 / r5 + fb * 3.0 * (rz - x3) / r5 + fab * 10.0 * rz / r7;
+    let c_ee = -2.0 / rn - (fa + fb) / r3 - fab * 2.0 / r5;
+    let e = |k: usize| if k == 2 { 1.0 } else { 0.0 };
+    // the image reflects the source's normal component: -sum diag(1, 1, -1)
+    Matrix3::from_fn(|l, m| {
+        let v = if l == m { c_i } else { 0.0 }
+            + c_rr * r[l] * r[m]
+            + c_re * r[l] * e(m)
+            + c_er * e(l) * r[m]
+            + c_ee * e(l) * e(m);
+        if m == 2 {
+            v
+        } else {
+            -v
+        }
+    })
 }
 
 /// Image part of the rotation of a sphere at `x` per unit force on a sphere of radius `b` at `y`, times
