@@ -51,13 +51,7 @@ pub fn reference() -> [f64; NB] {
     let mut frac = [0.0; NB];
     for i in 0..=n {
         let r = lo + h * i as f64;
-        let w = if i == 0 || i == n {
-            1.0
-        } else if i % 2 == 1 {
-            4.0
-        } else {
-            2.0
-        };
+        let w = super::stats::simpson_weight(i, n);
         frac[bin((r - 2.0 * A) / A)] += w * density(r);
     }
     outside_contact(frac)

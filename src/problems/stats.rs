@@ -8,6 +8,18 @@ pub fn mean_se(x: &[f64]) -> (f64, f64) {
     (mean, (var / n).sqrt())
 }
 
+/// Simpson's weight of node `k` of `0..=m` (`m` even): 1 at the ends, 4 at odd nodes, 2 at even ones; the
+/// rule is `h / 3 sum_k w_k f_k`.
+pub fn simpson_weight(k: usize, m: usize) -> f64 {
+    if k == 0 || k == m {
+        1.0
+    } else if k % 2 == 1 {
+        4.0
+    } else {
+        2.0
+    }
+}
+
 /// A fixed-length ring of the last `cap` snapshots.
 pub struct Ring<T> {
     items: Vec<T>,

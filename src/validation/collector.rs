@@ -100,14 +100,11 @@ fn closed_forms(rep: &mut Report) {
     let flux: f64 = (0..=m)
         .map(|k| {
             let rho = A_C + k as f64 * h;
-            let w = if k == 0 || k == m {
-                1.0
-            } else if k % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
-            w * happel.velocity(&at(&happel, rho / A_C, PI / 2.0)).dot(&e) * 2.0 * PI * rho
+            crate::problems::stats::simpson_weight(k, m)
+                * happel.velocity(&at(&happel, rho / A_C, PI / 2.0)).dot(&e)
+                * 2.0
+                * PI
+                * rho
         })
         .sum::<f64>()
         * h

@@ -140,16 +140,7 @@ fn stationary(scene: &Scene, without_drift: bool) -> (Vec<(f64, f64)>, f64) {
         })
         .collect();
     let simpson = |f: &dyn Fn(&(f64, f64)) -> f64| -> f64 {
-        let w = |k: usize| {
-            if k == 0 || k == m {
-                1.0
-            } else if k % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            }
-        };
-        p.iter().enumerate().map(|(k, q)| f(q) * w(k)).sum::<f64>() * h / 3.0
+        p.iter().enumerate().map(|(k, q)| f(q) * crate::problems::stats::simpson_weight(k, m)).sum::<f64>() * h / 3.0
     };
     let z = simpson(&|q| q.1);
     let mean = simpson(&|q| q.0 * q.1) / z;

@@ -215,18 +215,7 @@ fn brenner_time(gap: f64) -> f64 {
         let xi = u.exp();
         sphere_plane::normal_translation((1.0 + xi).acosh()) * xi
     };
-    let s: f64 = (0..=m)
-        .map(|k| {
-            let w = if k == 0 || k == m {
-                1.0
-            } else if k % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
-            w * f(u0 + k as f64 * h)
-        })
-        .sum();
+    let s: f64 = (0..=m).map(|k| crate::problems::stats::simpson_weight(k, m) * f(u0 + k as f64 * h)).sum();
     s * h / 3.0
 }
 

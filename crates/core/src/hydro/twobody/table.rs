@@ -13,6 +13,16 @@ pub const XI_MIN: f64 = 1e-7;
 pub const XI_MAX: f64 = 10.0;
 const NODES: usize = 1200;
 
+/// Lagrange weights of the cubic through nodes `i-1, i, i+1, i+2` at `i + t`.
+pub fn cubic_weights(t: f64) -> [f64; 4] {
+    [
+        -t * (t - 1.0) * (t - 2.0) / 6.0,
+        (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0,
+        -(t + 1.0) * t * (t - 2.0) / 2.0,
+        (t + 1.0) * t * (t - 1.0) / 6.0,
+    ]
+}
+
 pub struct PairTable {
     exact: AtRatio,
     u0: f64,
@@ -55,13 +65,7 @@ impl PairTable {
         let x = (xi.ln() - self.u0) / self.h + 2.0;
         let i = (x.floor() as usize).clamp(1, NODES + 1);
         let t = x - i as f64;
-        // Lagrange weights on nodes i-1, i, i+1, i+2
-        let w = [
-            -t * (t - 1.0) * (t - 2.0) / 6.0,
-            (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0,
-            -(t + 1.0) * t * (t - 2.0) / 2.0,
-            (t + 1.0) * t * (t - 1.0) / 6.0,
-        ];
+        let w = cubic_weights(t);
         let mut r = [0.0; N];
         for (k, wk) in w.iter().enumerate() {
             let row = &self.rem[i - 1 + k];

@@ -5,6 +5,7 @@
 //! 1e-9 of the values, of the self scalars for the coupling (tested against the direct solution). Gaps beyond the table are solved directly (few
 //! terms there); below `XI_MIN` the remainders are held at their last value, the lubrication limit.
 
+use super::super::twobody::table::cubic_weights;
 use super::sphere_plane::{exact, WallScalars};
 use std::sync::OnceLock;
 
@@ -67,12 +68,7 @@ impl WallTable {
         let x = (xi.ln() - self.u0) / self.h + 2.0;
         let i = (x.floor() as usize).clamp(1, NODES + 1);
         let t = x - i as f64;
-        let w = [
-            -t * (t - 1.0) * (t - 2.0) / 6.0,
-            (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0,
-            -(t + 1.0) * t * (t - 2.0) / 2.0,
-            (t + 1.0) * t * (t - 1.0) / 6.0,
-        ];
+        let w = cubic_weights(t);
         let s = singular(xi);
         WallScalars::from_array(std::array::from_fn(|f| {
             s[f] + w.iter().enumerate().map(|(k, wk)| wk * self.rem[i - 1 + k][f]).sum::<f64>()
