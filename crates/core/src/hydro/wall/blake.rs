@@ -7,10 +7,10 @@
 //!
 //! A sphere whose centre is closer to a wall than its radius (soft contact) is seen by the image terms as
 //! touching it (`h = a`): the self mobility stays positive there (parallel `1/2`, normal `1/4` of the
-//! bulk value) and the matrix positive definite (tested on random packings). Several walls add their
-//! image corrections for pairs and superpose their resistances for each sphere's own block
-//! ([`RpyWalls::self_correction`]): an approximation (the images of images are dropped), whose error at
-//! the centre of a channel is in docs/physics.md §10.1.
+//! bulk value) and the matrix positive definite (tested on random packings). With several walls each pair
+//! takes the images of the wall nearest it and each sphere's own block superposes the walls' resistances
+//! ([`RpyWalls::self_correction`]): an approximation (the images of images are dropped; adding every wall's
+//! images is not positive definite), whose error at the centre of a channel is in docs/physics.md §10.1.
 
 use super::super::far_field::FarField;
 use super::super::mobility::assemble_blocks_lower;
@@ -42,8 +42,8 @@ impl RpyWalls {
         self.walls.iter().map(|w| &w.plane)
     }
 
-    /// What the walls add to the self mobility of a sphere of radius `a` at `x`. One wall: its image term. Several: the resistances superpose,
-    /// `R = sum_w R_w - (W - 1) R_0` with `R_w` the self resistance near wall `w` alone and `R_0` the bulk one
+    /// What the walls add to the self mobility of a sphere of radius `a` at `x`. One wall: its image term.
+    /// Several: the resistances superpose, `R = sum_w R_w - (W - 1) R_0` with `R_w` the self resistance near wall `w` alone and `R_0` the bulk one
     /// (the "linear superposition approximation" of channel experiments): positive definite however close
     /// the walls, where adding the walls' mobility corrections is not (a sphere touching one wall with a
     /// second 4 radii away would get a negative normal mobility).
