@@ -134,3 +134,23 @@ fn double_layer_keys() {
         .to_string();
     assert!(e.contains("surface_potential"), "{e}");
 }
+
+/// `dhd check` warns of Brownian spheres at a bare hydrodynamic wall with the exact near field (they can be
+/// stepped through it, docs/physics.md §10.3), and not once a double layer holds them off.
+#[test]
+fn check_warns_of_a_bare_wall() {
+    let text = "[fluid]\nviscosity = 1e-3\ntemperature = 300\n[hydrodynamics]\nmodel = \"rpy+lubrication\"\n\
+                [integrator]\nscheme = \"overdamped\"\ndt = 1e-3\nsteps = 1\n\
+                [[walls]]\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\nhydrodynamic = true\n\
+                [[particles]]\nposition = [0, 0, 2e-6]\nradius = 1e-6\ndensity = 1100\n";
+    let warned = |t: &str| {
+        let sc = Scene::parse(t, "bare.toml", &[]).expect("scene");
+        dhd::runner::plan(&sc).iter().any(|l| l.starts_with("warning: Brownian spheres at a hydrodynamic wall"))
+    };
+    assert!(warned(text));
+    let charged = text
+        .replace("hydrodynamic = true\n", "hydrodynamic = true\nmaterial = \"s\"\n")
+        .replace("density = 1100\n", "density = 1100\nmaterial = \"s\"\n")
+        + "[double_layer]\ndebye_length = 1e-8\n[materials.s]\nyoung = 1e9\npoisson = 0.3\nsurface_potential = -0.05\n";
+    assert!(!warned(&charged));
+}

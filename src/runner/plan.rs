@@ -158,6 +158,15 @@ pub fn plan(scene: &Scene) -> Vec<String> {
             }
         ));
     }
+    let exact_wall = scene.walls.iter().any(|w| w.hydrodynamic) && model == Model::RpyLubrication;
+    if exact_wall && scene.fluid.temperature > 0.0 && scene.double_layer.is_none() && scene.contact().is_none() {
+        p.push(
+            "warning: Brownian spheres at a hydrodynamic wall with neither a double layer nor contact: the exact \
+             near field makes the normal mobility vanish at the wall, Euler steps cross it and nothing brings \
+             them back (docs/physics.md §10.3); add [double_layer] with surface potentials, or materials"
+                .into(),
+        );
+    }
     let fixed = scene.particles.iter().filter(|q| q.fixed).count();
     if fixed > 0 && Hydrodynamics::dense_matrices(model, false, false) > 0 {
         p.push(format!(
