@@ -7,7 +7,7 @@
 
 use super::{scene, simulation, Check, Effort, Report};
 use crate::hydro::stokes;
-use crate::plot::{xy_chart, Axes, Series, Style};
+use crate::plot::{Axes, Series, Style};
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -125,10 +125,7 @@ pub fn stokes_drag(_effort: Effort, out: Option<&Path>) -> Report {
             log_y: false,
         };
         let file = "stokes_drag_relaxation.png";
-        match xy_chart(&dir.join(file), &axes, &series) {
-            Ok(()) => rep.plots.push(file.into()),
-            Err(e) => rep.notes.push(format!("plot failed: {e}")),
-        }
+        rep.plot(dir, file, &axes, &series);
     }
     rep
 }

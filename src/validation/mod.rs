@@ -94,6 +94,13 @@ impl Report {
     pub fn passed(&self) -> bool {
         !self.checks.is_empty() && self.checks.iter().all(Check::pass)
     }
+    /// Draws `series` into `dir/file` and lists it with the report's plots (a failure becomes a note).
+    pub fn plot(&mut self, dir: &Path, file: &str, axes: &crate::plot::Axes, series: &[crate::plot::Series]) {
+        match crate::plot::xy_chart(&dir.join(file), axes, series) {
+            Ok(()) => self.plots.push(file.into()),
+            Err(err) => self.notes.push(format!("plot {file} failed: {err}")),
+        }
+    }
 }
 
 type CaseFn = fn(Effort, Option<&Path>) -> Report;

@@ -9,7 +9,7 @@ use super::{Check, Effort, Report};
 use crate::hydro::lubrication::{exact_pair, rpy_pair_mobility, Mat12, ScalarCache};
 use crate::hydro::stokes;
 use crate::hydro::twobody::{AtRatio, Scalars};
-use crate::plot::{xy_chart, Axes, Series, Style};
+use crate::plot::{Axes, Series, Style};
 use crate::scene::Scene;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
@@ -245,10 +245,7 @@ fn plot_functions(rep: &mut Report, dir: &Path) {
             log_y: true,
         };
         let file = format!("resistance_functions_lambda{lambda}.png");
-        match xy_chart(&dir.join(&file), &axes, &series) {
-            Ok(()) => rep.plots.push(file),
-            Err(e) => rep.notes.push(format!("plot failed: {e}")),
-        }
+        rep.plot(dir, &file, &axes, &series);
     }
 }
 

@@ -14,7 +14,7 @@
 
 use super::{scene, simulation, Check, Effort, Report};
 use crate::hydro::stokes;
-use crate::plot::{xy_chart, Axes, Series, Style};
+use crate::plot::{Axes, Series, Style};
 use crate::problems::stats::{mean_se, Ring};
 use crate::simulation::Simulation;
 use crate::system::K_B;
@@ -209,7 +209,7 @@ pub fn ou_process(effort: Effort, out: Option<&Path>) -> Report {
             log_x: true,
             log_y: false,
         };
-        plot(&mut rep, dir, "ou_equipartition.png", &axes, &series);
+        rep.plot(dir, "ou_equipartition.png", &axes, &series);
         let ts: Vec<f64> = (0..=80).map(|i| 10f64.powf(-2.0 + i as f64 * 0.08)).collect();
         let mut series = vec![
             Series::new(
@@ -231,16 +231,9 @@ pub fn ou_process(effort: Effort, out: Option<&Path>) -> Report {
             log_x: true,
             log_y: true,
         };
-        plot(&mut rep, dir, "ou_msd.png", &axes, &series);
+        rep.plot(dir, "ou_msd.png", &axes, &series);
     }
     rep
-}
-
-fn plot(rep: &mut Report, dir: &Path, file: &str, axes: &Axes, series: &[Series]) {
-    match xy_chart(&dir.join(file), axes, series) {
-        Ok(()) => rep.plots.push(file.into()),
-        Err(err) => rep.notes.push(format!("plot {file} failed: {err}")),
-    }
 }
 
 /// Rotation matrix of a unit quaternion's rotation.

@@ -9,7 +9,7 @@
 
 use super::{mean_se, Check, Effort, Report};
 use crate::hydro::wall::{near::exact_resistance, sphere_plane, table::table};
-use crate::plot::{xy_chart, Axes, Series, Style};
+use crate::plot::{Axes, Series, Style};
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::f64::consts::PI;
@@ -247,10 +247,7 @@ pub fn sedimentation_equilibrium(effort: Effort, out: Option<&Path>) -> Report {
             log_x: false,
             log_y: true,
         };
-        match xy_chart(&dir.join("sedimentation_equilibrium.png"), &axes, &series) {
-            Ok(()) => rep.plots.push("sedimentation_equilibrium.png".into()),
-            Err(e) => rep.notes.push(format!("plot failed: {e}")),
-        }
+        rep.plot(dir, "sedimentation_equilibrium.png", &axes, &series);
     }
     rep
 }

@@ -8,7 +8,7 @@
 
 use super::{Check, Effort, Report};
 use crate::hydro::wall::sphere_plane;
-use crate::plot::{xy_chart, Axes, Series, Style};
+use crate::plot::{Axes, Series, Style};
 use crate::scene::Scene;
 use nalgebra::{Vector3, Vector6};
 use std::f64::consts::PI;
@@ -279,10 +279,7 @@ pub fn wall_approach(effort: Effort, out: Option<&Path>) -> Report {
             log_x: false,
             log_y: true,
         };
-        match xy_chart(&dir.join("wall_approach.png"), &axes, &series) {
-            Ok(()) => rep.plots.push("wall_approach.png".into()),
-            Err(e) => rep.notes.push(format!("plot failed: {e}")),
-        }
+        rep.plot(dir, "wall_approach.png", &axes, &series);
     }
     rep
 }
