@@ -84,7 +84,7 @@ fn measure(model: Model, scheme: &str, n: usize, temperature: f64, steps: usize,
             sticky: false,
         };
         let plane = Plane { point: Vector3::new(0.0, 0.0, -1.0e-6), normal: Vector3::z() };
-        let wall = Wall { plane, material: m.clone() };
+        let wall = Wall { surface: dhd::geometry::Surface::Plane(plane), material: m.clone() };
         forces.push(Box::new(Contact::new(vec![Some(m); n], vec![wall], 50.0)));
     }
     let integ = dhd::integrate::Scheme::parse(scheme).expect("scheme").build();

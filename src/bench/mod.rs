@@ -31,6 +31,7 @@ pub fn lattice_system(n: usize, temperature: f64) -> System {
         kinematics: std::sync::Arc::new(crate::kinematics::Kinematics::free(n)),
         gravity: Vector3::new(0.0, 0.0, -9.81),
         walls: Vec::new(),
+        collector: None,
         particles,
         state: State {
             positions,

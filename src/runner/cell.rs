@@ -1,6 +1,6 @@
 //! Watching particles against a collector flow's domain (docs/physics.md §10): Happel's flow holds inside
-//! its cell only, and the collector is not yet a sphere of the contact model, so a particle that leaves the
-//! cell or reaches the collector's surface is reported (once per particle and event), not silently kept.
+//! its cell only, so a particle that leaves the cell is reported (once per particle and event), not silently
+//! kept; one that reaches the collector's surface too (a deposit where the collector has a material).
 
 use crate::scene::{FlowSpec, Scene};
 use crate::simulation::Simulation;

@@ -74,10 +74,26 @@ pub fn plan(scene: &Scene) -> Vec<String> {
         } else {
             "Stokes flow past a fixed sphere".to_string()
         };
+        let model = scene.model();
+        let seen = match model {
+            Model::RpyLubrication => {
+                "the particles feel it as a fixed sphere, exactly (two-sphere functions up to \
+                 a size ratio of 10, a curved wall beyond; docs/physics.md §10.5)"
+            }
+            Model::Rpy => "the particles feel it as a fixed sphere at the RPY pair's level (docs/physics.md §10.5)",
+            _ => {
+                "this model does not see it: the particles feel its flow but not its friction (use rpy or \
+                 rpy+lubrication)"
+            }
+        };
+        let touch = if scene.flow.as_ref().and_then(crate::scene::FlowSpec::collector_material).is_some() {
+            "particles with a material touch it (collector_material)"
+        } else {
+            "no collector_material: particles pass into it"
+        };
         p.push(format!(
-            "flow: {form} around a collector of radius {radius:.4e} m (docs/physics.md §10). The collector is in the \
-             flow only: particles do not yet feel its near field or touch it; one that leaves the cell or reaches the \
-             collector is reported (a note, and collector_events in run.json)"
+            "flow: {form} around a collector of radius {radius:.4e} m (docs/physics.md §10); {seen}; {touch}. One \
+             that leaves the cell or reaches the collector is reported (a note, and collector_events in run.json)"
         ));
     }
     let model = scene.model();

@@ -115,6 +115,9 @@ pub struct System {
     /// No-slip walls that the hydrodynamics sees (docs/physics.md §10; walls for contact are the
     /// [`Contact`](crate::contact::Contact) force's own).
     pub walls: Vec<crate::geometry::Plane>,
+    /// A fixed collector sphere that the hydrodynamics sees (docs/physics.md §10.5; for contact it is a
+    /// surface of the [`Contact`](crate::contact::Contact) force, like walls).
+    pub collector: Option<crate::geometry::Ball>,
     pub particles: Vec<Particle>,
     pub state: State,
 }
@@ -139,6 +142,7 @@ impl System {
             flow: crate::flow::still(),
             gravity: Vector3::zeros(),
             walls: Vec::new(),
+            collector: None,
             particles,
             state,
         }

@@ -1,6 +1,7 @@
-//! Contact materials and walls (scene tables `[materials.NAME]` and `[[walls]]`).
+//! Contact materials and walls (scene tables `[materials.NAME]`, `[[walls]]` and a collector's
+//! `collector_material`).
 
-use crate::geometry::Plane;
+use crate::geometry::Surface;
 
 /// Elastic and dissipative constants of a material (docs/physics.md §6).
 #[derive(Clone, Debug, PartialEq)]
@@ -20,9 +21,10 @@ pub struct Material {
     pub sticky: bool,
 }
 
-/// A wall that spheres touch: a plane (its normal points to where the particles live) and its material.
+/// A fixed surface that spheres touch (a plane wall, whose normal points to where the particles live, or a
+/// collector ball) and its material.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Wall {
-    pub plane: Plane,
+    pub surface: Surface,
     pub material: Material,
 }

@@ -1,4 +1,4 @@
-//! Contact between spheres and with planar walls: viscoelastic Hertz normal force and Coulomb-limited
+//! Contact between spheres and with fixed surfaces (plane walls, a collector ball): viscoelastic Hertz normal force and Coulomb-limited
 //! viscous friction (docs/physics.md §6; seed eqs. 50-52, 57-58, 72, 75; Brilliantov et al. 1996). Knows
 //! nothing of hydrodynamics; it is a force with a time-step limit that the simulation sub-steps for.
 
@@ -183,7 +183,8 @@ impl Contact {
 
     fn wall_pair(&self, sys: &System, i: usize, w: &Wall) -> Option<Pair> {
         let m = self.materials[i].as_ref()?;
-        Some(Pair::new(m, &w.material, sys.particles[i].radius, sys.particles[i].mass()))
+        let a = sys.particles[i].radius;
+        Some(Pair::new(m, &w.material, w.surface.contact_radius(a), sys.particles[i].mass()))
     }
 
     /// Calls `f(i, j, pair)` for the sphere pairs with materials that touch or may touch within `horizon`
@@ -207,7 +208,7 @@ impl Contact {
         for (wi, w) in self.walls.iter().enumerate() {
             for i in 0..sys.len() {
                 let Some(pair) = self.wall_pair(sys, i, w) else { continue };
-                f(i, wi, pair, w.plane.height(&sys.state.positions[i]) - sys.particles[i].radius);
+                f(i, wi, pair, w.surface.height(&sys.state.positions[i]) - sys.particles[i].radius);
             }
         }
     }
@@ -230,7 +231,7 @@ impl Contact {
         });
         self.for_walls(sys, |i, wi, pair, gap| {
             if gap < 0.0 {
-                let n = self.walls[wi].plane.normal;
+                let n = self.walls[wi].surface.normal(&s.positions[i]);
                 let g = s.translational(i) - (s.angular(i) * sys.particles[i].radius).cross(&n);
                 f(pair.record(i, None, wi, -gap, n, g));
             }
@@ -265,7 +266,7 @@ impl Contact {
             consider(&pair, gap, -(s.translational(i) - s.translational(j)).dot(&(d / r)));
         });
         self.for_walls(sys, |i, wi, pair, gap| {
-            consider(&pair, gap, -s.translational(i).dot(&self.walls[wi].plane.normal))
+            consider(&pair, gap, -s.translational(i).dot(&self.walls[wi].surface.normal(&s.positions[i])))
         });
         tmin.is_finite().then(|| tmin / self.substeps_per_collision)
     }

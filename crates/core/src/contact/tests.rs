@@ -3,7 +3,7 @@
 //! the limit of a sphere of infinite radius and mass, and the sub-step limit.
 
 use super::*;
-use crate::geometry::Plane;
+use crate::geometry::{Ball, Plane, Surface};
 use crate::system::{Fluid, Particle};
 use std::f64::consts::PI;
 
@@ -90,7 +90,8 @@ fn a_wall_is_the_limit_of_a_large_sphere() {
     let plane = Plane { point: Vector3::new(big, 0.0, 0.0), normal: Vector3::x() }; // at sphere 1's surface
     let mut alone = spheres.clone();
     alone.particles[1].density = 0.0; // no mass, no material: only the wall touches sphere 0
-    let against_wall = Contact::new(vec![Some(glass()), None], vec![Wall { plane, material: steel() }], 50.0);
+    let against_wall =
+        Contact::new(vec![Some(glass()), None], vec![Wall { surface: Surface::Plane(plane), material: steel() }], 50.0);
     let (mut qs, mut qw) = (vec![0.0; 12], vec![0.0; 12]);
     against_sphere.add(&spheres, &mut qs);
     against_wall.add(&alone, &mut qw);
@@ -100,6 +101,32 @@ fn a_wall_is_the_limit_of_a_large_sphere() {
     let (ls, lw) = (against_sphere.step_limit(&spheres, 1.0), against_wall.step_limit(&alone, 1.0));
     let (ls, lw) = (ls.expect("in contact"), lw.expect("in contact"));
     assert!((ls / lw - 1.0).abs() < 2e-3, "step limits {ls:e} {lw:e}");
+}
+
+/// A ball (a collector) is a sphere of infinite mass: the same overlap and speeds give the force and step
+/// limit of a sphere of the ball's radius a million times heavier, to its mass ratio (1e-6 in `m_eff`).
+#[test]
+fn a_ball_is_the_limit_of_a_heavy_sphere() {
+    let (a, big, xi) = (1e-3, 5e-3, 1e-6);
+    let v = [-0.01, 0.002, 0.0, 0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let mut spheres = pair(a, big, a + big - xi, v);
+    spheres.particles[1].density *= 1e9;
+    let against_sphere = Contact::new(vec![Some(glass()), Some(steel())], vec![], 50.0);
+    let ball = Ball { centre: spheres.state.positions[1], radius: big };
+    let mut alone = spheres.clone();
+    alone.particles[1].density = 0.0;
+    let against_ball =
+        Contact::new(vec![Some(glass()), None], vec![Wall { surface: Surface::Ball(ball), material: steel() }], 50.0);
+    let (mut qs, mut qw) = (vec![0.0; 12], vec![0.0; 12]);
+    against_sphere.add(&spheres, &mut qs);
+    against_ball.add(&alone, &mut qw);
+    for k in 0..6 {
+        assert!((qs[k] - qw[k]).abs() < 1e-6 * qs[0].abs().max(qs[k].abs()), "component {k}: {qs:?} {qw:?}");
+    }
+    let (ls, lw) = (against_sphere.step_limit(&spheres, 1.0), against_ball.step_limit(&alone, 1.0));
+    let (ls, lw) = (ls.expect("in contact"), lw.expect("in contact"));
+    assert!((ls / lw - 1.0).abs() < 1e-6, "step limits {ls:e} {lw:e}");
+    assert_eq!(against_ball.contacts(&alone)[0].direction, Vector3::x(), "from the ball to the sphere");
 }
 
 /// The sub-step limit is a fiftieth of Hertz's collision time `2.87 (m_eff^2 / (R_eff E*^2 v))^(1/5)` at

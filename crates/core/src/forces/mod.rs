@@ -130,7 +130,7 @@ mod tests {
         let m =
             Material { young: 1e7, poisson: 0.3, damping: 1e-6, friction: 0.0, tangential_damping: 0.0, sticky: false };
         let plane = crate::geometry::Plane { point: Vector3::new(0.0, 0.0, -1.05e-6), normal: Vector3::z() };
-        let wall = Wall { plane, material: m.clone() };
+        let wall = Wall { surface: crate::geometry::Surface::Plane(plane), material: m.clone() };
         let contact = Contact::new(vec![Some(m.clone()), Some(m)], vec![wall], 50.0);
         let mut forces = for_system(&system);
         forces.push(Box::new(HarmonicTrap { centre: Vector3::new(1e-7, 0.0, 2e-7), stiffness: 1e-6 }));

@@ -3,6 +3,7 @@
 //! new model (lubrication, walls) changes nothing in `integrate`.
 
 pub mod brownian_stress;
+pub mod collector;
 pub mod corrections;
 pub mod displaced;
 pub mod far_field;
@@ -86,7 +87,8 @@ impl Model {
         matches!(self, Model::Rpy | Model::RpyLubrication | Model::Stokesian | Model::Multiblob(_))
     }
     /// Whether the model sees hydrodynamic walls (`[[walls]] hydrodynamic = true`, docs/physics.md §10):
-    /// the Rotne-Prager-Blake far field, and with `rpy+lubrication` the exact sphere-wall near field.
+    /// the Rotne-Prager-Blake far field, and with `rpy+lubrication` the exact sphere-wall near field; and a
+    /// collector (the RPY pair's reflection, and with `rpy+lubrication` the exact two-sphere one, §10.5).
     pub fn sees_walls(self) -> bool {
         matches!(self, Model::Rpy | Model::RpyLubrication)
     }
@@ -237,6 +239,10 @@ impl Hydrodynamics {
         );
         if model == Model::RpyLubrication && !walls.is_empty() {
             corrections.one_body.push(Arc::new(wall::near::WallLubrication::new(walls, lub)));
+        }
+        if let (Some(ball), true) = (&system.collector, Model::sees_walls(model)) {
+            let exact = model == Model::RpyLubrication;
+            corrections.one_body.push(Arc::new(collector::CollectorHydro::new(ball.clone(), exact, lub.roughness)));
         }
         let far_field = match model {
             Model::Rpy | Model::RpyLubrication if !walls.is_empty() => {

@@ -15,6 +15,7 @@ mod tests;
 pub use error::SceneError;
 
 use dhd_core::flow::{Collector, Shear, Uniform};
+use dhd_core::geometry::Surface;
 use dhd_core::hydro::lubrication::LubricationParams;
 use dhd_core::hydro::stokes;
 use dhd_core::hydro::twobody::table::XI_MAX;
@@ -48,20 +49,51 @@ pub enum FlowSpec {
     /// `u_inf = rate ((x - origin) . gradient_direction) velocity_direction` (1/s, unit vectors, m).
     Shear { rate: f64, velocity_direction: [f64; 3], gradient_direction: [f64; 3], origin: [f64; 3] },
     /// Happel's (1958) sphere-in-cell flow past a collector of `radius` at `centre` in a bed of `porosity`,
-    /// approach (superficial) `velocity` (m, m, -, m/s; docs/physics.md §10).
-    Happel { centre: [f64; 3], radius: f64, porosity: f64, velocity: [f64; 3] },
-    /// Stokes flow past an isolated fixed sphere (Happel's at porosity 1).
-    Sphere { centre: [f64; 3], radius: f64, velocity: [f64; 3] },
+    /// approach (superficial) `velocity` (m, m, -, m/s; docs/physics.md §10). The collector is a fixed sphere
+    /// that the hydrodynamics sees (`rpy`, `rpy+lubrication`) and, with `collector_material`, that particles
+    /// touch.
+    Happel {
+        centre: [f64; 3],
+        radius: f64,
+        porosity: f64,
+        velocity: [f64; 3],
+        #[serde(skip_serializing_if = "Option::is_none")]
+        collector_material: Option<String>,
+    },
+    /// Stokes flow past an isolated fixed sphere (Happel's at porosity 1), the same collector.
+    Sphere {
+        centre: [f64; 3],
+        radius: f64,
+        velocity: [f64; 3],
+        #[serde(skip_serializing_if = "Option::is_none")]
+        collector_material: Option<String>,
+    },
 }
 
 impl FlowSpec {
     /// A collector flow's `(centre, radius, cell radius, approach velocity)` (infinite cell for `sphere`).
     pub fn collector(&self) -> Option<([f64; 3], f64, f64, [f64; 3])> {
         match self {
-            FlowSpec::Happel { centre, radius, porosity, velocity } => {
+            FlowSpec::Happel { centre, radius, porosity, velocity, .. } => {
                 Some((*centre, *radius, radius / (1.0 - porosity).cbrt(), *velocity))
             }
-            FlowSpec::Sphere { centre, radius, velocity } => Some((*centre, *radius, f64::INFINITY, *velocity)),
+            FlowSpec::Sphere { centre, radius, velocity, .. } => Some((*centre, *radius, f64::INFINITY, *velocity)),
+            _ => None,
+        }
+    }
+
+    /// The collector as a fixed sphere, if the flow has one.
+    pub fn ball(&self) -> Option<dhd_core::geometry::Ball> {
+        let (c, radius, _, _) = self.collector()?;
+        Some(dhd_core::geometry::Ball { centre: Vector3::new(c[0], c[1], c[2]), radius })
+    }
+
+    /// The collector's contact material (`collector_material`), if any.
+    pub fn collector_material(&self) -> Option<&str> {
+        match self {
+            FlowSpec::Happel { collector_material, .. } | FlowSpec::Sphere { collector_material, .. } => {
+                collector_material.as_deref()
+            }
             _ => None,
         }
     }
@@ -319,11 +351,19 @@ impl Scene {
         if materials.iter().all(|m| m.is_none()) {
             return None;
         }
-        let walls = self
+        let mut walls: Vec<Wall> = self
             .walls
             .iter()
-            .filter_map(|w| w.material.as_deref().map(|m| Wall { plane: w.plane(), material: mat(m) }))
+            .filter_map(|w| {
+                w.material.as_deref().map(|m| Wall { surface: Surface::Plane(w.plane()), material: mat(m) })
+            })
             .collect();
+        // the collector is the last contact surface (its index in contacts.csv is the number of contact walls)
+        if let Some(flow) = &self.flow {
+            if let (Some(ball), Some(m)) = (flow.ball(), flow.collector_material()) {
+                walls.push(Wall { surface: Surface::Ball(ball), material: mat(m) });
+            }
+        }
         Some(Contact::new(materials, walls, self.integrator.substeps_per_collision))
     }
 
@@ -429,10 +469,10 @@ impl Scene {
         let flow: std::sync::Arc<dyn dhd_core::flow::Flow> = match &self.flow {
             None => std::sync::Arc::new(Uniform { velocity: v3(f.velocity) }),
             Some(FlowSpec::Uniform { velocity }) => std::sync::Arc::new(Uniform { velocity: v3(*velocity) }),
-            Some(FlowSpec::Happel { centre, radius, porosity, velocity }) => {
+            Some(FlowSpec::Happel { centre, radius, porosity, velocity, .. }) => {
                 std::sync::Arc::new(Collector::happel(v3(*centre), *radius, *porosity, v3(*velocity)))
             }
-            Some(FlowSpec::Sphere { centre, radius, velocity }) => {
+            Some(FlowSpec::Sphere { centre, radius, velocity, .. }) => {
                 std::sync::Arc::new(Collector::sphere(v3(*centre), *radius, v3(*velocity)))
             }
             Some(FlowSpec::Shear { rate, velocity_direction, gradient_direction, origin }) => {
@@ -485,7 +525,8 @@ impl Scene {
         }
         let kinematics = std::sync::Arc::new(dhd_core::kinematics::Kinematics::with_bodies(&fixed, bodies));
         let walls = self.walls.iter().filter(|w| w.hydrodynamic).map(WallSpec::plane).collect();
-        System { fluid, flow, kinematics, gravity: v3(self.gravity.acceleration), walls, particles, state }
+        let collector = self.flow.as_ref().and_then(FlowSpec::ball);
+        System { fluid, flow, kinematics, gravity: v3(self.gravity.acceleration), walls, collector, particles, state }
     }
 
     /// Two particles that start overlapped by more than [`MAX_INITIAL_OVERLAP`] are an error.
@@ -506,6 +547,11 @@ impl Scene {
                 if !self.materials.contains_key(m) {
                     return Err(unknown(format!("particles.{i}.material"), m));
                 }
+            }
+        }
+        if let Some(m) = self.flow.as_ref().and_then(FlowSpec::collector_material) {
+            if !self.materials.contains_key(m) {
+                return Err(unknown("flow.collector_material".into(), m));
             }
         }
         for (k, w) in self.walls.iter().enumerate() {

@@ -459,14 +459,15 @@ fn read_flow(root: &Tab, fluid: &FluidSpec) -> Result<Option<FlowSpec>, SceneErr
             if velocity.iter().any(|v| !v.is_finite()) || velocity == [0.0; 3] {
                 return Err(f.error("velocity", "must be a finite, non-zero approach velocity in m/s"));
             }
+            let collector_material = f.opt_str("collector_material")?;
             if kind == "sphere" {
-                FlowSpec::Sphere { centre, radius, velocity }
+                FlowSpec::Sphere { centre, radius, velocity, collector_material }
             } else {
                 let porosity = f.f64_req("porosity", "bed porosity between 0 and 1, e.g. porosity = 0.4")?;
                 if !(porosity > 0.0 && porosity < 1.0) {
                     return Err(f.error("porosity", "must be between 0 and 1 (exclusive), e.g. 0.4"));
                 }
-                FlowSpec::Happel { centre, radius, porosity, velocity }
+                FlowSpec::Happel { centre, radius, porosity, velocity, collector_material }
             }
         }
         "" => return Err(f.error("kind", "missing; use kind = \"uniform\", \"shear\", \"happel\" or \"sphere\"")),

@@ -50,6 +50,12 @@ impl PairTable {
         self.exact.lambda
     }
 
+    /// The ten force-torque scalars at gap `xi` summed directly, without the table: for values far smaller than
+    /// the interpolation error of the singular parts and remainders (at size ratios of 1e3 and more).
+    pub fn direct(&self, xi: f64) -> Scalars {
+        self.exact.at(2.0 + xi)
+    }
+
     /// The ten force-torque scalars at gap `xi` (clamped to the table's range).
     pub fn at(&self, xi: f64) -> Scalars {
         Scalars::from_array(self.interpolate(xi, FORCE.start))

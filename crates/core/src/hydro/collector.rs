@@ -1,0 +1,179 @@
+//! A fixed collector sphere in the hydrodynamics (docs/physics.md §10.5): each particle feels the collector as
+//! the fixed second sphere of an exact two-sphere problem, a one-body term `R_11(collector) - R_0` added to its
+//! block of `R`. The collector is not a degree of freedom and not in the far field, since the collector flow
+//! (Happel's or Stokes') already carries its disturbance of the stream.
+//!
+//! `R_11` of a sphere of radius `a` next to a fixed sphere of radius `a_c`, ratio `lambda = a_c / a`, gap `g`:
+//! - `rpy`: the 11 block of the inverse of the pair's RPY mobility (the leading reflection, exact far away);
+//! - `rpy+lubrication`, `lambda <= SWITCH_RATIO`: Jeffrey & Onishi's exact functions (§3), as for pairs;
+//! - `rpy+lubrication`, `lambda > SWITCH_RATIO`: their series no longer converges near contact at order 150
+//!   (at `lambda = 100` `X^C_11` is 12 % off at contact), so there the particle sees the collector as a
+//!   curved wall: the exact sphere-plane functions (§10.2) with the singular terms' coefficients of the
+//!   two-sphere problem at `lambda` in place of the plane's (`1/delta` by `k^2`, `k = lambda / (1 + lambda)`;
+//!   the logarithms' likewise), joined to Jeffrey & Onishi's, which converge at every ratio from
+//!   `g = JO_FROM a_c`, by a factor on each scalar's departure from the isolated sphere that goes linearly
+//!   in `g / a_c` from 1 at contact to the two-sphere value at `JO_FROM a_c`. Measured against the exact
+//!   functions where both exist (tests): its error is `O(1 / lambda)` of Stokes' drag.
+//!
+//! Beyond a centre distance of `6 (a + a_c)` (gap `xi = 10` in the two-sphere units) the exact and RPY
+//! values agree to 2e-4 of Stokes' drag, and the RPY block alone is kept.
+
+use super::corrections::OneBodyCorrection;
+use super::lubrication::{rpy_pair_mobility, ScalarCache};
+use super::twobody::functions::singular;
+use super::twobody::table::XI_MAX;
+use super::wall::blake::frame;
+use super::wall::near::{exact_resistance, far_resistance};
+use super::wall::sphere_plane::WallScalars;
+use crate::geometry::Ball;
+use nalgebra::{Matrix6, Vector3};
+use std::f64::consts::PI;
+
+/// Size ratio `a_c / a` above which the near field is the curved wall's (a particle smaller than a
+/// twentieth of the collector).
+pub const SWITCH_RATIO: f64 = 10.0;
+/// Gap, in collector radii, from which Jeffrey & Onishi's series converges at any size ratio (checked to
+/// `lambda = 1e4`).
+pub const JO_FROM: f64 = 0.2;
+
+/// The collector's one-body term (module docs).
+pub struct CollectorHydro {
+    ball: Ball,
+    /// The exact near field (`rpy+lubrication`) or the RPY pair alone (`rpy`).
+    exact: bool,
+    /// Smallest gap seen, in particle radii (`hydrodynamics.roughness`).
+    roughness: f64,
+    tables: ScalarCache,
+    offsets: std::sync::OnceLock<[f64; 5]>,
+}
+
+impl CollectorHydro {
+    pub fn new(ball: Ball, exact: bool, roughness: f64) -> Self {
+        CollectorHydro { ball, exact, roughness, tables: ScalarCache::default(), offsets: Default::default() }
+    }
+
+    /// The exact `R_11` scalars (wall convention of [`WallScalars`]) of a sphere at gap `delta` (in its radii)
+    /// from a fixed sphere `lambda` times larger; `None` beyond the two-sphere table.
+    pub fn scalars(&self, lambda: f64, delta: f64) -> Option<WallScalars> {
+        let xi = 2.0 * delta / (1.0 + lambda);
+        if xi > XI_MAX {
+            return None;
+        }
+        if lambda <= SWITCH_RATIO || delta >= JO_FROM * lambda {
+            return Some(self.two_sphere(lambda, xi));
+        }
+        Some(self.curved(lambda, delta))
+    }
+
+    /// The curved-wall scalars joined to the two-sphere ones at `JO_FROM` (module docs), for `delta` below
+    /// `JO_FROM lambda`.
+    fn curved(&self, lambda: f64, delta: f64) -> WallScalars {
+        let t = delta / lambda;
+        let j = self.two_sphere(lambda, 2.0 * JO_FROM * lambda / (1.0 + lambda));
+        let p = curved_wall(lambda, JO_FROM * lambda);
+        let w = t / JO_FROM;
+        let offsets = self.offsets();
+        let mut here = curved_wall(lambda, delta).to_array();
+        for (h, o) in here.iter_mut().zip(offsets) {
+            *h += o / lambda * (1.0 - w);
+        }
+        let (j, p) = (j.to_array(), p.to_array());
+        // departures from the isolated sphere (1, and 0 for the coupling yb), scaled to meet the two-sphere
+        // values at JO_FROM
+        WallScalars::from_array(std::array::from_fn(|k| {
+            let base = if k == 2 { 0.0 } else { 1.0 };
+            let (dp, dj) = (p[k] - base, j[k] - base);
+            // a sphere's departure is a fraction of the plane's; where the curved wall's has the other sign
+            // (its logarithms outlast the plane's own departures, x^3 in the rotations), the join is additive
+            let f = dj / dp;
+            if (0.0..=2.0).contains(&f) {
+                base + (here[k] - base) * (1.0 + w * (f - 1.0))
+            } else {
+                here[k] + w * (j[k] - p[k])
+            }
+        }))
+    }
+
+    /// `lambda` times the O(1) constants by which the curved wall misses the exact functions at contact,
+    /// measured at `SWITCH_RATIO` (at ratios 5 to 15 these products are constant to 10 % but for `X^A`, whose
+    /// `1/delta` dominates; module docs).
+    fn offsets(&self) -> [f64; 5] {
+        *self.offsets.get_or_init(|| {
+            let (l, delta) = (SWITCH_RATIO, 1e-4);
+            let (j, p) = (self.two_sphere(l, 2.0 * delta / (1.0 + l)).to_array(), curved_wall(l, delta).to_array());
+            std::array::from_fn(|k| l * (j[k] - p[k]))
+        })
+    }
+
+    /// Jeffrey & Onishi's `R_11` scalars at two-sphere gap `xi`, in the wall convention.
+    /// Above the switch ratio they are summed directly: the departures far out (1e-11 at ratio 1e4) are
+    /// below the table's interpolation error.
+    fn two_sphere(&self, lambda: f64, xi: f64) -> WallScalars {
+        let t = self.tables.table(lambda);
+        Self::wall_convention(&if lambda > SWITCH_RATIO { t.direct(xi) } else { t.at(xi) })
+    }
+
+    /// `R_11` scalars of the two-sphere problem in the wall convention.
+    fn wall_convention(s: &super::twobody::Scalars) -> WallScalars {
+        // Kim & Karrila scale the coupling by 4 pi mu a^2, the wall functions by 6 pi mu a^2
+        WallScalars { xa: s.xa11, ya: s.ya11, yb: s.yb11 * 2.0 / 3.0, xc: s.xc11, yc: s.yc11 }
+    }
+}
+
+/// The sphere-plane scalars at gap `delta` (particle radii) with the singular terms of a sphere `lambda`
+/// times larger (module docs); beyond the wall table, the Rotne-Prager-Blake self resistance.
+fn curved_wall(lambda: f64, delta: f64) -> WallScalars {
+    let mut s = if delta <= super::wall::table::XI_MAX {
+        super::wall::table::table().at(delta)
+    } else {
+        let m = far_resistance(1.0, 1.0 + delta, 1.0 / (6.0 * PI));
+        WallScalars { xa: m[(2, 2)], ya: m[(0, 0)], yb: m[(4, 0)], xc: m[(5, 5)] * 0.75, yc: m[(3, 3)] * 0.75 }
+    };
+    let g = singular(lambda);
+    let k = lambda / (1.0 + lambda);
+    // ln(1 + 1/delta): the logarithm at contact, decaying far away
+    let l = (1.0 + 1.0 / delta).ln();
+    s.xa += (k * k - 1.0) / delta + (g[0][1] - 0.2) * l;
+    s.ya += (g[2][1] - 8.0 / 15.0) * l;
+    s.yb += 2.0 / 3.0 * (g[4][1] + 0.2) * l;
+    s.yc += (g[8][1] - 0.4) * l;
+    s
+}
+
+impl OneBodyCorrection for CollectorHydro {
+    fn correction(&self, _i: usize, a: f64, x: &Vector3<f64>, mu: f64) -> Option<[[f64; 6]; 6]> {
+        let ac = self.ball.radius;
+        let n = self.ball.normal(x);
+        // a particle in or against the collector is seen at the smallest gap
+        let delta = (self.ball.height(x) / a - 1.0).max(self.roughness);
+        let r = ac + a * (1.0 + delta);
+        if r > 1e3 * (a + ac) {
+            return None;
+        }
+        let m = rpy_pair_mobility(a, ac, &(n * r), mu);
+        let rpy = m.try_inverse().expect("the RPY pair mobility is positive definite");
+        let mut q6 = Matrix6::zeros();
+        let q = frame(&n);
+        q6.fixed_view_mut::<3, 3>(0, 0).copy_from(&q);
+        q6.fixed_view_mut::<3, 3>(3, 3).copy_from(&q);
+        let r11 = match self.exact.then(|| self.scalars(ac / a, delta)).flatten() {
+            Some(s) => q6 * exact_resistance(&s, a, mu) * q6.transpose(),
+            None => rpy.fixed_view::<6, 6>(0, 0).into_owned(),
+        };
+        let (t, rot) = (6.0 * PI * mu * a, 8.0 * PI * mu * a.powi(3));
+        let d = Matrix6::from_fn(|k, l| {
+            r11[(k, l)]
+                - if k != l {
+                    0.0
+                } else if k < 3 {
+                    t
+                } else {
+                    rot
+                }
+        });
+        Some(std::array::from_fn(|k| std::array::from_fn(|l| d[(k, l)])))
+    }
+}
+
+#[cfg(test)]
+mod tests;
