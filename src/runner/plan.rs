@@ -183,6 +183,20 @@ pub fn plan(scene: &Scene) -> Vec<String> {
                 .into(),
         );
     }
+    if let Some(v) = &scene.van_der_waals {
+        p.push(format!(
+            "van der Waals: Hamaker constant {:e} J, {}, between every sphere pair, wall and collector within a gap \
+             of {:e} m (docs/physics.md §11.2); sub-steps move an approaching sphere at most a tenth of its gap",
+            v.hamaker,
+            if v.retardation_wavelength > 0.0 {
+                format!("retarded (Gregory, wavelength {:e} m)", v.retardation_wavelength)
+            } else {
+                "unretarded (Hamaker's full expressions)".to_string()
+            },
+            v.cutoff
+        ));
+    }
+    p.extend(super::dlvo::profiles(scene));
     let fixed = scene.particles.iter().filter(|q| q.fixed).count();
     if fixed > 0 && Hydrodynamics::dense_matrices(model, false, false) > 0 {
         p.push(format!(

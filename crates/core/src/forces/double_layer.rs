@@ -1,15 +1,16 @@
 //! Electrostatic double-layer repulsion (docs/physics.md §11.1) between charged spheres and between a sphere
-//! and a charged wall, in the linear superposition approximation (Bell, Levine & McCartney 1970; Gregory
+//! and a charged wall or collector, in the linear superposition approximation (Bell, Levine & McCartney 1970; Gregory
 //! 1975) with Derjaguin's approximation:
 //! `U(h) = 64 pi eps (kT / (z e))^2 G_i G_j R exp(-kappa h)`, `G = tanh(z e psi / (4 kT))`,
-//! `R = a_i a_j / (a_i + a_j)` for two spheres and `a_i` for a sphere and a wall, `h` the surface gap,
+//! `R = a_i a_j / (a_i + a_j)` for two spheres (and a sphere and the collector) and `a_i` for a sphere and a wall, `h` the surface gap,
 //! `kappa` the inverse Debye length. Valid for `kappa a >> 1` and gaps beyond a Debye length or so (the
 //! overlap of the two double layers is weak there), for a symmetric `z:z` electrolyte at any surface
 //! potential. At overlap (`h < 0`) the force is held at its contact value. Pairs with gaps beyond
 //! `CUTOFF` Debye lengths (`exp(-CUTOFF)` of the contact value) are skipped.
 
+use super::gaps::{add_central, each_gap, Other};
 use super::Force;
-use crate::geometry::{CellList, Plane};
+use crate::geometry::{CellList, Surface};
 use crate::system::System;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
@@ -43,8 +44,8 @@ pub struct DoubleLayer {
     pub temperature: f64,
     /// Surface potential of each sphere, V (`None`: uncharged).
     pub potentials: Vec<Option<f64>>,
-    /// Charged walls and their surface potentials, V.
-    pub walls: Vec<(Plane, f64)>,
+    /// Charged surfaces (walls, a collector) and their surface potentials, V.
+    pub walls: Vec<(Surface, f64)>,
     cells: Mutex<CellList>,
 }
 
@@ -55,7 +56,7 @@ impl DoubleLayer {
         valence: f64,
         temperature: f64,
         potentials: Vec<Option<f64>>,
-        walls: Vec<(Plane, f64)>,
+        walls: Vec<(Surface, f64)>,
     ) -> Self {
         let cells = Mutex::new(CellList::new());
         DoubleLayer { debye_length, relative_permittivity, valence, temperature, potentials, walls, cells }
@@ -85,32 +86,29 @@ impl DoubleLayer {
         (u, kappa * u)
     }
 
-    /// Calls `f(i, j, U, F, n)` for every sphere pair (`j = Some`) and sphere-wall pair (`j = None`) within
-    /// the cutoff, with `n` the unit normal from the other surface to sphere `i`.
-    pub(crate) fn each(&self, system: &System, mut f: impl FnMut(usize, Option<usize>, f64, f64, Vector3<f64>)) {
+    /// Calls `f(i, other, U, F, n)` for every charged sphere pair and sphere-surface pair within the cutoff,
+    /// with `n` the unit normal from the other surface to sphere `i`.
+    pub(crate) fn each(&self, system: &System, mut f: impl FnMut(usize, Other, f64, f64, Vector3<f64>)) {
         let kt = self.kt();
-        let x = &system.state.positions;
         let a = |i: usize| system.particles[i].radius;
         let reach = CUTOFF * self.debye_length;
-        let amax = system.particles.iter().map(|p| p.radius).fold(0.0, f64::max);
-        let mut cells = self.cells.lock().unwrap_or_else(|e| e.into_inner());
-        let charged = |i: usize| self.potentials[i].is_some();
-        for &(i, j) in cells.pairs_within(x, 2.0 * amax + reach, |i, j| a(i) + a(j) + reach) {
-            let (Some(pi), Some(pj)) = (self.potentials[i], self.potentials[j]) else { continue };
-            let d = x[i] - x[j];
-            let r = d.norm();
-            let (u, force) = self.law(kt, pi, pj, a(i) * a(j) / (a(i) + a(j)), r - a(i) - a(j));
-            f(i, Some(j), u, force, d / r);
-        }
-        for (plane, psi) in &self.walls {
-            for (i, xi) in x.iter().enumerate().filter(|(i, _)| charged(*i)) {
-                let h = plane.height(xi) - a(i);
-                if h < reach {
-                    let (u, force) = self.law(kt, self.potentials[i].expect("charged"), *psi, a(i), h);
-                    f(i, None, u, force, plane.normal);
-                }
-            }
-        }
+        let surfaces: Vec<Surface> = self.walls.iter().map(|(s, _)| s.clone()).collect();
+        each_gap(
+            &self.cells,
+            system,
+            reach,
+            &surfaces,
+            |i| self.potentials[i].is_some(),
+            |i, other, h, n| {
+                let pi = self.potentials[i].expect("charged");
+                let (pj, r) = match other {
+                    Other::Sphere(j) => (self.potentials[j].expect("charged"), a(i) * a(j) / (a(i) + a(j))),
+                    Other::Surface(k) => (self.walls[k].1, self.walls[k].0.contact_radius(a(i))),
+                };
+                let (u, force) = self.law(kt, pi, pj, r, h);
+                f(i, other, u, force, n);
+            },
+        );
     }
 }
 
@@ -119,14 +117,7 @@ impl Force for DoubleLayer {
         "double layer"
     }
     fn add(&self, system: &System, q: &mut [f64]) {
-        self.each(system, |i, j, _, force, n| {
-            for k in 0..3 {
-                q[6 * i + k] += force * n[k];
-                if let Some(j) = j {
-                    q[6 * j + k] -= force * n[k];
-                }
-            }
-        });
+        self.each(system, |i, other, _, force, n| add_central(q, i, other, force, &n));
     }
     /// The sum of `U(h)` (zero at infinite separation).
     fn energy(&self, system: &System) -> f64 {
@@ -153,8 +144,10 @@ mod tests {
     /// The force is minus the energy's gradient (central differences), for two unequal spheres and a wall.
     #[test]
     fn force_is_the_energy_gradient() {
-        let floor = Plane { point: Vector3::zeros(), normal: Vector3::z() };
-        let dl = DoubleLayer::new(1e-8, 78.5, 1.0, 298.15, vec![Some(-0.03), Some(-0.05)], vec![(floor, -0.04)]);
+        let floor = Surface::Plane(crate::geometry::Plane { point: Vector3::zeros(), normal: Vector3::z() });
+        let ball = Surface::Ball(crate::geometry::Ball { centre: Vector3::new(0.0, 2.0e-6, 0.0), radius: 1.2e-6 });
+        let walls = vec![(floor, -0.04), (ball, -0.02)];
+        let dl = DoubleLayer::new(1e-8, 78.5, 1.0, 298.15, vec![Some(-0.03), Some(-0.05)], walls);
         let x = vec![Vector3::new(0.0, 0.0, 1.03e-6), Vector3::new(1.55e-6, 0.2e-6, 0.55e-6)];
         let mut s = system(x, &[1e-6, 0.5e-6]);
         let mut q = vec![0.0; 12];

@@ -2,6 +2,8 @@
 //! order of `system`; none knows about hydrodynamics or integrators.
 
 pub mod double_layer;
+pub mod gaps;
+pub mod van_der_waals;
 
 use crate::system::System;
 

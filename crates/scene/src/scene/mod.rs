@@ -186,6 +186,21 @@ pub struct DoubleLayerSpec {
     pub temperature: f64,
 }
 
+/// `[van_der_waals]`: attraction between every pair of spheres, and between spheres and every wall and the
+/// collector (docs/physics.md §11.2).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct VanDerWaalsSpec {
+    /// Hamaker constant, J (required; negative for a repulsive medium).
+    pub hamaker: f64,
+    /// Gregory's (1981) retardation wavelength, m; default 0 (unretarded, Hamaker's full expressions).
+    pub retardation_wavelength: f64,
+    /// Surface gap beyond which pairs are skipped, m; default the largest particle radius.
+    pub cutoff: f64,
+    /// Born-like floor of the gaps, m; default `hydrodynamics.roughness` times the pair's mean radius.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub minimum_gap: Option<f64>,
+}
+
 /// `[[walls]]`.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct WallSpec {
@@ -282,6 +297,8 @@ pub struct Scene {
     pub forces: Vec<ForceSpec>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub double_layer: Option<DoubleLayerSpec>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub van_der_waals: Option<VanDerWaalsSpec>,
     pub particles: Vec<ParticleSpec>,
     #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
     pub bodies: std::collections::BTreeMap<String, BodySpec>,
@@ -367,12 +384,34 @@ impl Scene {
         Some(Contact::new(materials, walls, self.integrator.substeps_per_collision))
     }
 
+    /// The van der Waals force of `[van_der_waals]`, if any: every sphere pair, every wall and the collector.
+    pub fn van_der_waals(&self) -> Option<dhd_core::forces::van_der_waals::VanDerWaals> {
+        let v = self.van_der_waals.as_ref()?;
+        let mut surfaces: Vec<Surface> = self.walls.iter().map(|w| Surface::Plane(w.plane())).collect();
+        surfaces.extend(self.flow.as_ref().and_then(FlowSpec::ball).map(Surface::Ball));
+        Some(dhd_core::forces::van_der_waals::VanDerWaals::new(
+            v.hamaker,
+            v.retardation_wavelength,
+            v.cutoff,
+            v.minimum_gap,
+            self.hydrodynamics.roughness,
+            surfaces,
+        ))
+    }
+
     /// The double-layer force of `[double_layer]` between the charged materials, if any.
     pub fn double_layer(&self) -> Option<dhd_core::forces::double_layer::DoubleLayer> {
         let d = self.double_layer.as_ref()?;
         let psi = |m: &Option<String>| m.as_ref().and_then(|m| self.materials[m].surface_potential);
         let potentials = self.particles.iter().map(|p| psi(&p.material)).collect();
-        let walls = self.walls.iter().filter_map(|w| psi(&w.material).map(|v| (w.plane(), v))).collect();
+        let mut walls: Vec<(Surface, f64)> =
+            self.walls.iter().filter_map(|w| psi(&w.material).map(|v| (Surface::Plane(w.plane()), v))).collect();
+        if let Some(flow) = &self.flow {
+            let collector = flow.collector_material().map(|m| Some(m.to_string()));
+            if let (Some(ball), Some(v)) = (flow.ball(), collector.as_ref().and_then(psi)) {
+                walls.push((Surface::Ball(ball), v));
+            }
+        }
         Some(dhd_core::forces::double_layer::DoubleLayer::new(
             d.debye_length,
             d.relative_permittivity,
@@ -400,6 +439,9 @@ impl Scene {
         }
         if let Some(d) = self.double_layer() {
             forces.push(Box::new(d));
+        }
+        if let Some(v) = self.van_der_waals() {
+            forces.push(Box::new(v));
         }
         if let Some(c) = self.contact() {
             forces.push(Box::new(c));

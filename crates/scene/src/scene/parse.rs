@@ -127,6 +127,7 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     let walls = read_walls(root, hydrodynamics.model)?;
     let forces = read_forces(root)?;
     let double_layer = read_double_layer(root, &fluid, &materials, &particles)?;
+    let van_der_waals = read_van_der_waals(root, &particles)?;
     if particles.is_empty() {
         return Err(SceneError::new(
             &root.error("particles", "").source,
@@ -150,6 +151,7 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
         flow,
         forces,
         double_layer,
+        van_der_waals,
         hydrodynamics,
         integrator,
         output,
@@ -541,6 +543,28 @@ fn read_double_layer(
         ));
     }
     Ok(Some(DoubleLayerSpec { debye_length, relative_permittivity, valence, temperature }))
+}
+
+/// `[van_der_waals]`: `hamaker` (J), `retardation_wavelength` (m, 0), `cutoff` (m, the largest radius) and
+/// `minimum_gap` (m, from the roughness).
+fn read_van_der_waals(root: &Tab, particles: &[ParticleSpec]) -> Result<Option<VanDerWaalsSpec>, SceneError> {
+    let Some(v) = root.table("van_der_waals")? else { return Ok(None) };
+    let hamaker = v.f64_req("hamaker", "Hamaker constant in J, e.g. hamaker = 1e-20")?;
+    if !hamaker.is_finite() || hamaker == 0.0 {
+        return Err(v.error("hamaker", "must be a finite, non-zero Hamaker constant in J, e.g. 1e-20"));
+    }
+    let wavelength = v.f64_or("retardation_wavelength", 0.0)?;
+    if !(wavelength >= 0.0 && wavelength.is_finite()) {
+        return Err(v.error("retardation_wavelength", "must be 0 (unretarded) or a wavelength in m, e.g. 1e-7"));
+    }
+    let largest = particles.iter().map(|p| p.radius).fold(0.0, f64::max);
+    let cutoff = positive(&v, "cutoff", v.f64_or("cutoff", largest)?, "m")?;
+    let minimum_gap = match v.opt_f64("minimum_gap")? {
+        Some(g) => Some(positive(&v, "minimum_gap", g, "m, e.g. 4e-10")?),
+        None => None,
+    };
+    v.finish()?;
+    Ok(Some(VanDerWaalsSpec { hamaker, retardation_wavelength: wavelength, cutoff, minimum_gap }))
 }
 
 fn read_walls(root: &Tab, model: Model) -> Result<Vec<WallSpec>, SceneError> {

@@ -420,3 +420,37 @@ fn collector_flows_read_and_keep_particles_in_the_cell() {
     let e = err(&sphere.replace("radius = 1e-4\n", ""), &[]);
     assert!(e.contains("flow.radius"), "{e}");
 }
+
+/// `[van_der_waals]` reads its keys with their defaults and units, reaches every wall and the collector, and
+/// names the key of a bad value.
+#[test]
+fn van_der_waals_reads_and_checks_its_keys() {
+    let text = |extra: &str| {
+        format!(
+            "[fluid]\nviscosity = 1e-3\n[integrator]\ndt = 1e-3\nsteps = 1\n[flow]\nkind = \"sphere\"\nradius = 1e-4\nvelocity = [0.0, 0.0, -1e-4]\n\
+             [[walls]]\npoint = [0, 0, -1e-3]\nnormal = [0, 0, 1]\nhydrodynamic = false\nmaterial = \"glass\"\n\
+             [materials.glass]\nyoung = 6e10\npoisson = 0.25\n\
+             [van_der_waals]\nhamaker = 1e-20\n{extra}\
+             [[particles]]\nposition = [1.1e-4, 0.0, 0.0]\nradius = 1e-6\ndensity = 1050.0\n[[particles]]\nposition = [1.2e-4, 0.0, 0.0]\nradius = 2e-6\ndensity = 1050.0\n"
+        )
+    };
+    let s = Scene::parse(&text(""), "v.toml", &[]).expect("van der Waals");
+    let v = s.van_der_waals.as_ref().expect("spec");
+    assert_eq!((v.hamaker, v.retardation_wavelength, v.cutoff, v.minimum_gap), (1e-20, 0.0, 2e-6, None));
+    let f = s.van_der_waals().expect("force");
+    assert_eq!(f.surfaces.len(), 2, "the wall and the collector");
+    let s =
+        Scene::parse(&text("retardation_wavelength = 1e-7\nminimum_gap = 4e-10\n"), "v.toml", &[]).expect("retarded");
+    assert_eq!(s.van_der_waals().expect("force").floor(1e-6, dhd_core::forces::van_der_waals::Partner::Plane), 4e-10);
+    for (extra, key) in [
+        ("retardation_wavelength = -1e-7\n", "van_der_waals.retardation_wavelength"),
+        ("minimum_gap = 0.0\n", "van_der_waals.minimum_gap"),
+        ("cutoff = -1.0\n", "van_der_waals.cutoff"),
+        ("hamaker_constant = 1.0\n", "hamaker_constant"),
+    ] {
+        let e = err(&text(extra), &[]);
+        assert!(e.contains(key), "{extra}: {e}");
+    }
+    let e = err(&text("").replace("hamaker = 1e-20", "hamaker = 0.0"), &[]);
+    assert!(e.contains("van_der_waals.hamaker") && e.contains("non-zero"), "{e}");
+}
