@@ -120,6 +120,10 @@ fn double_layer_keys() {
             vec!["double_layer.ionic_strength", "not both"],
         ),
         ("[double_layer]\ndebye_length = -1e-8\n", vec!["double_layer.debye_length"]),
+        (
+            "[double_layer]\ndebye_length = 1e-8\nmodel = \"constant\"\n",
+            vec!["double_layer.model", "constant_potential"],
+        ),
     ];
     for (extra, words) in cases {
         let e = Scene::parse(&format!("{base}{extra}"), "dl.toml", &[]).expect_err("must fail").to_string();
@@ -128,6 +132,14 @@ fn double_layer_keys() {
         }
         assert_eq!(e.lines().count(), 1, "{e}");
     }
+    let sc = Scene::parse(
+        &format!("{base}[double_layer]\ndebye_length = 1e-8\nmodel = \"constant_potential\"\n"),
+        "dl.toml",
+        &[],
+    )
+    .expect("constant potential");
+    let force = sc.double_layer().expect("force");
+    assert_eq!(force.model, dhd::forces::double_layer::Potential::Constant);
     let uncharged = base.replace("surface_potential = -0.05\n", "");
     let e = Scene::parse(&format!("{uncharged}[double_layer]\ndebye_length = 1e-8\n"), "dl.toml", &[])
         .expect_err("no charge")

@@ -7,6 +7,14 @@
 //! overlap of the two double layers is weak there), for a symmetric `z:z` electrolyte at any surface
 //! potential. At overlap (`h < 0`) the force is held at its contact value. Pairs with gaps beyond
 //! `CUTOFF` Debye lengths (`exp(-CUTOFF)` of the contact value) are skipped.
+//!
+//! [`Potential::Constant`]: Hogg, Healy & Fuerstenau's (1966) constant-potential form of the linearised
+//! Poisson-Boltzmann equation, with Derjaguin's approximation and `x = exp(-kappa h)`:
+//! `U = pi eps R [2 psi_1 psi_2 ln((1 + x) / (1 - x)) + (psi_1^2 + psi_2^2) ln(1 - x^2)]`, for potentials
+//! below about 25 mV. Far apart both forms are `4 pi eps R psi_1 psi_2 exp(-kappa h)`; near contact the surfaces'
+//! charges adjust: equal potentials repel less than by linear superposition (to `4 pi eps R psi^2 ln 2` at contact)
+//! and unequal ones attract. Its energy diverges logarithmically at contact, so gaps below
+//! `CONTACT_FLOOR` Debye lengths are seen as that, the force held and the energy continued linearly.
 
 use super::gaps::{add_central, each_gap, Other};
 use super::Force;
@@ -31,6 +39,18 @@ pub fn debye_length(i: f64, eps_r: f64, temperature: f64) -> f64 {
 }
 /// Gaps beyond `CUTOFF / kappa` are not summed (`exp(-25) = 1.4e-11` of the contact force).
 pub const CUTOFF: f64 = 25.0;
+/// The smallest gap the constant-potential form sees, in Debye lengths.
+pub const CONTACT_FLOOR: f64 = 0.01;
+
+/// How the surfaces' charges respond as they approach (module docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Potential {
+    /// Linear superposition of the isolated double layers (any potential).
+    #[default]
+    LinearSuperposition,
+    /// Constant surface potentials (Hogg, Healy & Fuerstenau; low potentials).
+    Constant,
+}
 
 /// The electrolyte and the charged surfaces.
 pub struct DoubleLayer {
@@ -46,6 +66,7 @@ pub struct DoubleLayer {
     pub potentials: Vec<Option<f64>>,
     /// Charged surfaces (walls, a collector) and their surface potentials, V.
     pub walls: Vec<(Surface, f64)>,
+    pub model: Potential,
     cells: Mutex<CellList>,
 }
 
@@ -59,7 +80,16 @@ impl DoubleLayer {
         walls: Vec<(Surface, f64)>,
     ) -> Self {
         let cells = Mutex::new(CellList::new());
-        DoubleLayer { debye_length, relative_permittivity, valence, temperature, potentials, walls, cells }
+        DoubleLayer {
+            debye_length,
+            relative_permittivity,
+            valence,
+            temperature,
+            potentials,
+            walls,
+            model: Potential::default(),
+            cells,
+        }
     }
 
     /// `kT` of the ions, J.
@@ -76,6 +106,16 @@ impl DoubleLayer {
     /// radius `r` at gap `h` (held at contact for `h < 0`), J and N.
     pub fn law(&self, kt: f64, pi: f64, pj: f64, r: f64, h: f64) -> (f64, f64) {
         let kappa = 1.0 / self.debye_length;
+        if self.model == Potential::Constant {
+            let floor = CONTACT_FLOOR * self.debye_length;
+            let x = (-kappa * h.max(floor)).exp();
+            let (p, q) = (2.0 * pi * pj, pi * pi + pj * pj);
+            let c = PI * self.relative_permittivity * EPS0 * r;
+            // ln((1 + x)/(1 - x)) = 2 atanh(x), and ln(1 - x^2) by ln_1p: both keep their digits far apart
+            let u = c * (2.0 * p * x.atanh() + q * (-x * x).ln_1p());
+            let f = 2.0 * c * kappa * x * (p - q * x) / (1.0 - x * x);
+            return if h < floor { (u - f * (h - floor), f) } else { (u, f) };
+        }
         let c = 64.0 * PI * self.relative_permittivity * EPS0 * (kt / (self.valence * E)).powi(2);
         let u0 = c * self.reduced(kt, pi) * self.reduced(kt, pj) * r;
         if h < 0.0 {
@@ -165,6 +205,36 @@ mod tests {
                 assert!((q[6 * i + k] - want).abs() < 1e-6 * q.iter().map(|v| v.abs()).fold(0.0, f64::max), "{i} {k}");
             }
         }
+    }
+
+    /// The constant-potential form: its force is `-dU/dh` (differences), far apart it is the linear
+    /// superposition's low-potential limit, and near contact unequal potentials attract while equal ones repel
+    /// less than linear superposition says (constant potential is the lower bound of the repulsion), reaching
+    /// `4 pi eps R psi^2 ln 2` at contact.
+    #[test]
+    fn constant_potential_form() {
+        let mut dl = DoubleLayer::new(1e-8, 78.5, 1.0, 298.15, vec![], vec![]);
+        dl.model = Potential::Constant;
+        let kt = dl.kt();
+        let (a, k) = (1e-6, 1e8f64);
+        for (p1, p2) in [(-0.02, -0.02), (-0.02, -0.005), (0.01, -0.015)] {
+            for h in [2e-10, 3e-9, 2e-8] {
+                let (_, f) = dl.law(kt, p1, p2, a, h);
+                let d = 1e-6 * h;
+                let want = -(dl.law(kt, p1, p2, a, h + d).0 - dl.law(kt, p1, p2, a, h - d).0) / (2.0 * d);
+                assert!((f - want).abs() < 1e-6 * f.abs(), "{p1} {p2} at {h:e}: {f:e} vs {want:e}");
+            }
+            let h: f64 = 2e-7;
+            let far = 4.0 * PI * 78.5 * EPS0 * a * p1 * p2 * (-k * h).exp();
+            // next order: exp(-2 kappa h) = 4e-9 of the leading term
+            assert!((dl.law(kt, p1, p2, a, h).0 / far - 1.0).abs() < 1e-8);
+        }
+        let lsa = DoubleLayer::new(1e-8, 78.5, 1.0, 298.15, vec![], vec![]);
+        let h = 1e-9;
+        assert!(dl.law(kt, -0.02, -0.005, a, h).1 < 0.0, "unequal potentials attract at contact");
+        assert!(dl.law(kt, -0.02, -0.02, a, h).0 < lsa.law(kt, -0.02, -0.02, a, h).0, "equal ones repel less");
+        let contact = 4.0 * PI * 78.5 * EPS0 * a * 0.02f64.powi(2) * 2f64.ln();
+        assert!((dl.law(kt, -0.02, -0.02, a, 0.0).0 / contact - 1.0).abs() < 0.02, "the floor is 1e-2 Debye lengths");
     }
 
     /// At low potentials `64 (kT/e)^2 G^2 -> 4 psi^2`, so the sphere-wall energy is the low-potential

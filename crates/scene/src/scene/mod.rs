@@ -184,6 +184,9 @@ pub struct DoubleLayerSpec {
     pub valence: f64,
     /// Temperature of the ions, K; default the fluid's.
     pub temperature: f64,
+    /// `"linear_superposition"` (default, any potential) or `"constant_potential"` (Hogg, Healy & Fuerstenau;
+    /// low potentials).
+    pub model: String,
 }
 
 /// `[van_der_waals]`: attraction between every pair of spheres, and between spheres and every wall and the
@@ -412,14 +415,18 @@ impl Scene {
                 walls.push((Surface::Ball(ball), v));
             }
         }
-        Some(dhd_core::forces::double_layer::DoubleLayer::new(
+        let mut force = dhd_core::forces::double_layer::DoubleLayer::new(
             d.debye_length,
             d.relative_permittivity,
             d.valence,
             d.temperature,
             potentials,
             walls,
-        ))
+        );
+        if d.model == "constant_potential" {
+            force.model = dhd_core::forces::double_layer::Potential::Constant;
+        }
+        Some(force)
     }
 
     /// The simulation this scene describes, at time 0.

@@ -514,6 +514,13 @@ fn read_double_layer(
     let relative_permittivity =
         positive(&d, "relative_permittivity", d.f64_or("relative_permittivity", 78.5)?, "dimensionless")?;
     let valence = positive(&d, "valence", d.f64_or("valence", 1.0)?, "the ions' charge number")?;
+    let model = d.str_or("model", "linear_superposition")?;
+    if !matches!(model.as_str(), "linear_superposition" | "constant_potential") {
+        return Err(d.error(
+            "model",
+            "unknown; use \"linear_superposition\" (any potential) or \"constant_potential\" (below ~25 mV)",
+        ));
+    }
     let temperature = d.f64_or("temperature", fluid.temperature)?;
     if temperature.is_nan() || temperature <= 0.0 {
         return Err(d.error(
@@ -542,7 +549,7 @@ fn read_double_layer(
             "no particle is charged: give its material a surface_potential (V), or remove [double_layer]",
         ));
     }
-    Ok(Some(DoubleLayerSpec { debye_length, relative_permittivity, valence, temperature }))
+    Ok(Some(DoubleLayerSpec { debye_length, relative_permittivity, valence, temperature, model }))
 }
 
 /// `[van_der_waals]`: `hamaker` (J), `retardation_wavelength` (m, 0), `cutoff` (m, the largest radius) and
