@@ -23,4 +23,5 @@ pub mod chart;
 pub mod plot;
 pub mod problems;
 pub mod runner;
+pub mod study;
 pub mod validation;

@@ -1,4 +1,4 @@
-//! The `dhd` command line: `run`, `check`, `validate`, `bench`.
+//! The `dhd` command line: `run`, `check`, `study`, `validate`, `bench`.
 
 use clap::{Parser, Subcommand};
 use dhd::{bench, runner, scene::Scene, validation};
@@ -37,6 +37,11 @@ enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
     },
+    /// Run a study: many trajectories of a scene with a number at the end (docs/studies.md).
+    Study {
+        #[command(subcommand)]
+        kind: StudyKind,
+    },
     /// Run validation cases (all if none named) and write a Markdown report with plots.
     Validate {
         cases: Vec<String>,
@@ -68,6 +73,19 @@ enum Command {
     },
 }
 
+#[derive(Subcommand)]
+enum StudyKind {
+    /// Differential-settling collision efficiency of two spheres: efficiency.json, limiting.csv,
+    /// trajectories.png.
+    Collision {
+        study: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+    },
+}
+
 fn load(path: &Path, sets: &[String]) -> Result<Scene, String> {
     Scene::load(path, sets).map_err(|e| e.to_string())
 }
@@ -83,6 +101,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run { scene, out, sets, resume } => cmd_run(&scene, &out, &sets, resume),
         Command::Check { scene, sets } => cmd_check(&scene, &sets),
+        Command::Study { kind: StudyKind::Collision { study, out, sets } } => cmd_collision(&study, &out, &sets),
         Command::Validate { cases, out, quick } => cmd_validate(&cases, &out, quick),
         Command::Bench { sizes, out } => cmd_bench(&sizes, &out),
         Command::Chart { out, quick } => cmd_chart(&out, quick),
@@ -130,6 +149,27 @@ fn cmd_check(path: &Path, sets: &[String]) -> Result<(), String> {
         println!("{line}");
     }
     println!("{}: ok", path.display());
+    Ok(())
+}
+
+fn cmd_collision(path: &Path, out: &Path, sets: &[String]) -> Result<(), String> {
+    let study = dhd::study::StudyFile::load(path, sets)?;
+    for line in runner::plan(&study.scene) {
+        eprintln!("dhd: {line}");
+    }
+    let result = dhd::study::collision::run(&study, std::io::stderr().is_terminal())?;
+    dhd::study::collision::write(&result, out)?;
+    for a in &result.at_start {
+        eprintln!("dhd: from {} contact distances upstream: efficiency {:.6}", a.start_distance, a.efficiency);
+    }
+    println!(
+        "collision efficiency {:.5} +- {:.1e} (extrapolated from three start distances; limiting offset {:.5e} m, {} trajectories) -> {}",
+        result.efficiency,
+        result.extrapolation_error.max(result.tolerance * result.efficiency),
+        result.offset,
+        result.trajectories.len(),
+        out.display()
+    );
     Ok(())
 }
 
