@@ -251,7 +251,7 @@ fn trajectory(study: &StudyFile, setup: &Setup, y: f64) -> Result<Trajectory, St
         let gap = rel.norm() - contact;
         min_gap = min_gap.min(gap);
         // a point per step near the larger sphere, every tenth far from it
-        if rel.norm() < 3.0 * contact || sim.system.state.step % 10 == 0 {
+        if rel.norm() < 3.0 * contact || sim.system.state.step.is_multiple_of(10) {
             record(&rel, &mut path);
         }
         let t = sim.system.state.time;
