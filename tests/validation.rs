@@ -134,3 +134,8 @@ fn wall_diffusion() {
 fn sedimentation_equilibrium() {
     case("sedimentation_equilibrium");
 }
+
+#[test]
+fn collision_efficiency() {
+    case("collision_efficiency");
+}

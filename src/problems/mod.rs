@@ -3,6 +3,7 @@
 
 pub mod doublet;
 pub mod pair_trap;
+pub mod settling_pair;
 pub mod stats;
 
 use crate::scene::Scene;

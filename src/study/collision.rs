@@ -38,6 +38,9 @@ pub struct Trajectory {
     pub outcome: Outcome,
     pub time: f64,
     pub min_gap: f64,
+    /// Steps and sub-steps taken.
+    pub steps: u64,
+    pub substeps: u64,
     #[serde(skip)]
     pub path: Vec<(f64, f64)>,
 }
@@ -244,7 +247,15 @@ fn trajectory(study: &StudyFile, setup: &Setup, y: f64) -> Result<Trajectory, St
         path.push((z / contact, (rel - setup.along * z).norm() / contact));
     };
     record(&rel0, &mut path);
+    let dt = sim.dt;
     loop {
+        // near the larger sphere the steps shrink to a tenth of the gap at the approach speed, so that the
+        // collision is seen when the gap crosses the floor, not a step later inside the other sphere
+        let (x, s) = (&sim.system.state.positions, &sim.system.state);
+        let rel = x[1] - x[0];
+        let approach = -(s.translational(1) - s.translational(0)).dot(&rel.normalize());
+        let gap = rel.norm() - contact;
+        sim.dt = if approach > 0.0 { dt.min((0.1 * gap / approach).max(1e-6 * dt)) } else { dt };
         sim.step().map_err(|e| format!("{}: the trajectory from offset {y:e} m failed: {e}", study.file))?;
         let x = &sim.system.state.positions;
         let rel = x[1] - x[0];
@@ -265,7 +276,17 @@ fn trajectory(study: &StudyFile, setup: &Setup, y: f64) -> Result<Trajectory, St
             continue;
         };
         record(&rel, &mut path);
-        return Ok(Trajectory { start_distance: setup.start, offset: y, outcome, time: t, min_gap, path });
+        let (steps, substeps) = (sim.system.state.step, sim.substeps);
+        return Ok(Trajectory {
+            start_distance: setup.start,
+            offset: y,
+            outcome,
+            time: t,
+            min_gap,
+            steps,
+            substeps,
+            path,
+        });
     }
 }
 

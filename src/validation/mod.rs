@@ -7,6 +7,7 @@ mod body_drift;
 mod brownian_stress;
 pub(crate) mod clusters;
 mod collector;
+mod collision;
 mod contact;
 mod coupled;
 mod drag;
@@ -106,7 +107,7 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 25] = [
+pub const CASES: [(&str, &str, CaseFn); 26] = [
     (
         "stokes_drag",
         "terminal velocity, angular velocity and settling of one sphere; discrete relaxation",
@@ -219,6 +220,11 @@ pub const CASES: [(&str, &str, CaseFn); 25] = [
         "sedimentation_equilibrium",
         "Brownian spheres settled onto a wall reach the barometric distribution with kT div M, pile up without it",
         wall_brownian::sedimentation_equilibrium,
+    ),
+    (
+        "collision_efficiency",
+        "dhd study collision against Batchelor's relative trajectory integrated independently, three attraction numbers",
+        collision::collision_efficiency,
     ),
 ];
 

@@ -120,7 +120,8 @@ impl VanDerWaals {
         }
     }
 
-    fn each(&self, system: &System, mut f: impl FnMut(usize, Other, f64, f64, nalgebra::Vector3<f64>, f64)) {
+    /// Calls `f(i, other, V, F, n, h, floor)` for every pair within the cutoff.
+    fn each(&self, system: &System, mut f: impl FnMut(usize, Other, f64, f64, nalgebra::Vector3<f64>, f64, f64)) {
         each_gap(
             &self.cells,
             system,
@@ -130,7 +131,7 @@ impl VanDerWaals {
             |i, other, h, n| {
                 let (a, partner) = (system.particles[i].radius, self.partner(system, other));
                 let (v, force) = self.law(a, partner, h);
-                f(i, other, v, force, n, h.max(self.floor(a, partner)));
+                f(i, other, v, force, n, h, self.floor(a, partner));
             },
         );
     }
@@ -141,20 +142,23 @@ impl Force for VanDerWaals {
         "van der Waals"
     }
     fn add(&self, system: &System, q: &mut [f64]) {
-        self.each(system, |i, other, _, force, n, _| add_central(q, i, other, force, &n));
+        self.each(system, |i, other, _, force, n, _, _| add_central(q, i, other, force, &n));
     }
     /// The sum of `V(h)` over the pairs within the cutoff (zero at infinite separation).
     fn energy(&self, system: &System) -> f64 {
         let mut total = 0.0;
-        self.each(system, |_, _, v, _, _, _| total += v);
+        self.each(system, |_, _, v, _, _, _, _| total += v);
         total
     }
     /// `STEP_FRACTION` of the gap over the approach speed, for the approaching pairs that would close more than
-    /// that fraction within `dt`.
+    /// that fraction within `dt`. Below the floor the force is constant and sets no limit.
     fn step_limit(&self, system: &System, dt: f64) -> Option<f64> {
         let s = &system.state;
         let mut limit = f64::INFINITY;
-        self.each(system, |i, other, _, _, n, gap| {
+        self.each(system, |i, other, _, _, n, gap, floor| {
+            if gap <= floor {
+                return;
+            }
             let mut v = -s.translational(i).dot(&n);
             if let Other::Sphere(j) = other {
                 v += s.translational(j).dot(&n);

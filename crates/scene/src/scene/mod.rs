@@ -197,7 +197,7 @@ pub struct VanDerWaalsSpec {
     pub hamaker: f64,
     /// Gregory's (1981) retardation wavelength, m; default 0 (unretarded, Hamaker's full expressions).
     pub retardation_wavelength: f64,
-    /// Surface gap beyond which pairs are skipped, m; default the largest particle radius.
+    /// Surface gap beyond which pairs are skipped, m; default four times the largest particle radius.
     pub cutoff: f64,
     /// Born-like floor of the gaps, m; default `hydrodynamics.roughness` times the pair's mean radius.
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -552,7 +552,7 @@ fn read_double_layer(
     Ok(Some(DoubleLayerSpec { debye_length, relative_permittivity, valence, temperature, model }))
 }
 
-/// `[van_der_waals]`: `hamaker` (J), `retardation_wavelength` (m, 0), `cutoff` (m, the largest radius) and
+/// `[van_der_waals]`: `hamaker` (J), `retardation_wavelength` (m, 0), `cutoff` (m, four times the largest radius) and
 /// `minimum_gap` (m, from the roughness).
 fn read_van_der_waals(root: &Tab, particles: &[ParticleSpec]) -> Result<Option<VanDerWaalsSpec>, SceneError> {
     let Some(v) = root.table("van_der_waals")? else { return Ok(None) };
@@ -565,7 +565,7 @@ fn read_van_der_waals(root: &Tab, particles: &[ParticleSpec]) -> Result<Option<V
         return Err(v.error("retardation_wavelength", "must be 0 (unretarded) or a wavelength in m, e.g. 1e-7"));
     }
     let largest = particles.iter().map(|p| p.radius).fold(0.0, f64::max);
-    let cutoff = positive(&v, "cutoff", v.f64_or("cutoff", largest)?, "m")?;
+    let cutoff = positive(&v, "cutoff", v.f64_or("cutoff", 4.0 * largest)?, "m")?;
     let minimum_gap = match v.opt_f64("minimum_gap")? {
         Some(g) => Some(positive(&v, "minimum_gap", g, "m, e.g. 4e-10")?),
         None => None,

@@ -436,7 +436,7 @@ fn van_der_waals_reads_and_checks_its_keys() {
     };
     let s = Scene::parse(&text(""), "v.toml", &[]).expect("van der Waals");
     let v = s.van_der_waals.as_ref().expect("spec");
-    assert_eq!((v.hamaker, v.retardation_wavelength, v.cutoff, v.minimum_gap), (1e-20, 0.0, 2e-6, None));
+    assert_eq!((v.hamaker, v.retardation_wavelength, v.cutoff, v.minimum_gap), (1e-20, 0.0, 8e-6, None));
     let f = s.van_der_waals().expect("force");
     assert_eq!(f.surfaces.len(), 2, "the wall and the collector");
     let s =
