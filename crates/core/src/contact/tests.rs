@@ -79,54 +79,53 @@ fn friction_is_viscous_then_coulomb_and_conserves_angular_momentum() {
     }
 }
 
+/// Sphere 0 (radius 1 mm, glass) pressed into sphere 1 (radius `big`, steel, `heavier` times denser) by
+/// `1e-6` m and sliding and spinning against it, and the same sphere against `surface` in its place: the
+/// forces on sphere 0 and the step limits agree to `tol`. Returns the surface's contact.
+fn surface_against_sphere(
+    big: f64,
+    heavier: f64,
+    surface: impl Fn(Vector3<f64>) -> Surface,
+    tol: f64,
+) -> ContactRecord {
+    let (a, xi) = (1e-3, 1e-6);
+    let v = [-0.01, 0.002, 0.0, 0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let mut spheres = pair(a, big, a + big - xi, v);
+    spheres.particles[1].density *= heavier;
+    let against_sphere = Contact::new(vec![Some(glass()), Some(steel())], vec![], 50.0);
+    let mut alone = spheres.clone();
+    alone.particles[1].density = 0.0; // no mass, no material: only the surface touches sphere 0
+    let wall = Wall { surface: surface(spheres.state.positions[1]), material: steel() };
+    let against_surface = Contact::new(vec![Some(glass()), None], vec![wall], 50.0);
+    let (mut qs, mut qw) = (vec![0.0; 12], vec![0.0; 12]);
+    against_sphere.add(&spheres, &mut qs);
+    against_surface.add(&alone, &mut qw);
+    for k in 0..6 {
+        assert!((qs[k] - qw[k]).abs() < tol * qs[0].abs().max(qs[k].abs()), "component {k}: {qs:?} {qw:?}");
+    }
+    let (ls, lw) = (against_sphere.step_limit(&spheres, 1.0), against_surface.step_limit(&alone, 1.0));
+    let (ls, lw) = (ls.expect("in contact"), lw.expect("in contact"));
+    assert!((ls / lw - 1.0).abs() < tol, "step limits {ls:e} {lw:e}");
+    against_surface.contacts(&alone).remove(0)
+}
+
 /// A wall is a sphere of infinite radius and mass: the same overlap and speeds give the same force and
 /// step limit as against a sphere of a thousand times the radius and a million times the mass, to O(1e-3).
 #[test]
 fn a_wall_is_the_limit_of_a_large_sphere() {
-    let (a, big, xi) = (1e-3, 1.0, 1e-6);
-    let v = [-0.01, 0.002, 0.0, 0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-    let spheres = pair(a, big, a + big - xi, v);
-    let against_sphere = Contact::new(vec![Some(glass()), Some(steel())], vec![], 50.0);
-    let plane = Plane { point: Vector3::new(big, 0.0, 0.0), normal: Vector3::x() }; // at sphere 1's surface
-    let mut alone = spheres.clone();
-    alone.particles[1].density = 0.0; // no mass, no material: only the wall touches sphere 0
-    let against_wall =
-        Contact::new(vec![Some(glass()), None], vec![Wall { surface: Surface::Plane(plane), material: steel() }], 50.0);
-    let (mut qs, mut qw) = (vec![0.0; 12], vec![0.0; 12]);
-    against_sphere.add(&spheres, &mut qs);
-    against_wall.add(&alone, &mut qw);
-    for k in 0..6 {
-        assert!((qs[k] - qw[k]).abs() < 2e-3 * qs[0].abs().max(qs[k].abs()), "component {k}: {qs:?} {qw:?}");
-    }
-    let (ls, lw) = (against_sphere.step_limit(&spheres, 1.0), against_wall.step_limit(&alone, 1.0));
-    let (ls, lw) = (ls.expect("in contact"), lw.expect("in contact"));
-    assert!((ls / lw - 1.0).abs() < 2e-3, "step limits {ls:e} {lw:e}");
+    // the plane at sphere 1's surface
+    let plane =
+        |c: Vector3<f64>| Surface::Plane(Plane { point: c + Vector3::new(1.0, 0.0, 0.0), normal: Vector3::x() });
+    surface_against_sphere(1.0, 1.0, plane, 2e-3);
 }
 
 /// A ball (a collector) is a sphere of infinite mass: the same overlap and speeds give the force and step
-/// limit of a sphere of the ball's radius a million times heavier, to its mass ratio (1e-6 in `m_eff`).
+/// limit of a sphere of the ball's radius a billion times denser, to its mass ratio (1e-6 in `m_eff`).
 #[test]
 fn a_ball_is_the_limit_of_a_heavy_sphere() {
-    let (a, big, xi) = (1e-3, 5e-3, 1e-6);
-    let v = [-0.01, 0.002, 0.0, 0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-    let mut spheres = pair(a, big, a + big - xi, v);
-    spheres.particles[1].density *= 1e9;
-    let against_sphere = Contact::new(vec![Some(glass()), Some(steel())], vec![], 50.0);
-    let ball = Ball { centre: spheres.state.positions[1], radius: big };
-    let mut alone = spheres.clone();
-    alone.particles[1].density = 0.0;
-    let against_ball =
-        Contact::new(vec![Some(glass()), None], vec![Wall { surface: Surface::Ball(ball), material: steel() }], 50.0);
-    let (mut qs, mut qw) = (vec![0.0; 12], vec![0.0; 12]);
-    against_sphere.add(&spheres, &mut qs);
-    against_ball.add(&alone, &mut qw);
-    for k in 0..6 {
-        assert!((qs[k] - qw[k]).abs() < 1e-6 * qs[0].abs().max(qs[k].abs()), "component {k}: {qs:?} {qw:?}");
-    }
-    let (ls, lw) = (against_sphere.step_limit(&spheres, 1.0), against_ball.step_limit(&alone, 1.0));
-    let (ls, lw) = (ls.expect("in contact"), lw.expect("in contact"));
-    assert!((ls / lw - 1.0).abs() < 1e-6, "step limits {ls:e} {lw:e}");
-    assert_eq!(against_ball.contacts(&alone)[0].direction, Vector3::x(), "from the ball to the sphere");
+    let ball = |c: Vector3<f64>| Surface::Ball(Ball { centre: c, radius: 5e-3 });
+    let record = surface_against_sphere(5e-3, 1e9, ball, 1e-6);
+    assert_eq!(record.direction, Vector3::x(), "from the ball to the sphere");
 }
 
 /// The sub-step limit is a fiftieth of Hertz's collision time `2.87 (m_eff^2 / (R_eff E*^2 v))^(1/5)` at

@@ -170,16 +170,6 @@ impl Force for DoubleLayer {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::system::{Fluid, Particle};
-
-    fn system(x: Vec<Vector3<f64>>, radii: &[f64]) -> System {
-        let fluid = Fluid { viscosity: 1e-3, density: 1000.0, temperature: 298.15 };
-        let particles = radii
-            .iter()
-            .map(|&a| Particle { radius: a, density: 1050.0, force: Vector3::zeros(), torque: Vector3::zeros() })
-            .collect();
-        System::at_rest(fluid, particles, x)
-    }
 
     /// The force is minus the energy's gradient (central differences), for two unequal spheres and a wall.
     #[test]
@@ -189,22 +179,8 @@ mod tests {
         let walls = vec![(floor, -0.04), (ball, -0.02)];
         let dl = DoubleLayer::new(1e-8, 78.5, 1.0, 298.15, vec![Some(-0.03), Some(-0.05)], walls);
         let x = vec![Vector3::new(0.0, 0.0, 1.03e-6), Vector3::new(1.55e-6, 0.2e-6, 0.55e-6)];
-        let mut s = system(x, &[1e-6, 0.5e-6]);
-        let mut q = vec![0.0; 12];
-        dl.add(&s, &mut q);
-        let h = 1e-11;
-        for i in 0..2 {
-            for k in 0..3 {
-                let x0 = s.state.positions[i][k];
-                s.state.positions[i][k] = x0 + h;
-                let up = dl.energy(&s);
-                s.state.positions[i][k] = x0 - h;
-                let down = dl.energy(&s);
-                s.state.positions[i][k] = x0;
-                let want = -(up - down) / (2.0 * h);
-                assert!((q[6 * i + k] - want).abs() < 1e-6 * q.iter().map(|v| v.abs()).fold(0.0, f64::max), "{i} {k}");
-            }
-        }
+        let s = crate::forces::spheres_at(x, &[1e-6, 0.5e-6], 298.15);
+        crate::forces::assert_minus_gradient(&dl, &s, 1e-11, 1e-6);
     }
 
     /// The constant-potential form: its force is `-dU/dh` (differences), far apart it is the linear

@@ -111,6 +111,42 @@ impl Force for HarmonicTrap {
     }
 }
 
+/// Asserts that `f`'s forces are minus the gradient of its energy: central differences with step `h` (m),
+/// within `rel` of the largest force component.
+#[cfg(test)]
+pub(crate) fn assert_minus_gradient(f: &dyn Force, system: &System, h: f64, rel: f64) {
+    let mut q = vec![0.0; 6 * system.len()];
+    f.add(system, &mut q);
+    let scale = q.iter().fold(1e-30f64, |m: f64, v: &f64| m.max(v.abs()));
+    let mut s = system.clone();
+    for i in 0..system.len() {
+        for c in 0..3 {
+            let x0 = s.state.positions[i][c];
+            s.state.positions[i][c] = x0 + h;
+            let up = f.energy(&s);
+            s.state.positions[i][c] = x0 - h;
+            let down = f.energy(&s);
+            s.state.positions[i][c] = x0;
+            let grad = (up - down) / (2.0 * h);
+            assert!(
+                (q[6 * i + c] + grad).abs() < rel * scale,
+                "{}: particle {i} axis {c}: force {:e}, -dE/dx {:e}",
+                f.name(),
+                q[6 * i + c],
+                -grad
+            );
+        }
+    }
+}
+
+/// Spheres of `radii` and density 1050 at rest at `x` in water at `temperature`.
+#[cfg(test)]
+pub(crate) fn spheres_at(x: Vec<nalgebra::Vector3<f64>>, radii: &[f64], temperature: f64) -> System {
+    let fluid = crate::system::Fluid { viscosity: 1e-3, density: 1000.0, temperature };
+    let particles = radii.iter().map(|&a| crate::system::Particle::sphere(a, 1050.0)).collect();
+    System::at_rest(fluid, particles, x)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -139,27 +175,7 @@ mod tests {
         forces.push(Box::new(contact));
         assert!(forces.len() >= 4, "gravity, external, trap and contact");
         for f in &forces {
-            let mut q = vec![0.0; 12];
-            f.add(&system, &mut q);
-            let h = 1e-11;
-            for i in 0..2 {
-                for c in 0..3 {
-                    let mut s = system.clone();
-                    s.state.positions[i][c] += h;
-                    let up = f.energy(&s);
-                    s.state.positions[i][c] -= 2.0 * h;
-                    let down = f.energy(&s);
-                    let grad = (up - down) / (2.0 * h);
-                    let scale = q.iter().fold(1e-30f64, |m: f64, v: &f64| m.max(v.abs()));
-                    assert!(
-                        (q[6 * i + c] + grad).abs() < 1e-5 * scale,
-                        "{}: particle {i} axis {c}: force {:e}, -dE/dx {:e}",
-                        f.name(),
-                        q[6 * i + c],
-                        -grad
-                    );
-                }
-            }
+            assert_minus_gradient(f.as_ref(), &system, 1e-11, 1e-5);
         }
     }
 }

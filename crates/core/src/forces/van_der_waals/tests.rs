@@ -1,6 +1,5 @@
 use super::*;
 use crate::geometry::{Ball, Plane};
-use crate::system::{Fluid, Particle};
 use nalgebra::Vector3;
 
 const A_H: f64 = 1e-20;
@@ -80,40 +79,16 @@ fn below_the_floor_the_force_is_held() {
     assert_eq!(fixed.floor(a, Partner::Plane), 4e-10);
 }
 
-fn system(x: Vec<Vector3<f64>>, radii: &[f64]) -> System {
-    let fluid = Fluid { viscosity: 1e-3, density: 1000.0, temperature: 0.0 };
-    let particles = radii
-        .iter()
-        .map(|&a| Particle { radius: a, density: 1050.0, force: Vector3::zeros(), torque: Vector3::zeros() })
-        .collect();
-    System::at_rest(fluid, particles, x)
-}
-
 /// Through the `Force` trait: the forces on two spheres near a floor and a collector are minus the gradient
-/// of the energy, and the pair's are equal and opposite.
+/// of the energy.
 #[test]
 fn forces_are_the_energy_gradient() {
     let floor = Surface::Plane(Plane { point: Vector3::zeros(), normal: Vector3::z() });
     let ball = Surface::Ball(Ball { centre: Vector3::new(0.0, 12.0e-6, 1.0e-6), radius: 10.0e-6 });
     let v = vdw(0.0, vec![floor, ball]);
     let x = vec![Vector3::new(0.0, 1.05e-6, 1.03e-6), Vector3::new(1.1e-6, 0.8e-6, 0.6e-6)];
-    let mut s = system(x, &[1e-6, 0.5e-6]);
-    let mut q = vec![0.0; 12];
-    v.add(&s, &mut q);
-    let scale = q.iter().map(|v| v.abs()).fold(0.0, f64::max);
-    let d = 1e-12;
-    for i in 0..2 {
-        for k in 0..3 {
-            let x0 = s.state.positions[i][k];
-            s.state.positions[i][k] = x0 + d;
-            let up = v.energy(&s);
-            s.state.positions[i][k] = x0 - d;
-            let down = v.energy(&s);
-            s.state.positions[i][k] = x0;
-            let want = -(up - down) / (2.0 * d);
-            assert!((q[6 * i + k] - want).abs() < 1e-5 * scale, "sphere {i}, axis {k}: {} vs {want:e}", q[6 * i + k]);
-        }
-    }
+    let s = crate::forces::spheres_at(x, &[1e-6, 0.5e-6], 0.0);
+    crate::forces::assert_minus_gradient(&v, &s, 1e-12, 1e-5);
 }
 
 /// An approaching pair may close a tenth of its gap per sub-step; a receding one sets no limit.
@@ -121,7 +96,7 @@ fn forces_are_the_energy_gradient() {
 fn the_step_resolves_the_approach() {
     let v = vdw(0.0, vec![]);
     let (a, gap, speed) = (1e-6, 5e-8, 1e-3);
-    let mut s = system(vec![Vector3::zeros(), Vector3::new(2.0 * a + gap, 0.0, 0.0)], &[a, a]);
+    let mut s = crate::forces::spheres_at(vec![Vector3::zeros(), Vector3::new(2.0 * a + gap, 0.0, 0.0)], &[a, a], 0.0);
     s.state.velocity[0] = speed;
     let limit = v.step_limit(&s, 1.0).expect("approaching");
     assert!((limit - STEP_FRACTION * gap / speed).abs() < 1e-12 * limit);
