@@ -83,6 +83,10 @@ enum StudyKind {
         out: PathBuf,
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
+        /// Run the study at each value of one key: one table (sweep.csv) and one figure (sweep.png), each
+        /// point's outputs in OUT/K/, e.g. --sweep particles.1.radius=0.3e-6,0.5e-6,0.7e-6
+        #[arg(long, value_name = "KEY=V1,V2,...")]
+        sweep: Option<String>,
     },
 }
 
@@ -101,7 +105,9 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run { scene, out, sets, resume } => cmd_run(&scene, &out, &sets, resume),
         Command::Check { scene, sets } => cmd_check(&scene, &sets),
-        Command::Study { kind: StudyKind::Collision { study, out, sets } } => cmd_collision(&study, &out, &sets),
+        Command::Study { kind: StudyKind::Collision { study, out, sets, sweep } } => {
+            cmd_collision(&study, &out, &sets, sweep.as_deref())
+        }
         Command::Validate { cases, out, quick } => cmd_validate(&cases, &out, quick),
         Command::Bench { sizes, out } => cmd_bench(&sizes, &out),
         Command::Chart { out, quick } => cmd_chart(&out, quick),
@@ -152,8 +158,17 @@ fn cmd_check(path: &Path, sets: &[String]) -> Result<(), String> {
     Ok(())
 }
 
-fn cmd_collision(path: &Path, out: &Path, sets: &[String]) -> Result<(), String> {
+fn cmd_collision(path: &Path, out: &Path, sets: &[String], sweep: Option<&str>) -> Result<(), String> {
     let study = dhd::study::StudyFile::load(path, sets)?;
+    if let Some(arg) = sweep {
+        let (key, values) = dhd::study::collision::parse_sweep(arg)?;
+        let results = dhd::study::collision::sweep(path, sets, &key, &values, out)?;
+        for (v, r) in values.iter().zip(&results) {
+            println!("{key} = {v}: collision efficiency {:.5} +- {:.1e}", r.efficiency, r.extrapolation_error);
+        }
+        println!("-> {} (sweep.csv, sweep.png)", out.display());
+        return Ok(());
+    }
     for line in runner::plan(&study.scene) {
         eprintln!("dhd: {line}");
     }

@@ -53,3 +53,25 @@ fn bad_studies_are_one_line_errors() {
         assert!(e.contains(key) && e.lines().count() == 1, "{key}: {e}");
     }
 }
+
+/// A sweep runs each value as its own study and tabulates them: without interactions each point is
+/// geometric but for its floor.
+#[test]
+fn a_sweep_tabulates_each_point() {
+    let dir = std::env::temp_dir().join(format!("dhd_sweep_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("study.toml");
+    std::fs::write(&path, study("free-draining", 1e-3, "")).unwrap();
+    let values = vec!["0.3e-6".to_string(), "0.7e-6".to_string()];
+    let results = dhd::study::collision::sweep(&path, &[], "particles.1.radius", &values, &dir.join("out")).unwrap();
+    for (r, a2) in results.iter().zip([0.3e-6, 0.7e-6]) {
+        let want = ((1e-6 + a2 + r.floor) / (1e-6 + a2)).powi(2);
+        assert!((r.efficiency / want - 1.0).abs() < r.tolerance, "{a2:e}: {}", r.efficiency);
+    }
+    let csv = std::fs::read_to_string(dir.join("out/sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+    assert!(csv.starts_with("particles.1.radius,efficiency") && dir.join("out/1/efficiency.json").exists());
+    let e = dhd::study::collision::parse_sweep("particles.1.radius").unwrap_err();
+    assert!(e.contains("KEY=V1,V2"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

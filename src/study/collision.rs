@@ -309,7 +309,7 @@ pub fn write(result: &Efficiency, out: &Path) -> Result<(), String> {
     let contact: Vec<(f64, f64)> = (0..=90).map(|k| (PI * k as f64 / 90.0 - PI / 2.0).sin_cos()).collect();
     let mut series = vec![Series::new("contact (distance a1 + a2)", contact, Style::Dashed)];
     for t in result.trajectories.iter().filter(|t| t.start_distance == result.at_start[2].start_distance) {
-        let near: Vec<(f64, f64)> = t.path.iter().copied().filter(|p| p.0 > -6.0).collect();
+        let near: Vec<(f64, f64)> = t.path.iter().copied().filter(|p| p.0 > -3.0).collect();
         let name = format!("{:.4} ({:?})", t.offset / (result.radii[0] + result.radii[1]), t.outcome);
         series.push(Series::new(name, near, Style::Line));
     }
@@ -321,4 +321,73 @@ pub fn write(result: &Efficiency, out: &Path) -> Result<(), String> {
         log_y: false,
     };
     crate::plot::xy_chart(&out.join("trajectories.png"), &axes, &series)
+}
+
+/// One axis of a sweep: `KEY=V1,V2,...` (the `--sweep` flag), applied as `--set KEY=V` to each point.
+pub fn parse_sweep(arg: &str) -> Result<(String, Vec<String>), String> {
+    let (key, values) = arg
+        .split_once('=')
+        .ok_or_else(|| format!("--sweep {arg}: give KEY=V1,V2,..., e.g. --sweep particles.1.radius=0.3e-6,0.5e-6"))?;
+    let values: Vec<String> = values.split(',').map(|v| v.trim().to_string()).filter(|v| !v.is_empty()).collect();
+    if key.is_empty() || values.is_empty() {
+        return Err(format!(
+            "--sweep {arg}: give a key and at least one value, e.g. --sweep particles.1.radius=0.5e-6"
+        ));
+    }
+    Ok((key.to_string(), values))
+}
+
+/// Runs the study at each value of the swept key (in parallel, each point as it would run alone), writing
+/// each point's outputs to `out/K/`, and `out/sweep.csv` and `out/sweep.png` (efficiency against the value).
+pub fn sweep(
+    path: &Path,
+    sets: &[String],
+    key: &str,
+    values: &[String],
+    out: &Path,
+) -> Result<Vec<Efficiency>, String> {
+    use rayon::prelude::*;
+    let numbers: Vec<f64> = values
+        .iter()
+        .map(|v| v.parse::<f64>().map_err(|_| format!("--sweep {key}={v}: the swept values must be numbers")))
+        .collect::<Result<_, _>>()?;
+    let results: Vec<Efficiency> = values
+        .par_iter()
+        .enumerate()
+        .map(|(k, v)| {
+            let mut point_sets = sets.to_vec();
+            point_sets.push(format!("{key}={v}"));
+            let study = StudyFile::load(path, &point_sets)?;
+            let result = run(&study, false)?;
+            write(&result, &out.join(k.to_string()))?;
+            Ok(result)
+        })
+        .collect::<Result<_, String>>()?;
+    let mut csv = format!("{key},efficiency,extrapolation_error,offset,attraction_number,trajectories\n");
+    for (x, r) in numbers.iter().zip(&results) {
+        let q = r.attraction_number.map_or(String::new(), |q| format!("{q:e}"));
+        csv.push_str(&format!(
+            "{x:e},{:e},{:e},{:e},{q},{}\n",
+            r.efficiency,
+            r.extrapolation_error,
+            r.offset,
+            r.trajectories.len()
+        ));
+    }
+    crate::io::write_text(&out.join("sweep.csv"), &csv).map_err(|e| e.to_string())?;
+    use crate::plot::{Axes, Series, Style};
+    let positive = numbers.iter().all(|&x| x > 0.0);
+    let (lo, hi) = numbers.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &x| (l.min(x.abs()), h.max(x.abs())));
+    let points: Vec<(f64, f64)> = numbers.iter().zip(&results).map(|(&x, r)| (x, r.efficiency)).collect();
+    let errors = results.iter().map(|r| r.extrapolation_error.max(r.tolerance * r.efficiency)).collect();
+    let axes = Axes {
+        title: "Collision efficiency".into(),
+        x_label: key.to_string(),
+        y_label: "collision efficiency".into(),
+        log_x: positive && hi > 10.0 * lo,
+        log_y: false,
+    };
+    let series = [Series::new("dhd study collision", points, Style::Line).with_y_errors(errors)];
+    crate::plot::xy_chart(&out.join("sweep.png"), &axes, &series)?;
+    Ok(results)
 }
