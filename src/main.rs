@@ -88,6 +88,14 @@ enum StudyKind {
         #[arg(long, value_name = "KEY=V1,V2,...")]
         sweep: Option<String>,
     },
+    /// Single-collector contact efficiency of a filter grain: efficiency.json, captures.csv.
+    Filtration {
+        study: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+    },
 }
 
 fn load(path: &Path, sets: &[String]) -> Result<Scene, String> {
@@ -108,6 +116,7 @@ fn main() -> ExitCode {
         Command::Study { kind: StudyKind::Collision { study, out, sets, sweep } } => {
             cmd_collision(&study, &out, &sets, sweep.as_deref())
         }
+        Command::Study { kind: StudyKind::Filtration { study, out, sets } } => cmd_filtration(&study, &out, &sets),
         Command::Validate { cases, out, quick } => cmd_validate(&cases, &out, quick),
         Command::Bench { sizes, out } => cmd_bench(&sizes, &out),
         Command::Chart { out, quick } => cmd_chart(&out, quick),
@@ -183,6 +192,28 @@ fn cmd_collision(path: &Path, out: &Path, sets: &[String], sweep: Option<&str>) 
         result.extrapolation_error.max(result.tolerance * result.efficiency),
         result.offset,
         result.trajectories.len(),
+        out.display()
+    );
+    Ok(())
+}
+
+fn cmd_filtration(path: &Path, out: &Path, sets: &[String]) -> Result<(), String> {
+    let study = dhd::study::StudyFile::load(path, sets)?;
+    for line in runner::plan(&study.scene) {
+        eprintln!("dhd: {line}");
+    }
+    let r = dhd::study::filtration::run(&study)?;
+    dhd::study::filtration::write(&r, out)?;
+    println!(
+        "single-collector efficiency eta_0 = {:.5e} (95 % interval {:.5e} .. {:.5e}; {}; {} released, {} captured, {} escaped, {} timed out) -> {}",
+        r.efficiency,
+        r.ci_low,
+        r.ci_high,
+        r.method,
+        r.released,
+        r.captured,
+        r.escaped,
+        r.timed_out,
         out.display()
     );
     Ok(())

@@ -37,7 +37,7 @@ pub fn profiles(scene: &Scene) -> Vec<String> {
         if let Some(ball) = flow.ball() {
             partners.push((
                 "the collector".into(),
-                Partner::Sphere(ball.radius),
+                Partner::Ball(ball.radius),
                 psi(FlowSpec::collector_material(flow)),
             ));
         }
@@ -71,7 +71,7 @@ fn energy(
     let mut v = vdw.map_or(0.0, |f| f.law(a, partner, h).0);
     if let (Some(d), Some(pa), Some(pb)) = (dl, pa, pb) {
         let r = match partner {
-            Partner::Sphere(b) => a * b / (a + b),
+            Partner::Sphere(b) | Partner::Ball(b) => a * b / (a + b),
             Partner::Plane => a,
         };
         v += d.law(kt, pa, pb, r, h).0;

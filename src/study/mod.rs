@@ -2,6 +2,7 @@
 //! with a `[study]` table; the table is read here and the rest is an ordinary scene.
 
 pub mod collision;
+pub mod filtration;
 
 use crate::scene::Scene;
 use std::path::Path;

@@ -41,10 +41,11 @@ pub struct VanDerWaals {
     cells: Mutex<CellList>,
 }
 
-/// The other body of a pair: a sphere of some radius, or a plane.
+/// The other body of a pair: a sphere of some radius, a fixed ball (a collector) of some radius, or a plane.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Partner {
     Sphere(f64),
+    Ball(f64),
     Plane,
 }
 
@@ -61,11 +62,12 @@ impl VanDerWaals {
         VanDerWaals { hamaker, retardation_wavelength, cutoff, minimum_gap, roughness, surfaces, cells }
     }
 
-    /// The floor of the gap between a sphere of radius `a` and `partner`, m.
+    /// The floor of the gap between a sphere of radius `a` and `partner`, m: against a fixed surface (a plane or
+    /// a ball) the sphere's own radius sets it, as for the hydrodynamics of walls and collectors.
     pub fn floor(&self, a: f64, partner: Partner) -> f64 {
         let mean = match partner {
             Partner::Sphere(b) => 0.5 * (a + b),
-            Partner::Plane => a,
+            Partner::Ball(_) | Partner::Plane => a,
         };
         self.minimum_gap.unwrap_or(self.roughness * mean)
     }
@@ -86,7 +88,7 @@ impl VanDerWaals {
         let c = self.hamaker / 6.0;
         if self.retardation_wavelength > 0.0 {
             let r = match partner {
-                Partner::Sphere(b) => a * b / (a + b),
+                Partner::Sphere(b) | Partner::Ball(b) => a * b / (a + b),
                 Partner::Plane => a,
             };
             let k = 14.0 / self.retardation_wavelength;
@@ -94,7 +96,7 @@ impl VanDerWaals {
             return (-c * r / d, -c * r * (1.0 + 2.0 * k * h) / (d * d));
         }
         match partner {
-            Partner::Sphere(b) => {
+            Partner::Sphere(b) | Partner::Ball(b) => {
                 let (p, q) = (h * (h + 2.0 * (a + b)), (h + 2.0 * a) * (h + 2.0 * b));
                 let ab2 = 2.0 * a * b;
                 let v = -c * (ab2 / p + ab2 / q + (p / q).ln());
@@ -114,7 +116,7 @@ impl VanDerWaals {
         match other {
             Other::Sphere(j) => Partner::Sphere(system.particles[j].radius),
             Other::Surface(k) => match &self.surfaces[k] {
-                Surface::Ball(b) => Partner::Sphere(b.radius),
+                Surface::Ball(b) => Partner::Ball(b.radius),
                 Surface::Plane(_) => Partner::Plane,
             },
         }

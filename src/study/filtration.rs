@@ -1,0 +1,282 @@
+//! `dhd study filtration`: the single-collector contact efficiency `eta_0` of a granular filter grain
+//! (docs/studies.md; Rajagopalan & Tien 1976, Tufenkji & Elimelech 2004). The scene's flow is the collector's
+//! (`[flow] kind = "happel"` or `"sphere"`); its first `[[particles]]` entry is the colloid, released alone
+//! on each trajectory (its position ignored), with the scene's hydrodynamics, Brownian motion, gravity and
+//! colloidal forces.
+//!
+//! Release: on the upstream part of the release surface (Happel's cell surface; for an isolated sphere the
+//! sphere of `release_distance` collector radii), uniformly in the stream function `psi` up to
+//! `U R_rel^2 / 2` and in the azimuth, which is uniform in the flux. `R_rel` is the radius the released stream
+//! tube has far upstream (`release_radius`), so the captured flux is `p U pi R_rel^2` for a capture fraction `p`,
+//! and `eta_0 = p R_rel^2 / a_c^2` (collector-area basis; `efficiency_cell = p R_rel^2 / b^2`, the cell basis).
+//! A trajectory ends captured (gap to the collector below the floor: the van der Waals `minimum_gap`, else the
+//! roughness times the colloid's radius), escaped (out of the release surface, downstream or back upstream)
+//! or timed out.
+//!
+//! Without Brownian motion every trajectory is deterministic: the study then bisects on the release radius for
+//! the limiting stream tube `R_c` (`eta_0 = R_c^2 / a_c^2`), with gravity along the flow or none (axisymmetric).
+//! With Brownian motion it releases `trajectories` colloids, each with its own seed, in parallel, and reports
+//! `p` with Wilson's 95 % interval.
+
+use super::StudyFile;
+use crate::flow::Collector;
+use crate::forces::van_der_waals::Partner;
+use crate::scene::FlowSpec;
+use nalgebra::Vector3;
+use rand::{Rng, SeedableRng};
+use serde::Serialize;
+use std::path::Path;
+
+/// How a trajectory ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Fate {
+    Captured,
+    Escaped,
+    TimedOut,
+}
+
+/// One colloid: where it was released (far-upstream radius of its stream tube, m), how it ended, when, and
+/// for a capture the polar angle on the collector from the front stagnation point (degrees).
+#[derive(Clone, Debug, Serialize)]
+pub struct Release {
+    pub tube_radius: f64,
+    pub fate: Fate,
+    pub time: f64,
+    pub angle: Option<f64>,
+}
+
+/// The study's result (`efficiency.json`).
+#[derive(Clone, Debug, Serialize)]
+pub struct Filtration {
+    /// `eta_0`, collector-area basis (captured flux over `U pi a_c^2`).
+    pub efficiency: f64,
+    /// The same over the cell's `U pi b^2` (Happel only).
+    pub efficiency_cell: Option<f64>,
+    /// Wilson's 95 % interval of `eta_0` (the bisection's bracket without Brownian motion).
+    pub ci_low: f64,
+    pub ci_high: f64,
+    pub method: &'static str,
+    pub release_radius: f64,
+    pub released: usize,
+    pub captured: usize,
+    pub escaped: usize,
+    pub timed_out: usize,
+    pub collector_radius: f64,
+    pub cell_radius: Option<f64>,
+    pub releases: Vec<Release>,
+}
+
+/// The geometry and limits of one study.
+struct Setup {
+    collector: Collector,
+    /// Release (and exit) distance from the collector's centre, m.
+    reach: f64,
+    /// `f(r)` of the stream function at the release distance: `psi = (U a_c^2 / 2) sin^2(theta) f`.
+    f_release: f64,
+    floor: f64,
+    max_time: f64,
+}
+
+impl Setup {
+    /// The release point of the stream tube of far-upstream radius `rho` at azimuth `phi`.
+    fn release(&self, rho: f64, phi: f64) -> Vector3<f64> {
+        let c = &self.collector;
+        let e = c.velocity.normalize();
+        let helper = if e.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+        let e1 = (helper - e * e.dot(&helper)).normalize();
+        let e2 = e.cross(&e1);
+        let sin2 = (rho * rho / (c.radius * c.radius * self.f_release)).min(1.0);
+        let (s, co) = (sin2.sqrt(), -(1.0 - sin2).sqrt());
+        c.centre + (e * co + (e1 * phi.cos() + e2 * phi.sin()) * s) * self.reach
+    }
+}
+
+/// Runs the study of `study`'s scene.
+pub fn run(study: &StudyFile) -> Result<Filtration, String> {
+    study.known(&["trajectories", "seed", "max_time", "release_radius", "release_distance"])?;
+    let (s, file) = (&study.scene, &study.file);
+    let collector = match &s.flow {
+        Some(FlowSpec::Happel { centre, radius, porosity, velocity, .. }) => {
+            Collector::happel(Vector3::from(*centre), *radius, *porosity, Vector3::from(*velocity))
+        }
+        Some(FlowSpec::Sphere { centre, radius, velocity, .. }) => {
+            Collector::sphere(Vector3::from(*centre), *radius, Vector3::from(*velocity))
+        }
+        _ => {
+            return Err(format!(
+                "{file}: flow.kind: the filtration study needs a collector flow (\"happel\" or \"sphere\")"
+            ))
+        }
+    };
+    let ac = collector.radius;
+    let happel = collector.gamma > 0.0;
+    let reach = if happel {
+        collector.cell_radius() * (1.0 - 1e-9)
+    } else {
+        study.positive("release_distance", 10.0, "collector radii")? * ac
+    };
+    if !happel && study.study.contains_key("release_distance") && reach <= 2.0 * ac {
+        return Err(format!("{file}: study.release_distance: release at least 2 collector radii away"));
+    }
+    let speed = collector.velocity.norm();
+    let probe =
+        collector.centre + collector.velocity.normalize().cross(&Vector3::new(0.3, 0.5, 0.7)).normalize() * reach;
+    let f_release = 2.0 * collector.stream_function(&probe) / (speed * ac * ac);
+    let largest = ac * f_release.sqrt();
+    let a = s.particles[0].radius;
+    let floor = match s.van_der_waals() {
+        Some(v) => v.floor(a, Partner::Ball(ac)),
+        None => s.hydrodynamics.roughness * a,
+    };
+    let passage = 2.0 * reach / speed;
+    let max_time = study.positive("max_time", 20.0 * passage, "s")?;
+    let release_radius = study.positive("release_radius", largest, "m")?;
+    if release_radius > largest * (1.0 + 1e-12) {
+        return Err(format!(
+            "{file}: study.release_radius = {release_radius:e}: at most {largest:e} m, the stream tube the release surface holds"
+        ));
+    }
+    let setup = Setup { collector, reach, f_release, floor, max_time };
+    let cell = happel.then(|| setup.collector.cell_radius());
+    let cell_basis = |eta: f64| cell.map(|b| eta * ac * ac / (b * b));
+    if s.fluid.temperature == 0.0 {
+        let g = s.gravity.acceleration;
+        let along = Vector3::from(g).normalize().cross(&setup.collector.velocity.normalize()).norm();
+        if Vector3::from(g).norm() > 0.0 && along > 1e-9 {
+            return Err(format!(
+                "{file}: gravity.acceleration: without Brownian motion the study bisects on an axisymmetric capture \
+                 tube; give gravity along the flow, or a temperature"
+            ));
+        }
+        let (mut lo, mut hi, mut releases) = (0.0, release_radius, Vec::new());
+        let mut follow = |rho: f64| -> Result<bool, String> {
+            let r = trajectory(study, &setup, rho, 0.0, s.integrator.seed)?;
+            let captured = r.fate == Fate::Captured;
+            releases.push(r);
+            Ok(captured)
+        };
+        if follow(hi)? {
+            return Err(format!(
+                "{file}: study.release_radius: a colloid released at its rim ({hi:e} m) is captured; release over a wider tube"
+            ));
+        }
+        if !follow(0.0)? {
+            hi = 0.0;
+        }
+        while hi - lo > 1e-4 * hi {
+            let mid = 0.5 * (lo + hi);
+            if follow(mid)? {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let eta = (0.5 * (lo + hi) / ac).powi(2);
+        return Ok(Filtration {
+            efficiency: eta,
+            efficiency_cell: cell_basis(eta),
+            ci_low: (lo / ac).powi(2),
+            ci_high: (hi / ac).powi(2),
+            method: "bisection on the release radius (deterministic)",
+            release_radius,
+            released: releases.len(),
+            captured: releases.iter().filter(|r| r.fate == Fate::Captured).count(),
+            escaped: releases.iter().filter(|r| r.fate == Fate::Escaped).count(),
+            timed_out: releases.iter().filter(|r| r.fate == Fate::TimedOut).count(),
+            collector_radius: ac,
+            cell_radius: cell,
+            releases,
+        });
+    }
+    let n = study.positive("trajectories", 200.0, "a count")? as usize;
+    let seed = study.positive("seed", s.integrator.seed.max(1) as f64, "an integer")? as u64;
+    use rayon::prelude::*;
+    let releases: Vec<Release> = (0..n)
+        .into_par_iter()
+        .map(|k| {
+            // the release point and the run's noise from the trajectory's own seed
+            let mut rng =
+                rand_chacha::ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(k as u64));
+            let (u, phi) = (rng.random::<f64>(), rng.random::<f64>() * std::f64::consts::TAU);
+            trajectory(study, &setup, release_radius * u.sqrt(), phi, rng.random::<u64>())
+        })
+        .collect::<Result<_, String>>()?;
+    let captured = releases.iter().filter(|r| r.fate == Fate::Captured).count();
+    let (lo, hi) = wilson(captured, n);
+    let scale = (release_radius / ac).powi(2);
+    let eta = scale * captured as f64 / n as f64;
+    if let Some(r) = releases.iter().filter(|r| r.fate == Fate::Captured).map(|r| r.tube_radius).reduce(f64::max) {
+        if r > 0.9 * release_radius {
+            return Err(format!(
+                "{file}: study.release_radius: a colloid from the outer tenth of the release tube ({r:e} of {release_radius:e} m) \
+                 was captured; release over a wider tube"
+            ));
+        }
+    }
+    Ok(Filtration {
+        efficiency: eta,
+        efficiency_cell: cell_basis(eta),
+        ci_low: lo * scale,
+        ci_high: hi * scale,
+        method: "Monte Carlo over the release tube (Brownian)",
+        release_radius,
+        released: n,
+        captured,
+        escaped: releases.iter().filter(|r| r.fate == Fate::Escaped).count(),
+        timed_out: releases.iter().filter(|r| r.fate == Fate::TimedOut).count(),
+        collector_radius: ac,
+        cell_radius: cell,
+        releases,
+    })
+}
+
+/// Wilson's 95 % score interval of a binomial proportion `k / n`.
+pub fn wilson(k: usize, n: usize) -> (f64, f64) {
+    let (z, n) = (1.959_963_984_540_054, n as f64);
+    let p = k as f64 / n;
+    let d = 1.0 + z * z / n;
+    let centre = (p + z * z / (2.0 * n)) / d;
+    let half = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / d;
+    ((centre - half).max(0.0), (centre + half).min(1.0))
+}
+
+/// One colloid released on the stream tube of far-upstream radius `rho` at azimuth `phi`, with noise `seed`.
+fn trajectory(study: &StudyFile, setup: &Setup, rho: f64, phi: f64, seed: u64) -> Result<Release, String> {
+    let mut scene = study.scene.clone();
+    scene.particles.truncate(1);
+    let x0 = setup.release(rho, phi);
+    scene.particles[0].position = [x0.x, x0.y, x0.z];
+    scene.integrator.seed = seed;
+    let mut sim = scene.simulation();
+    let (c, ac, a) = (&setup.collector, setup.collector.radius, scene.particles[0].radius);
+    let e = c.velocity.normalize();
+    loop {
+        sim.step().map_err(|err| format!("{}: the colloid from tube radius {rho:e} m failed: {err}", study.file))?;
+        let d = sim.system.state.positions[0] - c.centre;
+        let t = sim.system.state.time;
+        let fate = if d.norm() - ac - a < setup.floor {
+            Fate::Captured
+        } else if d.norm() > setup.reach {
+            Fate::Escaped
+        } else if t > setup.max_time {
+            Fate::TimedOut
+        } else {
+            continue;
+        };
+        let angle = (fate == Fate::Captured).then(|| (-d.normalize().dot(&e)).clamp(-1.0, 1.0).acos().to_degrees());
+        return Ok(Release { tube_radius: rho, fate, time: t, angle });
+    }
+}
+
+/// Writes `efficiency.json` and `captures.csv` (polar angle from the front stagnation point, time).
+pub fn write(result: &Filtration, out: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let json = serde_json::to_string_pretty(result).map_err(|e| e.to_string())?;
+    crate::io::write_text(&out.join("efficiency.json"), &json).map_err(|e| e.to_string())?;
+    let mut csv = String::from("tube_radius,angle_deg,time\n");
+    for r in result.releases.iter().filter(|r| r.fate == Fate::Captured) {
+        csv.push_str(&format!("{:e},{:.4},{:e}\n", r.tube_radius, r.angle.unwrap_or(f64::NAN), r.time));
+    }
+    crate::io::write_text(&out.join("captures.csv"), &csv).map_err(|e| e.to_string())
+}
