@@ -74,13 +74,15 @@ fn range(vals: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     }
 }
 
-/// Compact tick labels: 0.001 -> 1e-3, 250 -> 250.
+/// Compact tick labels: 0.001 -> 1e-3, 3.5e-7 -> 3.5e-7, 250 -> 250 (three significant digits at most).
 pub(crate) fn fmt_tick(v: f64) -> String {
     let a = v.abs();
     if v == 0.0 {
         "0".into()
     } else if !(1e-2..1e4).contains(&a) {
-        format!("{v:.0e}")
+        let s = format!("{v:.2e}");
+        let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+        format!("{}e{exponent}", mantissa.trim_end_matches('0').trim_end_matches('.'))
     } else {
         let s = format!("{v:.3}");
         s.trim_end_matches('0').trim_end_matches('.').to_string()
@@ -258,4 +260,19 @@ pub fn force_network(path: &Path, title: &str, discs: &[(f64, f64, f64)], segmen
         }))
         .map_err(|e| e.to_string())?;
     root.present().map_err(|e| e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fmt_tick;
+
+    #[test]
+    fn ticks_are_compact_and_distinct() {
+        assert_eq!(fmt_tick(1e-3), "1e-3");
+        assert_eq!(fmt_tick(3.5e-7), "3.5e-7");
+        assert_eq!(fmt_tick(4e-7), "4e-7");
+        assert_eq!(fmt_tick(250.0), "250");
+        assert_eq!(fmt_tick(0.125), "0.125");
+        assert_ne!(fmt_tick(3.0e-7), fmt_tick(3.5e-7));
+    }
 }
