@@ -189,7 +189,10 @@ pub fn run(study: &StudyFile) -> Result<Filtration, String> {
             releases,
         });
     }
-    let n = study.positive("trajectories", 200.0, "a count")? as usize;
+    let n = study.positive("trajectories", 200.0, "a count")?.round() as usize;
+    if n == 0 {
+        return Err(format!("{file}: study.trajectories: release at least one colloid, e.g. trajectories = 200"));
+    }
     let seed = study.positive("seed", s.integrator.seed.max(1) as f64, "an integer")? as u64;
     use rayon::prelude::*;
     let releases: Vec<Release> = (0..n)
