@@ -88,13 +88,18 @@ enum StudyKind {
         #[arg(long, value_name = "KEY=V1,V2,...")]
         sweep: Option<String>,
     },
-    /// Single-collector contact efficiency of a filter grain: efficiency.json, captures.csv.
+    /// Single-collector contact efficiency of a filter grain: efficiency.json, captures.csv,
+    /// deposition.png.
     Filtration {
         study: PathBuf,
         #[arg(long)]
         out: PathBuf,
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
+        /// Run the study at each value of one key: sweep.csv and sweep.png (eta_0 with the published
+        /// correlations), each point's outputs in OUT/K/, e.g. --sweep particles.0.radius=0.1e-6,0.5e-6,2e-6
+        #[arg(long, value_name = "KEY=V1,V2,...")]
+        sweep: Option<String>,
     },
 }
 
@@ -116,7 +121,9 @@ fn main() -> ExitCode {
         Command::Study { kind: StudyKind::Collision { study, out, sets, sweep } } => {
             cmd_collision(&study, &out, &sets, sweep.as_deref())
         }
-        Command::Study { kind: StudyKind::Filtration { study, out, sets } } => cmd_filtration(&study, &out, &sets),
+        Command::Study { kind: StudyKind::Filtration { study, out, sets, sweep } } => {
+            cmd_filtration(&study, &out, &sets, sweep.as_deref())
+        }
         Command::Validate { cases, out, quick } => cmd_validate(&cases, &out, quick),
         Command::Bench { sizes, out } => cmd_bench(&sizes, &out),
         Command::Chart { out, quick } => cmd_chart(&out, quick),
@@ -170,7 +177,7 @@ fn cmd_check(path: &Path, sets: &[String]) -> Result<(), String> {
 fn cmd_collision(path: &Path, out: &Path, sets: &[String], sweep: Option<&str>) -> Result<(), String> {
     let study = dhd::study::StudyFile::load(path, sets)?;
     if let Some(arg) = sweep {
-        let (key, values) = dhd::study::collision::parse_sweep(arg)?;
+        let (key, values) = dhd::study::parse_sweep(arg)?;
         let results = dhd::study::collision::sweep(path, sets, &key, &values, out)?;
         for (v, r) in values.iter().zip(&results) {
             println!("{key} = {v}: collision efficiency {:.5} +- {:.1e}", r.efficiency, r.extrapolation_error);
@@ -197,8 +204,25 @@ fn cmd_collision(path: &Path, out: &Path, sets: &[String], sweep: Option<&str>) 
     Ok(())
 }
 
-fn cmd_filtration(path: &Path, out: &Path, sets: &[String]) -> Result<(), String> {
+fn cmd_filtration(path: &Path, out: &Path, sets: &[String], sweep: Option<&str>) -> Result<(), String> {
     let study = dhd::study::StudyFile::load(path, sets)?;
+    if let Some(arg) = sweep {
+        let (key, values) = dhd::study::parse_sweep(arg)?;
+        let results = dhd::study::filtration::sweep(path, sets, &key, &values, out)?;
+        for (v, r) in values.iter().zip(&results) {
+            println!(
+                "{key} = {v}: eta_0 = {:.4e} ({:.4e} .. {:.4e}; {} of {} captured){}",
+                r.efficiency,
+                r.ci_low,
+                r.ci_high,
+                r.captured,
+                r.released,
+                r.correlations.iter().map(|c| format!("; {} {:.3e}", c.0, c.1)).collect::<String>()
+            );
+        }
+        println!("-> {} (sweep.csv, sweep.png)", out.display());
+        return Ok(());
+    }
     for line in runner::plan(&study.scene) {
         eprintln!("dhd: {line}");
     }
@@ -216,6 +240,15 @@ fn cmd_filtration(path: &Path, out: &Path, sets: &[String]) -> Result<(), String
         r.timed_out,
         out.display()
     );
+    if let Some(l) = r.levich {
+        println!("  Levich limit (point colloids, diffusion alone): {l:.4e}");
+    }
+    for (name, eta) in &r.correlations {
+        println!("  {name}: {eta:.4e}");
+    }
+    if let Some(why) = &r.correlations_skipped {
+        println!("  correlations not drawn: {why}");
+    }
     Ok(())
 }
 

@@ -23,19 +23,19 @@ pub enum Style {
 }
 
 /// One labelled series of (x, y) points, optionally with a text next to each point and vertical error
-/// bars (half-widths in y; empty: none).
+/// bars (each point's y interval; empty: none).
 #[derive(Clone, Debug)]
 pub struct Series {
     pub name: String,
     pub points: Vec<(f64, f64)>,
     pub style: Style,
     pub point_labels: Vec<String>,
-    pub y_errors: Vec<f64>,
+    pub y_bars: Vec<(f64, f64)>,
 }
 
 impl Series {
     pub fn new(name: impl Into<String>, points: Vec<(f64, f64)>, style: Style) -> Self {
-        Series { name: name.into(), points, style, point_labels: Vec::new(), y_errors: Vec::new() }
+        Series { name: name.into(), points, style, point_labels: Vec::new(), y_bars: Vec::new() }
     }
     /// A text drawn next to each point (same order as `points`).
     pub fn with_point_labels(mut self, labels: Vec<String>) -> Self {
@@ -44,7 +44,12 @@ impl Series {
     }
     /// Vertical error bars `y +- e` (same order as `points`).
     pub fn with_y_errors(mut self, e: Vec<f64>) -> Self {
-        self.y_errors = e;
+        self.y_bars = self.points.iter().zip(e).map(|(p, e)| (p.1 - e, p.1 + e)).collect();
+        self
+    }
+    /// Vertical error bars from `low` to `high` (same order as `points`), e.g. a confidence interval.
+    pub fn with_y_intervals(mut self, bars: Vec<(f64, f64)>) -> Self {
+        self.y_bars = bars;
         self
     }
 }
@@ -122,7 +127,8 @@ pub fn xy_chart(path: &Path, axes: &Axes, series: &[Series]) -> Result<(), Strin
     register_font();
     let all = || series.iter().flat_map(|s| s.points.iter());
     let (x0, x1) = range(all().map(|p| p.0), axes.log_x);
-    let (y0, y1) = range(all().map(|p| p.1), axes.log_y);
+    let bars = series.iter().flat_map(|s| s.y_bars.iter().flat_map(|b| [b.0, b.1]));
+    let (y0, y1) = range(all().map(|p| p.1).chain(bars), axes.log_y);
     let root = BitMapBackend::new(path, (900, 620)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let colors = [
@@ -160,12 +166,12 @@ pub fn xy_chart(path: &Path, axes: &Axes, series: &[Series]) -> Result<(), Strin
                     p.0.is_finite() && p.1.is_finite() && (!axes.log_x || p.0 > 0.0) && (!axes.log_y || p.1 > 0.0)
                 };
                 let pts: Vec<(f64, f64)> = s.points.iter().cloned().filter(shown).collect();
-                for (p, e) in s.points.iter().zip(&s.y_errors) {
-                    if shown(p) && e.is_finite() && *e > 0.0 {
-                        let lo = if axes.log_y { (p.1 - e).max(y0) } else { p.1 - e };
+                for (p, &(lo, hi)) in s.points.iter().zip(&s.y_bars) {
+                    if shown(p) && lo.is_finite() && hi.is_finite() && hi > lo {
+                        let lo = if axes.log_y { lo.max(y0) } else { lo };
                         chart
                             .draw_series(std::iter::once(PathElement::new(
-                                vec![(p.0, lo), (p.0, (p.1 + e).min(y1))],
+                                vec![(p.0, lo), (p.0, hi.min(y1))],
                                 c.stroke_width(1),
                             )))
                             .map_err(|e| e.to_string())?;

@@ -71,7 +71,7 @@ fn a_sweep_tabulates_each_point() {
     let csv = std::fs::read_to_string(dir.join("out/sweep.csv")).unwrap();
     assert_eq!(csv.lines().count(), 3, "{csv}");
     assert!(csv.starts_with("particles.1.radius,efficiency") && dir.join("out/1/efficiency.json").exists());
-    let e = dhd::study::collision::parse_sweep("particles.1.radius").unwrap_err();
+    let e = dhd::study::parse_sweep("particles.1.radius").unwrap_err();
     assert!(e.contains("KEY=V1,V2"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

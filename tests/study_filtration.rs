@@ -1,7 +1,11 @@
 //! `dhd study filtration` (docs/studies.md) against its exact limit: with interception only (no Brownian
 //! motion, gravity, colloidal forces or hydrodynamic interactions) a colloid follows the streamlines of
 //! Happel's flow and is captured if its stream tube comes within its radius of the collector, so that
-//! `eta_0 = K1 / r + K2 r + K3 r^2 + K4 r^4` at `r = 1 + N_R` (2 psi / (U a_c^2) at the equator).
+//! `eta_0 = K1 / r + K2 r + K3 r^2 + K4 r^4` at `r = 1 + N_R` (2 psi / (U a_c^2) at the equator). With
+//! gravity along the flow the colloid moves with `u + u_s e`, still divergence-free, so the captured flux is
+//! that velocity's inflow through the sphere `r_c = a_c + a_p`: `(U f(r) + u_s r^2) pi a_c^2` over the released
+//! `(U + u_s) pi R^2`, i.e. `eta_0 = (f(r) + N_G r^2) / (1 + N_G)`, `N_G = u_s / U` (the gravity-only limit
+//! `N_G / (1 + N_G)` for point colloids).
 
 use dhd::flow::Collector;
 use dhd::study::filtration::{run, wilson};
@@ -22,19 +26,39 @@ fn interception() -> f64 {
     2.0 * c.stream_function(&Vector3::new(1.02e-4, 0.0, 0.0)) / (1e-4 * 1e-8)
 }
 
-/// Euler's first-order error in following the curved streamlines is removed by Richardson's extrapolation
-/// from two steps; what remains is bounded by half the change.
+/// The efficiency extrapolated to `dt -> 0` from two steps (Euler's first-order error in following the
+/// curved streamlines), and the bound on what remains: half the change, and the bisection's 1e-4.
+fn extrapolated(text: impl Fn(f64) -> String) -> (f64, f64, dhd::study::filtration::Filtration) {
+    let eta = |dt: f64| run(&StudyFile::parse(&text(dt), "f.toml", &[]).unwrap()).unwrap();
+    let (coarse, fine) = (eta(1e-3), eta(0.5e-3));
+    let value = 2.0 * fine.efficiency - coarse.efficiency;
+    (value, 0.5 * (fine.efficiency - coarse.efficiency).abs() + 1e-4 * value, fine)
+}
+
 #[test]
 fn interception_alone_follows_happels_stream_function() {
-    let eta = |dt: f64| run(&StudyFile::parse(&study(dt, ""), "f.toml", &[]).unwrap()).unwrap();
-    let (coarse, fine) = (eta(1e-3), eta(0.5e-3));
-    let extrapolated = 2.0 * fine.efficiency - coarse.efficiency;
+    let (extrapolated, bound, fine) = extrapolated(|dt| study(dt, ""));
     let want = interception();
-    let bound = 0.5 * (fine.efficiency - coarse.efficiency).abs() + 1e-4 * want;
     assert!((extrapolated - want).abs() < bound, "{extrapolated} vs {want} (bound {bound:e})");
     assert!(fine.escaped > 0 && fine.captured > 0 && fine.timed_out == 0);
     let cell = fine.efficiency_cell.expect("Happel");
     assert!((cell / fine.efficiency - 0.6f64.powf(2.0 / 3.0)).abs() < 1e-12, "the cell basis is gamma^2 smaller");
+}
+
+/// Settling along the flow at `u_s = 0.02 U` (density contrast 229.36 kg/m^3 for a 2 um colloid in water):
+/// `eta_0 = (f(1.02) + 0.02 x 1.02^2) / 1.02`, twice the interception alone.
+#[test]
+fn gravity_along_the_flow_adds_the_settling_flux() {
+    let (u, a, mu, g) = (1e-4, 2e-6, 1e-3, 9.81);
+    let contrast = 9.0 * mu * 0.02 * u / (2.0 * a * a * g);
+    let (extrapolated, bound, _) = extrapolated(|dt| {
+        study(dt, "[gravity]\nacceleration = [0, 0, -9.81]\n")
+            .replace("radius = 2e-6\ndensity = 1000", &format!("radius = 2e-6\ndensity = {}", 1000.0 + contrast))
+    });
+    let n_g = 0.02;
+    let want = (interception() + n_g * 1.02f64.powi(2)) / (1.0 + n_g);
+    assert!((extrapolated - want).abs() < bound, "{extrapolated} vs {want} (bound {bound:e})");
+    assert!(want > 1.9 * interception());
 }
 
 /// With (nearly no) Brownian motion the Monte Carlo release over a wider tube finds the deterministic
@@ -67,4 +91,31 @@ fn wilson_interval() {
     assert!((lo - 0.40383).abs() < 1e-5 && (hi - 0.59617).abs() < 1e-5, "{lo} {hi}");
     let (lo, hi) = wilson(0, 20);
     assert!(lo == 0.0 && (hi - 0.16113).abs() < 1e-5, "{hi}");
+}
+
+/// `--set study.KEY=VALUE` sets the study table; `--sweep` writes one row and one output folder per value, and
+/// draws the figure; bad values are one-line errors.
+#[test]
+fn sets_and_sweeps_of_a_study() {
+    let text = study(1e-3, "temperature = 1.0\n") + "[study]\ntrajectories = 400\nrelease_radius = 2.95e-5\n";
+    let s = StudyFile::parse(&text, "f.toml", &["study.trajectories=20".into()]).unwrap();
+    assert_eq!(s.study["trajectories"].as_integer(), Some(20));
+    let e = StudyFile::parse(&text, "f.toml", &["study.seed=[".into()]).err().unwrap();
+    assert!(e.contains("--set study.seed=["), "{e}");
+    let dir = std::env::temp_dir().join(format!("dhd-filtration-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("study.toml");
+    std::fs::write(&path, &text).unwrap();
+    let sets = ["study.trajectories=20".to_string()];
+    let values = ["1.5e-6".to_string(), "2e-6".to_string()];
+    let results = dhd::study::filtration::sweep(&path, &sets, "particles.0.radius", &values, &dir).unwrap();
+    assert_eq!(results.iter().map(|r| r.released).collect::<Vec<_>>(), [20, 20]);
+    assert!(results[0].correlations.is_empty() && results[0].correlations_skipped.is_some(), "no Hamaker constant");
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+    assert!(csv.lines().nth(2).unwrap().starts_with("2e-6,4e-6,"), "{csv}");
+    for f in ["sweep.png", "0/efficiency.json", "1/captures.csv", "1/deposition.png"] {
+        assert!(dir.join(f).exists(), "{f}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -323,20 +323,6 @@ pub fn write(result: &Efficiency, out: &Path) -> Result<(), String> {
     crate::plot::xy_chart(&out.join("trajectories.png"), &axes, &series)
 }
 
-/// One axis of a sweep: `KEY=V1,V2,...` (the `--sweep` flag), applied as `--set KEY=V` to each point.
-pub fn parse_sweep(arg: &str) -> Result<(String, Vec<String>), String> {
-    let (key, values) = arg
-        .split_once('=')
-        .ok_or_else(|| format!("--sweep {arg}: give KEY=V1,V2,..., e.g. --sweep particles.1.radius=0.3e-6,0.5e-6"))?;
-    let values: Vec<String> = values.split(',').map(|v| v.trim().to_string()).filter(|v| !v.is_empty()).collect();
-    if key.is_empty() || values.is_empty() {
-        return Err(format!(
-            "--sweep {arg}: give a key and at least one value, e.g. --sweep particles.1.radius=0.5e-6"
-        ));
-    }
-    Ok((key.to_string(), values))
-}
-
 /// Runs the study at each value of the swept key (in parallel, each point as it would run alone), writing
 /// each point's outputs to `out/K/`, and `out/sweep.csv` and `out/sweep.png` (efficiency against the value).
 pub fn sweep(
@@ -346,23 +332,11 @@ pub fn sweep(
     values: &[String],
     out: &Path,
 ) -> Result<Vec<Efficiency>, String> {
-    use rayon::prelude::*;
-    let numbers: Vec<f64> = values
-        .iter()
-        .map(|v| v.parse::<f64>().map_err(|_| format!("--sweep {key}={v}: the swept values must be numbers")))
-        .collect::<Result<_, _>>()?;
-    let results: Vec<Efficiency> = values
-        .par_iter()
-        .enumerate()
-        .map(|(k, v)| {
-            let mut point_sets = sets.to_vec();
-            point_sets.push(format!("{key}={v}"));
-            let study = StudyFile::load(path, &point_sets)?;
-            let result = run(&study, false)?;
-            write(&result, &out.join(k.to_string()))?;
-            Ok(result)
-        })
-        .collect::<Result<_, String>>()?;
+    let (numbers, results) = super::sweep_points(path, sets, key, values, |k, study| {
+        let result = run(study, false)?;
+        write(&result, &out.join(k.to_string()))?;
+        Ok(result)
+    })?;
     let mut csv = format!("{key},efficiency,extrapolation_error,offset,attraction_number,trajectories\n");
     for (x, r) in numbers.iter().zip(&results) {
         let q = r.attraction_number.map_or(String::new(), |q| format!("{q:e}"));

@@ -18,6 +18,7 @@
 //! With Brownian motion it releases `trajectories` colloids, each with its own seed, in parallel, and reports
 //! `p` with Wilson's 95 % interval.
 
+use super::correlations::Filter;
 use super::StudyFile;
 use crate::flow::Collector;
 use crate::forces::van_der_waals::Partner;
@@ -62,9 +63,31 @@ pub struct Filtration {
     pub captured: usize,
     pub escaped: usize,
     pub timed_out: usize,
+    pub particle_radius: f64,
     pub collector_radius: f64,
     pub cell_radius: Option<f64>,
+    /// Happel's `A_s` (1 for an isolated sphere), the approach speed (m/s) and the colloid's Stokes-Einstein
+    /// diffusivity (m^2/s; 0 without Brownian motion).
+    pub a_s: f64,
+    pub speed: f64,
+    pub diffusivity: f64,
+    /// The Levich boundary-layer limit `C A_s^(1/3) N_Pe^(-2/3)`, `C = (3 pi)^(2/3) / (2^(1/3) Gamma(4/3))`
+    /// = 3.966: diffusion alone of point colloids at high Peclet number (with Brownian motion).
+    pub levich: Option<f64>,
+    /// The published correlations' `eta_0` for this colloid and collector (`correlations.rs`; name, value),
+    /// empty where they do not apply, and then why.
+    pub correlations: Vec<(String, f64)>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub correlations_skipped: Option<String>,
     pub releases: Vec<Release>,
+}
+
+/// `Gamma(4/3)`.
+const GAMMA_4_3: f64 = 0.892_979_511_569_249_2;
+
+/// The Levich constant `C` of `eta = C A_s^(1/3) N_Pe^(-2/3)` (docs/studies.md derives it).
+pub fn levich_constant() -> f64 {
+    (3.0 * std::f64::consts::PI).powf(2.0 / 3.0) / (2f64.cbrt() * GAMMA_4_3)
 }
 
 /// The geometry and limits of one study.
@@ -140,6 +163,24 @@ pub fn run(study: &StudyFile) -> Result<Filtration, String> {
     let setup = Setup { collector, reach, f_release, floor, max_time };
     let cell = happel.then(|| setup.collector.cell_radius());
     let cell_basis = |eta: f64| cell.map(|b| eta * ac * ac / (b * b));
+    let filter = filter(study, &setup.collector);
+    let diffusivity = filter.kt / (6.0 * std::f64::consts::PI * filter.viscosity * a);
+    let levich = (diffusivity > 0.0)
+        .then(|| levich_constant() * filter.a_s.cbrt() * (2.0 * speed * ac / diffusivity).powf(-2.0 / 3.0));
+    let (correlations, correlations_skipped) = match filter.groups() {
+        Ok(g) => (g.all().into_iter().map(|c| (c.name.to_string(), c.eta)).collect(), None),
+        Err(why) => (Vec::new(), Some(why.to_string())),
+    };
+    let numbers = |r: Filtration| Filtration {
+        particle_radius: a,
+        a_s: filter.a_s,
+        speed,
+        diffusivity,
+        levich,
+        correlations: correlations.clone(),
+        correlations_skipped: correlations_skipped.clone(),
+        ..r
+    };
     if s.fluid.temperature == 0.0 {
         let g = s.gravity.acceleration;
         let along = Vector3::from(g).normalize().cross(&setup.collector.velocity.normalize()).norm();
@@ -173,7 +214,7 @@ pub fn run(study: &StudyFile) -> Result<Filtration, String> {
             }
         }
         let eta = (0.5 * (lo + hi) / ac).powi(2);
-        return Ok(Filtration {
+        return Ok(numbers(Filtration {
             efficiency: eta,
             efficiency_cell: cell_basis(eta),
             ci_low: (lo / ac).powi(2),
@@ -186,8 +227,8 @@ pub fn run(study: &StudyFile) -> Result<Filtration, String> {
             timed_out: releases.iter().filter(|r| r.fate == Fate::TimedOut).count(),
             collector_radius: ac,
             cell_radius: cell,
-            releases,
-        });
+            ..Filtration::empty(releases)
+        }));
     }
     let n = study.positive("trajectories", 200.0, "a count")?.round() as usize;
     if n == 0 {
@@ -217,7 +258,7 @@ pub fn run(study: &StudyFile) -> Result<Filtration, String> {
             ));
         }
     }
-    Ok(Filtration {
+    Ok(numbers(Filtration {
         efficiency: eta,
         efficiency_cell: cell_basis(eta),
         ci_low: lo * scale,
@@ -230,8 +271,54 @@ pub fn run(study: &StudyFile) -> Result<Filtration, String> {
         timed_out: releases.iter().filter(|r| r.fate == Fate::TimedOut).count(),
         collector_radius: ac,
         cell_radius: cell,
-        releases,
-    })
+        ..Filtration::empty(releases)
+    }))
+}
+
+impl Filtration {
+    /// The fields `run` fills in last, empty.
+    fn empty(releases: Vec<Release>) -> Filtration {
+        Filtration {
+            efficiency: 0.0,
+            efficiency_cell: None,
+            ci_low: 0.0,
+            ci_high: 0.0,
+            method: "",
+            release_radius: 0.0,
+            released: 0,
+            captured: 0,
+            escaped: 0,
+            timed_out: 0,
+            particle_radius: 0.0,
+            collector_radius: 0.0,
+            cell_radius: None,
+            a_s: 1.0,
+            speed: 0.0,
+            diffusivity: 0.0,
+            levich: None,
+            correlations: Vec::new(),
+            correlations_skipped: None,
+            releases,
+        }
+    }
+}
+
+/// The numbers the correlations are made of, from the study's scene and collector.
+fn filter(study: &StudyFile, collector: &Collector) -> Filter {
+    let s = &study.scene;
+    let p = &s.particles[0];
+    let e = collector.velocity.normalize();
+    Filter {
+        particle_radius: p.radius,
+        collector_radius: collector.radius,
+        a_s: collector.a_s(),
+        gamma: collector.gamma,
+        speed: collector.velocity.norm(),
+        viscosity: s.fluid.viscosity,
+        kt: crate::system::K_B * s.fluid.temperature,
+        hamaker: s.van_der_waals.as_ref().map_or(0.0, |v| v.hamaker),
+        buoyant_weight_density: (p.density - s.fluid.density) * Vector3::from(s.gravity.acceleration).dot(&e),
+    }
 }
 
 /// Wilson's 95 % score interval of a binomial proportion `k / n`.
@@ -272,7 +359,8 @@ fn trajectory(study: &StudyFile, setup: &Setup, rho: f64, phi: f64, seed: u64) -
     }
 }
 
-/// Writes `efficiency.json` and `captures.csv` (polar angle from the front stagnation point, time).
+/// Writes `efficiency.json`, `captures.csv` (polar angle from the front stagnation point, time) and, for a
+/// Monte Carlo release, `deposition.png`: the deposition flux against the polar angle.
 pub fn write(result: &Filtration, out: &Path) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let json = serde_json::to_string_pretty(result).map_err(|e| e.to_string())?;
@@ -281,5 +369,116 @@ pub fn write(result: &Filtration, out: &Path) -> Result<(), String> {
     for r in result.releases.iter().filter(|r| r.fate == Fate::Captured) {
         csv.push_str(&format!("{:e},{:.4},{:e}\n", r.tube_radius, r.angle.unwrap_or(f64::NAN), r.time));
     }
-    crate::io::write_text(&out.join("captures.csv"), &csv).map_err(|e| e.to_string())
+    crate::io::write_text(&out.join("captures.csv"), &csv).map_err(|e| e.to_string())?;
+    if result.diffusivity > 0.0 {
+        deposition_map(result, &out.join("deposition.png"))?;
+    }
+    Ok(())
+}
+
+/// The local deposition flux `j(theta) / (U C_0)` in 10-degree bands of the collector (captures per band over
+/// the band's area, scaled by the released flux `U C_0 pi R_rel^2`), beside the Levich boundary layer's
+/// `D^(2/3) (beta U)^(1/3) sin(theta) / (Gamma(4/3) 9^(1/3) a_c^(2/3) J(theta)^(1/3) U)`, `beta = 3 A_s / 2`,
+/// `J = (theta - sin(theta) cos(theta)) / 2` (point colloids, diffusion alone; docs/studies.md).
+fn deposition_map(r: &Filtration, path: &Path) -> Result<(), String> {
+    use crate::plot::{Axes, Series, Style};
+    let (bands, ac) = (18, r.collector_radius);
+    let mut counts = vec![0usize; bands];
+    for a in r.releases.iter().filter_map(|x| x.angle) {
+        counts[((a / 180.0 * bands as f64) as usize).min(bands - 1)] += 1;
+    }
+    let width = std::f64::consts::PI / bands as f64;
+    let scale = r.release_radius.powi(2) / (2.0 * ac * ac * r.released as f64);
+    let band = |k: usize| ((k as f64 * width).cos() - ((k + 1) as f64 * width).cos(), (k as f64 + 0.5) * width);
+    let measured: Vec<(f64, f64)> =
+        (0..bands).map(|k| (band(k).1.to_degrees(), counts[k] as f64 * scale / band(k).0)).collect();
+    let n = r.released as f64;
+    let bars = (0..bands)
+        .map(|k| {
+            let (lo, hi) = wilson(counts[k], r.released);
+            (lo * n * scale / band(k).0, hi * n * scale / band(k).0)
+        })
+        .collect();
+    let beta = 1.5 * r.a_s;
+    let levich: Vec<(f64, f64)> = (1..=90)
+        .map(|k| {
+            let t = k as f64 * std::f64::consts::PI / 90.0 - 1e-3;
+            let j = 0.5 * (t - t.sin() * t.cos());
+            let q = r.diffusivity.powf(2.0 / 3.0) * (beta * r.speed).cbrt() * t.sin()
+                / (GAMMA_4_3 * 9f64.cbrt() * ac.powf(2.0 / 3.0) * j.cbrt() * r.speed);
+            (t.to_degrees(), q)
+        })
+        .collect();
+    let axes = Axes {
+        title: format!("Deposition on the collector: {} of {} colloids", r.captured, r.released),
+        x_label: "polar angle from the front stagnation point (degrees)".into(),
+        y_label: "deposition flux / (U C0)".into(),
+        log_x: false,
+        log_y: false,
+    };
+    let series = [
+        Series::new("dhd (10-degree bands, 95 % interval)", measured, Style::Points).with_y_intervals(bars),
+        Series::new("Levich boundary layer (point colloids, diffusion alone)", levich, Style::Dashed),
+    ];
+    crate::plot::xy_chart(path, &axes, &series)
+}
+
+/// Runs the study at each value of the swept key (`--sweep`, in parallel, each point as it would run alone),
+/// writing each point's outputs to `out/K/`, `out/sweep.csv` (the swept value, the colloid's diameter, `eta_0`
+/// with its interval, the cell basis, the counts, the Levich limit and the correlations) and `out/sweep.png`:
+/// `eta_0` against the swept value with the correlations beside it.
+pub fn sweep(
+    path: &Path,
+    sets: &[String],
+    key: &str,
+    values: &[String],
+    out: &Path,
+) -> Result<Vec<Filtration>, String> {
+    let (numbers, results) = super::sweep_points(path, sets, key, values, |k, study| {
+        let result = run(study)?;
+        write(&result, &out.join(k.to_string()))?;
+        Ok(result)
+    })?;
+    let names: Vec<String> = results[0].correlations.iter().map(|c| c.0.clone()).collect();
+    let mut csv = format!(
+        "{key},particle_diameter,efficiency,ci_low,ci_high,efficiency_cell,released,captured,levich{}\n",
+        names.iter().map(|n| format!(",{n}")).collect::<String>()
+    );
+    let optional = |x: Option<f64>| x.map_or(String::new(), |x| format!("{x:e}"));
+    for (x, r) in numbers.iter().zip(&results) {
+        csv.push_str(&format!(
+            "{x:e},{:e},{:e},{:e},{:e},{},{},{},{}{}\n",
+            2.0 * r.particle_radius,
+            r.efficiency,
+            r.ci_low,
+            r.ci_high,
+            optional(r.efficiency_cell),
+            r.released,
+            r.captured,
+            optional(r.levich),
+            r.correlations.iter().map(|c| format!(",{:e}", c.1)).collect::<String>()
+        ));
+    }
+    crate::io::write_text(&out.join("sweep.csv"), &csv).map_err(|e| e.to_string())?;
+    use crate::plot::{Axes, Series, Style};
+    let positive = numbers.iter().all(|&x| x > 0.0);
+    let (lo, hi) = numbers.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &x| (l.min(x.abs()), h.max(x.abs())));
+    let measured: Vec<(f64, f64)> = numbers.iter().zip(&results).map(|(&x, r)| (x, r.efficiency)).collect();
+    let bars = results.iter().map(|r| (r.ci_low, r.ci_high)).collect();
+    let mut series =
+        vec![Series::new("dhd study filtration (95 % interval)", measured, Style::Points).with_y_intervals(bars)];
+    for (k, name) in names.iter().enumerate() {
+        let curve = numbers.iter().zip(&results).filter_map(|(&x, r)| r.correlations.get(k).map(|c| (x, c.1)));
+        series.push(Series::new(name.clone(), curve.collect(), Style::Line));
+    }
+    let all_positive = results.iter().all(|r| r.ci_low > 0.0 && r.correlations.iter().all(|c| c.1 > 0.0));
+    let axes = Axes {
+        title: "Single-collector contact efficiency (collector-area basis)".into(),
+        x_label: key.to_string(),
+        y_label: "eta_0".into(),
+        log_x: positive && hi > 10.0 * lo,
+        log_y: all_positive,
+    };
+    crate::plot::xy_chart(&out.join("sweep.png"), &axes, &series)?;
+    Ok(results)
 }

@@ -2,6 +2,7 @@
 //! with a `[study]` table; the table is read here and the rest is an ordinary scene.
 
 pub mod collision;
+pub mod correlations;
 pub mod filtration;
 
 use crate::scene::Scene;
@@ -29,8 +30,19 @@ impl StudyFile {
             Some(toml::Value::Table(t)) => t,
             Some(_) => return Err(format!("{file}: study: must be a table, e.g. [study] tolerance = 1e-3")),
         };
+        let mut study = study;
+        // `--set study.KEY=VALUE` sets the study table; the other sets go to the scene
+        let (ours, scene_sets): (Vec<&String>, Vec<&String>) = sets.iter().partition(|s| s.starts_with("study."));
+        for set in ours {
+            let (key, value) = set["study.".len()..].split_once('=').unwrap_or((&set["study.".len()..], ""));
+            let parsed: toml::Table = format!("v = {value}").parse().map_err(|_| {
+                format!("--set {set}: give study.KEY=VALUE with a TOML value, e.g. study.trajectories=500")
+            })?;
+            study.insert(key.trim().to_string(), parsed["v"].clone());
+        }
         let rest = toml::to_string(&table).map_err(|e| format!("{file}: {e}"))?;
-        let scene = Scene::parse(&rest, file, sets).map_err(|e| e.to_string())?;
+        let scene_sets: Vec<String> = scene_sets.into_iter().cloned().collect();
+        let scene = Scene::parse(&rest, file, &scene_sets).map_err(|e| e.to_string())?;
         Ok(StudyFile { scene, study, file: file.to_string() })
     }
 
@@ -52,4 +64,44 @@ impl StudyFile {
             None => Ok(()),
         }
     }
+}
+
+/// One axis of a sweep: `KEY=V1,V2,...` (the `--sweep` flag), applied as `--set KEY=V` to each point.
+pub fn parse_sweep(arg: &str) -> Result<(String, Vec<String>), String> {
+    let (key, values) = arg
+        .split_once('=')
+        .ok_or_else(|| format!("--sweep {arg}: give KEY=V1,V2,..., e.g. --sweep particles.1.radius=0.3e-6,0.5e-6"))?;
+    let values: Vec<String> = values.split(',').map(|v| v.trim().to_string()).filter(|v| !v.is_empty()).collect();
+    if key.is_empty() || values.is_empty() {
+        return Err(format!(
+            "--sweep {arg}: give a key and at least one value, e.g. --sweep particles.1.radius=0.5e-6"
+        ));
+    }
+    Ok((key.to_string(), values))
+}
+
+/// Runs `point` on the study at each value of the swept key (in parallel, each point as it would run alone,
+/// `point(k, study)` for the `k`-th value), returning the values as numbers and the results in order.
+pub fn sweep_points<T: Send>(
+    path: &Path,
+    sets: &[String],
+    key: &str,
+    values: &[String],
+    point: impl Fn(usize, &StudyFile) -> Result<T, String> + Sync,
+) -> Result<(Vec<f64>, Vec<T>), String> {
+    use rayon::prelude::*;
+    let numbers: Vec<f64> = values
+        .iter()
+        .map(|v| v.parse::<f64>().map_err(|_| format!("--sweep {key}={v}: the swept values must be numbers")))
+        .collect::<Result<_, _>>()?;
+    let results = values
+        .par_iter()
+        .enumerate()
+        .map(|(k, v)| {
+            let mut point_sets = sets.to_vec();
+            point_sets.push(format!("{key}={v}"));
+            point(k, &StudyFile::load(path, &point_sets)?)
+        })
+        .collect::<Result<_, String>>()?;
+    Ok((numbers, results))
 }
