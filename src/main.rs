@@ -226,7 +226,7 @@ fn cmd_filtration(path: &Path, out: &Path, sets: &[String], sweep: Option<&str>)
     for line in runner::plan(&study.scene) {
         eprintln!("dhd: {line}");
     }
-    let r = dhd::study::filtration::run(&study)?;
+    let r = dhd::study::filtration::run(&study, std::io::stderr().is_terminal())?;
     dhd::study::filtration::write(&r, out)?;
     println!(
         "single-collector efficiency eta_0 = {:.5e} (95 % interval {:.5e} .. {:.5e}; {}; {} released, {} captured, {} escaped, {} timed out) -> {}",
@@ -392,6 +392,9 @@ fn cmd_bench(sizes: &[usize], out: &Path) -> Result<(), String> {
         t.push('\n');
         t.push_str(&bench::wall_table(&wall_rows));
     }
+    eprintln!("filtration study throughput...");
+    t.push('\n');
+    t.push_str(&bench::filtration_table(&bench::measure_filtration(200)));
     let nr = 100.min(*sizes.iter().max().unwrap_or(&100));
     eprintln!("reuse across steps, N = {nr}...");
     t.push('\n');

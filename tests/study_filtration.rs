@@ -29,7 +29,7 @@ fn interception() -> f64 {
 /// The efficiency extrapolated to `dt -> 0` from two steps (Euler's first-order error in following the
 /// curved streamlines), and the bound on what remains: half the change, and the bisection's 1e-4.
 fn extrapolated(text: impl Fn(f64) -> String) -> (f64, f64, dhd::study::filtration::Filtration) {
-    let eta = |dt: f64| run(&StudyFile::parse(&text(dt), "f.toml", &[]).unwrap()).unwrap();
+    let eta = |dt: f64| run(&StudyFile::parse(&text(dt), "f.toml", &[]).unwrap(), false).unwrap();
     let (coarse, fine) = (eta(1e-3), eta(0.5e-3));
     let value = 2.0 * fine.efficiency - coarse.efficiency;
     (value, 0.5 * (fine.efficiency - coarse.efficiency).abs() + 1e-4 * value, fine)
@@ -65,22 +65,22 @@ fn gravity_along_the_flow_adds_the_settling_flux() {
 /// efficiency within its Wilson interval, the same on one thread as on two.
 #[test]
 fn the_monte_carlo_release_agrees_with_the_limiting_tube() {
-    let deterministic = run(&StudyFile::parse(&study(0.5e-3, ""), "f.toml", &[]).unwrap()).unwrap().efficiency;
+    let deterministic = run(&StudyFile::parse(&study(0.5e-3, ""), "f.toml", &[]).unwrap(), false).unwrap().efficiency;
     let text =
         study(0.5e-3, "temperature = 1.0\n") + "[study]\ntrajectories = 400\nrelease_radius = 2.95e-5\nseed = 3\n";
     let s = StudyFile::parse(&text, "f.toml", &[]).unwrap();
-    let mc = run(&s).unwrap();
+    let mc = run(&s, false).unwrap();
     assert!(
         mc.ci_low < deterministic && deterministic < mc.ci_high,
         "{deterministic} not in [{}, {}]",
         mc.ci_low,
         mc.ci_high
     );
-    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| run(&s).unwrap());
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| run(&s, false).unwrap());
     assert_eq!(one.captured, mc.captured);
     // a release tube narrower than the capture tube is refused
     let narrow = text.replace("release_radius = 2.95e-5", "release_radius = 1e-5");
-    let e = run(&StudyFile::parse(&narrow, "f.toml", &[]).unwrap()).unwrap_err();
+    let e = run(&StudyFile::parse(&narrow, "f.toml", &[]).unwrap(), false).unwrap_err();
     assert!(e.contains("study.release_radius") && e.contains("wider"), "{e}");
 }
 

@@ -139,3 +139,8 @@ fn sedimentation_equilibrium() {
 fn collision_efficiency() {
     case("collision_efficiency");
 }
+
+#[test]
+fn filtration_limits() {
+    case("filtration_limits");
+}

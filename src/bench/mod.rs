@@ -12,8 +12,10 @@ use faer::{Accum, Mat, Par};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::time::Instant;
 
+mod filtration;
 mod studies;
 mod walls;
+pub use filtration::*;
 pub use studies::*;
 pub use walls::*;
 

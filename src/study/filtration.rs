@@ -10,8 +10,8 @@
 //! tube has far upstream (`release_radius`), so the captured flux is `p U pi R_rel^2` for a capture fraction `p`,
 //! and `eta_0 = p R_rel^2 / a_c^2` (collector-area basis; `efficiency_cell = p R_rel^2 / b^2`, the cell basis).
 //! A trajectory ends captured (gap to the collector below the floor: the van der Waals `minimum_gap`, else the
-//! roughness times the colloid's radius), escaped (out of the release surface, downstream or back upstream)
-//! or timed out.
+//! roughness times the colloid's radius), escaped (out through the downstream half of the release surface;
+//! one that crosses its upstream half is followed on, in the approach stream beyond it) or timed out.
 //!
 //! Without Brownian motion every trajectory is deterministic: the study then bisects on the release radius for
 //! the limiting stream tube `R_c` (`eta_0 = R_c^2 / a_c^2`), with gravity along the flow or none (axisymmetric).
@@ -115,8 +115,8 @@ impl Setup {
     }
 }
 
-/// Runs the study of `study`'s scene.
-pub fn run(study: &StudyFile) -> Result<Filtration, String> {
+/// Runs the study of `study`'s scene (with a progress bar of the released colloids on stderr if `progress`).
+pub fn run(study: &StudyFile, progress: bool) -> Result<Filtration, String> {
     study.known(&["trajectories", "seed", "max_time", "release_radius", "release_distance"])?;
     let (s, file) = (&study.scene, &study.file);
     let collector = match &s.flow {
@@ -154,7 +154,19 @@ pub fn run(study: &StudyFile) -> Result<Filtration, String> {
     };
     let passage = 2.0 * reach / speed;
     let max_time = study.positive("max_time", 20.0 * passage, "s")?;
-    let release_radius = study.positive("release_radius", largest, "m")?;
+    let filter = filter(study, &collector);
+    let diffusivity = filter.kt / (6.0 * std::f64::consts::PI * filter.viscosity * a);
+    let levich = (diffusivity > 0.0)
+        .then(|| levich_constant() * filter.a_s.cbrt() * (2.0 * speed * ac / diffusivity).powf(-2.0 / 3.0));
+    // Brownian default: three times the capture tube that diffusion, interception and settling would make
+    // alone (the Levich limit, Happel's stream function at a_c + a_p and u_s / U at that radius), so that about
+    // a tenth of the colloids are captured; without noise the bisection starts from the whole surface
+    let side = collector.centre + (probe - collector.centre).normalize() * (ac + a);
+    let interception = 2.0 * collector.stream_function(&side) / (speed * ac * ac);
+    let settling = filter.buoyant_weight_density.max(0.0) * 2.0 * a * a / (9.0 * filter.viscosity * speed);
+    let guess = levich.unwrap_or(0.0) + interception + settling * ((ac + a) / ac).powi(2);
+    let default = if diffusivity > 0.0 { largest.min(3.0 * guess.sqrt() * ac) } else { largest };
+    let release_radius = study.positive("release_radius", default, "m")?;
     if release_radius > largest * (1.0 + 1e-12) {
         return Err(format!(
             "{file}: study.release_radius = {release_radius:e}: at most {largest:e} m, the stream tube the release surface holds"
@@ -163,10 +175,6 @@ pub fn run(study: &StudyFile) -> Result<Filtration, String> {
     let setup = Setup { collector, reach, f_release, floor, max_time };
     let cell = happel.then(|| setup.collector.cell_radius());
     let cell_basis = |eta: f64| cell.map(|b| eta * ac * ac / (b * b));
-    let filter = filter(study, &setup.collector);
-    let diffusivity = filter.kt / (6.0 * std::f64::consts::PI * filter.viscosity * a);
-    let levich = (diffusivity > 0.0)
-        .then(|| levich_constant() * filter.a_s.cbrt() * (2.0 * speed * ac / diffusivity).powf(-2.0 / 3.0));
     let (correlations, correlations_skipped) = match filter.groups() {
         Ok(g) => (g.all().into_iter().map(|c| (c.name.to_string(), c.eta)).collect(), None),
         Err(why) => (Vec::new(), Some(why.to_string())),
@@ -236,6 +244,11 @@ pub fn run(study: &StudyFile) -> Result<Filtration, String> {
     }
     let seed = study.positive("seed", s.integrator.seed.max(1) as f64, "an integer")? as u64;
     use rayon::prelude::*;
+    let bar = if progress { indicatif::ProgressBar::new(n as u64) } else { indicatif::ProgressBar::hidden() };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} colloids  {per_sec}  ETA {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
     let releases: Vec<Release> = (0..n)
         .into_par_iter()
         .map(|k| {
@@ -243,9 +256,12 @@ pub fn run(study: &StudyFile) -> Result<Filtration, String> {
             let mut rng =
                 rand_chacha::ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(k as u64));
             let (u, phi) = (rng.random::<f64>(), rng.random::<f64>() * std::f64::consts::TAU);
-            trajectory(study, &setup, release_radius * u.sqrt(), phi, rng.random::<u64>())
+            let r = trajectory(study, &setup, release_radius * u.sqrt(), phi, rng.random::<u64>());
+            bar.inc(1);
+            r
         })
         .collect::<Result<_, String>>()?;
+    bar.finish_and_clear();
     let captured = releases.iter().filter(|r| r.fate == Fate::Captured).count();
     let (lo, hi) = wilson(captured, n);
     let scale = (release_radius / ac).powi(2);
@@ -347,7 +363,9 @@ fn trajectory(study: &StudyFile, setup: &Setup, rho: f64, phi: f64, seed: u64) -
         let t = sim.system.state.time;
         let fate = if d.norm() - ac - a < setup.floor {
             Fate::Captured
-        } else if d.norm() > setup.reach {
+        } else if d.norm() > setup.reach && d.dot(&e) > 0.0 {
+            // out of the downstream half only: a Brownian colloid released on the surface crosses it back
+            // and forth at once, and one that wanders out upstream is carried back by the approach stream
             Fate::Escaped
         } else if t > setup.max_time {
             Fate::TimedOut
@@ -435,7 +453,7 @@ pub fn sweep(
     out: &Path,
 ) -> Result<Vec<Filtration>, String> {
     let (numbers, results) = super::sweep_points(path, sets, key, values, |k, study| {
-        let result = run(study)?;
+        let result = run(study, false)?;
         write(&result, &out.join(k.to_string()))?;
         Ok(result)
     })?;

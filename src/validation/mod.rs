@@ -12,6 +12,7 @@ mod contact;
 mod coupled;
 mod drag;
 mod equilibrium;
+mod filtration;
 mod fractal;
 mod joints;
 mod nearfield;
@@ -107,7 +108,7 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 26] = [
+pub const CASES: [(&str, &str, CaseFn); 27] = [
     (
         "stokes_drag",
         "terminal velocity, angular velocity and settling of one sphere; discrete relaxation",
@@ -225,6 +226,11 @@ pub const CASES: [(&str, &str, CaseFn); 26] = [
         "collision_efficiency",
         "dhd study collision against Batchelor's relative trajectory integrated independently, three attraction numbers",
         collision::collision_efficiency,
+    ),
+    (
+        "filtration_limits",
+        "dhd study filtration against interception with gravity (exact) and the Levich boundary layer at three Peclet numbers",
+        filtration::filtration_limits,
     ),
 ];
 

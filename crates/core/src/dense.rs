@@ -25,10 +25,42 @@ pub fn scratch(n: usize) -> MemBuffer {
     MemBuffer::new(req)
 }
 
+/// Below this dimension the factorisations and solves are plain loops: faer's dispatch costs more than the
+/// arithmetic there (a single sphere's 6 x 6 resistance: measured, a third of a filtration step).
+const SMALL: usize = 13;
+
 /// In-place Cholesky `A = L L^T` of the lower triangle. On failure returns the index of the first
 /// non-positive pivot (docs/physics.md §4: the matrix is not positive definite).
-pub fn cholesky(a: MatMut<'_, f64>, buf: &mut MemBuffer) -> Result<(), usize> {
-    let par = par_for(a.nrows());
+pub fn cholesky(mut a: MatMut<'_, f64>, buf: &mut MemBuffer) -> Result<(), usize> {
+    let n = a.nrows();
+    if n < SMALL {
+        // on a local copy: faer's indexing costs more than these few flops
+        let mut l = [[0.0; SMALL]; SMALL];
+        for j in 0..n {
+            for i in j..n {
+                l[i][j] = a[(i, j)];
+            }
+        }
+        for j in 0..n {
+            let d = l[j][j] - (0..j).map(|k| l[j][k] * l[j][k]).sum::<f64>();
+            // NaN fails too
+            if d.is_nan() || d <= 0.0 {
+                return Err(j);
+            }
+            let d = d.sqrt();
+            l[j][j] = d;
+            for i in j + 1..n {
+                l[i][j] = (l[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>()) / d;
+            }
+        }
+        for j in 0..n {
+            for i in j..n {
+                a[(i, j)] = l[i][j];
+            }
+        }
+        return Ok(());
+    }
+    let par = par_for(n);
     llt::factor::cholesky_in_place(a, Default::default(), par, MemStack::new(buf), Default::default())
         .map(|_| ())
         .map_err(|e| match e {
@@ -37,13 +69,41 @@ pub fn cholesky(a: MatMut<'_, f64>, buf: &mut MemBuffer) -> Result<(), usize> {
 }
 
 /// Lower triangle of `A^-1` from the Cholesky factor `l` of `A`, written into `out`.
-pub fn spd_inverse(out: MatMut<'_, f64>, l: MatRef<'_, f64>, buf: &mut MemBuffer) {
-    llt::inverse::inverse(out, l, par_for(l.nrows()), MemStack::new(buf));
+pub fn spd_inverse(mut out: MatMut<'_, f64>, l: MatRef<'_, f64>, buf: &mut MemBuffer) {
+    let n = l.nrows();
+    if n < SMALL {
+        // W = L^-1 (lower), then the lower triangle of A^-1 = W^T W
+        let mut c = [[0.0; SMALL]; SMALL];
+        for j in 0..n {
+            for i in j..n {
+                c[i][j] = l[(i, j)];
+            }
+        }
+        let mut w = [[0.0; SMALL]; SMALL];
+        for j in 0..n {
+            w[j][j] = 1.0 / c[j][j];
+            for i in j + 1..n {
+                w[i][j] = -(j..i).map(|k| c[i][k] * w[k][j]).sum::<f64>() / c[i][i];
+            }
+        }
+        for j in 0..n {
+            for i in j..n {
+                out[(i, j)] = (i..n).map(|k| w[k][i] * w[k][j]).sum();
+            }
+        }
+        return;
+    }
+    llt::inverse::inverse(out, l, par_for(n), MemStack::new(buf));
 }
 
 /// Solves `A x = rhs` in place with the Cholesky factor `l` of `A`.
 pub fn cholesky_solve(l: MatRef<'_, f64>, rhs: &mut [f64], buf: &mut MemBuffer) {
     let n = rhs.len();
+    if n < SMALL {
+        lower_solve(l, rhs);
+        lower_t_solve(l, rhs);
+        return;
+    }
     let rhs = MatMut::from_column_major_slice_mut(rhs, n, 1);
     // Few-right-hand-side solves are memory bound: one thread is as fast (ENGINEERING.md).
     llt::solve::solve_in_place(l, rhs, Par::Seq, MemStack::new(buf));
@@ -90,6 +150,12 @@ pub fn lower_t_mul(l: MatRef<'_, f64>, x: &[f64], out: &mut [f64]) {
 /// `x = L^-1 x` in place (forward substitution; memory bound, one thread).
 pub fn lower_solve(l: MatRef<'_, f64>, x: &mut [f64]) {
     let n = x.len();
+    if n < SMALL {
+        for i in 0..n {
+            x[i] = (x[i] - (0..i).map(|k| l[(i, k)] * x[k]).sum::<f64>()) / l[(i, i)];
+        }
+        return;
+    }
     let x = MatMut::from_column_major_slice_mut(x, n, 1);
     faer::linalg::triangular_solve::solve_lower_triangular_in_place(l, x, Par::Seq);
 }
@@ -97,6 +163,12 @@ pub fn lower_solve(l: MatRef<'_, f64>, x: &mut [f64]) {
 /// `x = L^-T x` in place (back substitution with the transpose of a lower factor).
 pub fn lower_t_solve(l: MatRef<'_, f64>, x: &mut [f64]) {
     let n = x.len();
+    if n < SMALL {
+        for i in (0..n).rev() {
+            x[i] = (x[i] - (i + 1..n).map(|k| l[(k, i)] * x[k]).sum::<f64>()) / l[(i, i)];
+        }
+        return;
+    }
     let x = MatMut::from_column_major_slice_mut(x, n, 1);
     faer::linalg::triangular_solve::solve_upper_triangular_in_place(l.transpose(), x, Par::Seq);
 }
@@ -201,5 +273,46 @@ impl SymmetricEigen {
             Default::default(),
         )
         .map_err(|e| format!("eigendecomposition failed: {e:?}"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DMatrix;
+
+    /// The plain loops below `SMALL` against nalgebra's Cholesky, inverse and solve, and faer's path just above.
+    #[test]
+    fn small_factorisations_agree_with_nalgebra() {
+        for n in [1, 6, 12, 13, 18] {
+            let b = DMatrix::from_fn(n, n, |i, j| ((i * 7 + j * 3) % 11) as f64 / 11.0 - 0.4);
+            let a = &b * b.transpose() + DMatrix::identity(n, n) * 0.5;
+            let mut l = Mat::from_fn(n, n, |i, j| a[(i, j)]);
+            let mut buf = scratch(n);
+            cholesky(l.as_mut(), &mut buf).unwrap();
+            let want = a.clone().cholesky().unwrap().l();
+            for j in 0..n {
+                for i in j..n {
+                    assert!((l[(i, j)] - want[(i, j)]).abs() < 1e-13, "n = {n}: L[{i},{j}]");
+                }
+            }
+            let mut inv = Mat::zeros(n, n);
+            spd_inverse(inv.as_mut(), l.as_ref(), &mut buf);
+            let want = a.clone().try_inverse().unwrap();
+            let mut x: Vec<f64> = (0..n).map(|i| i as f64 - 2.0).collect();
+            let rhs = nalgebra::DVector::from_vec(x.clone());
+            cholesky_solve(l.as_ref(), &mut x, &mut buf);
+            let solved = &want * rhs;
+            for j in 0..n {
+                assert!((x[j] - solved[j]).abs() < 1e-11 * solved.amax(), "n = {n}: x[{j}]");
+                for i in j..n {
+                    assert!((inv[(i, j)] - want[(i, j)]).abs() < 1e-11 * want.amax(), "n = {n}: inv[{i},{j}]");
+                }
+            }
+            // not positive definite: the first bad pivot is named
+            let mut bad =
+                Mat::from_fn(n, n, |i, j| if i == j && i == n - 1 { -1.0 } else { a[(i, j)] * (i == j) as u8 as f64 });
+            assert_eq!(cholesky(bad.as_mut(), &mut buf), Err(n - 1), "n = {n}");
+        }
     }
 }

@@ -26,6 +26,18 @@ impl CellList {
         max_range: f64,
         range: impl Fn(usize, usize) -> f64,
     ) -> &[(usize, usize)] {
+        self.pairs.clear();
+        if x.len() <= 16 {
+            // a few spheres: every pair is cheaper than the cells, and comes out in the same order
+            for i in 0..x.len() {
+                for j in 0..i {
+                    if (x[i] - x[j]).norm() < range(i, j) {
+                        self.pairs.push((i, j));
+                    }
+                }
+            }
+            return &self.pairs;
+        }
         let cell = max_range.max(f64::MIN_POSITIVE);
         // `as` saturates, and neighbours are found with saturating arithmetic: far-out or tiny-cell
         // coordinates only crowd cells, they never lose a pair.
@@ -34,7 +46,6 @@ impl CellList {
         self.entries.clear();
         self.entries.extend(x.iter().enumerate().map(|(i, p)| (key(p), i)));
         self.entries.sort_unstable();
-        self.pairs.clear();
         let entries = &self.entries;
         for (i, p) in x.iter().enumerate() {
             let c = key(p);
@@ -82,7 +93,7 @@ mod tests {
     fn same_pairs_as_brute_force_and_reused() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
         let mut cells = CellList::new();
-        for n in [300, 50, 300] {
+        for n in [300, 50, 300, 16, 2, 1] {
             let x: Vec<Vector3<f64>> = (0..n)
                 .map(|_| Vector3::new(rng.random(), rng.random(), rng.random()) * 10.0 - Vector3::repeat(5.0))
                 .collect();
@@ -95,7 +106,10 @@ mod tests {
     /// Coordinates whose cell index saturates (a particle far out, or a zero range) still give every pair once.
     #[test]
     fn saturated_cells_lose_no_pair_and_count_none_twice() {
-        let x = vec![Vector3::new(1e300, 0.0, 0.0), Vector3::new(1e300, 0.0, 0.0), Vector3::zeros(), Vector3::zeros()];
+        let mut x =
+            vec![Vector3::new(1e300, 0.0, 0.0), Vector3::new(1e300, 0.0, 0.0), Vector3::zeros(), Vector3::zeros()];
+        // more than a few spheres, so that the cells are used; these pair with none
+        x.extend((1..=20).map(|k| Vector3::new(0.0, 1e3 * k as f64, 0.0)));
         let mut cells = CellList::new();
         assert_eq!(cells.pairs_within(&x, 1e-300, |_, _| 1e-300), &[(1, 0), (3, 2)]);
         assert_eq!(cells.pairs_within(&x, 0.0, |_, _| 0.0), &[] as &[(usize, usize)]);

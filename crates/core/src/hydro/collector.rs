@@ -36,6 +36,9 @@ pub const SWITCH_RATIO: f64 = 10.0;
 /// `lambda = 1e4`).
 pub const JO_FROM: f64 = 0.2;
 
+/// The two-sphere and curved-wall scalars (as arrays) where they are joined.
+type Join = ([f64; 5], [f64; 5]);
+
 /// The collector's one-body term (module docs).
 pub struct CollectorHydro {
     ball: Ball,
@@ -45,11 +48,20 @@ pub struct CollectorHydro {
     roughness: f64,
     tables: ScalarCache,
     offsets: std::sync::OnceLock<[f64; 5]>,
+    /// Per size ratio (its bits): the two-sphere and curved-wall scalars at the join `JO_FROM`.
+    joins: std::sync::RwLock<std::collections::HashMap<u64, Join>>,
 }
 
 impl CollectorHydro {
     pub fn new(ball: Ball, exact: bool, roughness: f64) -> Self {
-        CollectorHydro { ball, exact, roughness, tables: ScalarCache::default(), offsets: Default::default() }
+        CollectorHydro {
+            ball,
+            exact,
+            roughness,
+            tables: ScalarCache::default(),
+            offsets: Default::default(),
+            joins: Default::default(),
+        }
     }
 
     /// The exact `R_11` scalars (wall convention of [`WallScalars`]) of a sphere at gap `delta` (in its radii)
@@ -69,15 +81,13 @@ impl CollectorHydro {
     /// `JO_FROM lambda`.
     fn curved(&self, lambda: f64, delta: f64) -> WallScalars {
         let t = delta / lambda;
-        let j = self.two_sphere(lambda, 2.0 * JO_FROM * lambda / (1.0 + lambda));
-        let p = curved_wall(lambda, JO_FROM * lambda);
+        let (j, p) = self.join(lambda);
         let w = t / JO_FROM;
         let offsets = self.offsets();
         let mut here = curved_wall(lambda, delta).to_array();
         for (h, o) in here.iter_mut().zip(offsets) {
             *h += o / lambda * (1.0 - w);
         }
-        let (j, p) = (j.to_array(), p.to_array());
         // departures from the isolated sphere (1, and 0 for the coupling yb), scaled to meet the two-sphere
         // values at JO_FROM
         WallScalars::from_array(std::array::from_fn(|k| {
@@ -92,6 +102,19 @@ impl CollectorHydro {
                 here[k] + w * (j[k] - p[k])
             }
         }))
+    }
+
+    /// The two-sphere and curved-wall scalars at the join, computed once per size ratio (the direct sums of
+    /// the two-sphere series are the expensive part of a step otherwise).
+    fn join(&self, lambda: f64) -> Join {
+        let key = lambda.to_bits();
+        if let Some(v) = self.joins.read().unwrap_or_else(|e| e.into_inner()).get(&key) {
+            return *v;
+        }
+        let j = self.two_sphere(lambda, 2.0 * JO_FROM * lambda / (1.0 + lambda)).to_array();
+        let v = (j, curved_wall(lambda, JO_FROM * lambda).to_array());
+        self.joins.write().unwrap_or_else(|e| e.into_inner()).insert(key, v);
+        v
     }
 
     /// `lambda` times the O(1) constants by which the curved wall misses the exact functions at contact,
@@ -150,15 +173,17 @@ impl OneBodyCorrection for CollectorHydro {
         if r > 1e3 * (a + ac) {
             return None;
         }
-        let m = rpy_pair_mobility(a, ac, &(n * r), mu);
-        let rpy = m.try_inverse().expect("the RPY pair mobility is positive definite");
         let mut q6 = Matrix6::zeros();
         let q = frame(&n);
         q6.fixed_view_mut::<3, 3>(0, 0).copy_from(&q);
         q6.fixed_view_mut::<3, 3>(3, 3).copy_from(&q);
         let r11 = match self.exact.then(|| self.scalars(ac / a, delta)).flatten() {
             Some(s) => q6 * exact_resistance(&s, a, mu) * q6.transpose(),
-            None => rpy.fixed_view::<6, 6>(0, 0).into_owned(),
+            None => {
+                let m = rpy_pair_mobility(a, ac, &(n * r), mu);
+                let rpy = m.try_inverse().expect("the RPY pair mobility is positive definite");
+                rpy.fixed_view::<6, 6>(0, 0).into_owned()
+            }
         };
         let (t, rot) = (6.0 * PI * mu * a, 8.0 * PI * mu * a.powi(3));
         let d = Matrix6::from_fn(|k, l| {
