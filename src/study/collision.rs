@@ -218,18 +218,7 @@ fn limiting(
             ));
         }
     }
-    if lo == 0.0 && !follow(0.0)? {
-        hi = 0.0;
-    }
-    while hi - lo > tolerance * hi {
-        let mid = 0.5 * (lo + hi);
-        if follow(mid)? {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    Ok((lo, hi))
+    super::bisect(lo, hi, tolerance, follow)
 }
 
 /// One trajectory from offset `y`.

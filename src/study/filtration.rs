@@ -198,29 +198,19 @@ pub fn run(study: &StudyFile, progress: bool) -> Result<Filtration, String> {
                  tube; give gravity along the flow, or a temperature"
             ));
         }
-        let (mut lo, mut hi, mut releases) = (0.0, release_radius, Vec::new());
+        let mut releases = Vec::new();
         let mut follow = |rho: f64| -> Result<bool, String> {
             let r = trajectory(study, &setup, rho, 0.0, s.integrator.seed)?;
             let captured = r.fate == Fate::Captured;
             releases.push(r);
             Ok(captured)
         };
-        if follow(hi)? {
+        if follow(release_radius)? {
             return Err(format!(
-                "{file}: study.release_radius: a colloid released at its rim ({hi:e} m) is captured; release over a wider tube"
+                "{file}: study.release_radius: a colloid released at its rim ({release_radius:e} m) is captured; release over a wider tube"
             ));
         }
-        if !follow(0.0)? {
-            hi = 0.0;
-        }
-        while hi - lo > 1e-4 * hi {
-            let mid = 0.5 * (lo + hi);
-            if follow(mid)? {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
+        let (lo, hi) = super::bisect(0.0, release_radius, 1e-4, follow)?;
         let eta = (0.5 * (lo + hi) / ac).powi(2);
         return Ok(numbers(Filtration {
             efficiency: eta,

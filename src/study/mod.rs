@@ -105,3 +105,26 @@ pub fn sweep_points<T: Send>(
         .collect::<Result<_, String>>()?;
     Ok((numbers, results))
 }
+
+/// The bracket `(lo, hi)` of the largest `x` at which `hit(x)` holds, bisected to a relative width
+/// `tolerance`: `hit` holds at `lo` and not at `hi`; with `lo = 0` it is tried there first, and where it fails
+/// there too the bracket is `(0, 0)` (nothing hits).
+pub fn bisect(
+    mut lo: f64,
+    mut hi: f64,
+    tolerance: f64,
+    mut hit: impl FnMut(f64) -> Result<bool, String>,
+) -> Result<(f64, f64), String> {
+    if lo == 0.0 && !hit(0.0)? {
+        return Ok((0.0, 0.0));
+    }
+    while hi - lo > tolerance * hi {
+        let mid = 0.5 * (lo + hi);
+        if hit(mid)? {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok((lo, hi))
+}
