@@ -240,6 +240,15 @@ fn cmd_filtration(path: &Path, out: &Path, sets: &[String], sweep: Option<&str>)
         r.timed_out,
         out.display()
     );
+    if let Some(a) = &r.attachment {
+        println!(
+            "  attachment efficiency alpha = {:.4} (95 % {:.4} .. {:.4}): {} captured, {} in the favourable twin (eta_0 {:.4e})",
+            a.alpha, a.ci_low, a.ci_high, r.captured, a.favourable_captured, a.favourable_efficiency
+        );
+    }
+    if r.retained > 0 {
+        println!("  held in the secondary minimum at the end: {} (flux {:.4e})", r.retained, r.efficiency_secondary);
+    }
     if let Some(l) = r.levich {
         println!("  Levich limit (point colloids, diffusion alone): {l:.4e}");
     }

@@ -119,3 +119,27 @@ fn sets_and_sweeps_of_a_study() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// An unfavourable double layer (both surfaces at -50 mV, Debye length 30 nm) puts a barrier of thousands of
+/// kT in the colloid's way: the study runs its favourable twin from the same seeds, and the attachment
+/// efficiency is the fraction of the twin's captures that the barrier lets through, here none; a favourable
+/// study has no twin.
+#[test]
+fn an_unfavourable_double_layer_gives_the_attachment_efficiency() {
+    let dl = "[van_der_waals]\nhamaker = 1e-20\n[double_layer]\ndebye_length = 3e-8\n\
+              [materials.glass]\nyoung = 6e10\npoisson = 0.25\nsurface_potential = -0.05\n";
+    let text = study(1e-3, &format!("temperature = 298.15\n{dl}"))
+        .replace("porosity = 0.4\n", "porosity = 0.4\ncollector_material = \"glass\"\n")
+        .replace("density = 1000\n", "density = 1000\nmaterial = \"glass\"\n")
+        .replacen("density = 1000\nmaterial = \"glass\"\n", "density = 1000\n", 1)
+        + "[study]\ntrajectories = 40\nrelease_radius = 2.95e-5\nseed = 3\n";
+    let r = run(&StudyFile::parse(&text, "f.toml", &[]).unwrap(), false).unwrap();
+    let p = r.profile.expect("colloidal forces");
+    assert!(p.barrier.expect("a barrier").0 > 1e3, "{p:?}");
+    let a = r.attachment.expect("a favourable twin");
+    assert!(a.favourable_captured >= 4 && r.captured == 0 && a.alpha == 0.0, "{a:?}, {} captured", r.captured);
+    assert!(a.ci_high < 0.5 && a.ci_low == 0.0);
+    let favourable = text.replace("[double_layer]\ndebye_length = 3e-8\n", "");
+    let f = run(&StudyFile::parse(&favourable, "f.toml", &[]).unwrap(), false).unwrap();
+    assert!(f.attachment.is_none() && f.captured == a.favourable_captured, "the twin is the favourable study");
+}

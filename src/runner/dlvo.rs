@@ -16,11 +16,7 @@ pub fn profiles(scene: &Scene) -> Vec<String> {
     if vdw.is_none() && dl.is_none() {
         return Vec::new();
     }
-    let kt = match (&dl, scene.fluid.temperature) {
-        (Some(d), _) => d.kt(),
-        (None, t) if t > 0.0 => 1.380_649e-23 * t,
-        _ => 1.380_649e-23 * 298.15,
-    };
+    let kt = kt(scene, dl.as_ref());
     let psi = |m: Option<&str>| m.and_then(|m| scene.materials[m].surface_potential);
     let mut kinds: Vec<(f64, Option<f64>)> = Vec::new();
     for p in &scene.particles {
@@ -48,10 +44,8 @@ pub fn profiles(scene: &Scene) -> Vec<String> {
         others.extend(partners.iter().cloned());
         for (name, partner, pb) in others {
             let e = |h: f64| energy(vdw.as_ref(), dl.as_ref(), kt, a, pa, partner, pb, h);
-            out.push(format!(
-                "colloidal energy, sphere of radius {a:e} m against {name}: {}",
-                describe(&e, kt, a, vdw.as_ref(), dl.as_ref(), partner)
-            ));
+            let profile = Profile::of(&e, kt, a, vdw.as_ref(), dl.as_ref(), partner);
+            out.push(format!("colloidal energy, sphere of radius {a:e} m against {name}: {}", profile.describe()));
         }
     }
     out
@@ -79,32 +73,82 @@ fn energy(
     v
 }
 
-/// The barrier (the largest energy, if positive and short of the reach) and the secondary minimum beyond it,
-/// from the floor out.
-fn describe(
-    e: &dyn Fn(f64) -> f64,
-    kt: f64,
-    a: f64,
-    vdw: Option<&VanDerWaals>,
-    dl: Option<&DoubleLayer>,
-    partner: Partner,
-) -> String {
-    let floor = vdw.map_or(1e-3 * a, |v| v.floor(a, partner));
-    let reach = vdw.map_or(0.0, |v| v.cutoff).max(dl.map_or(0.0, |d| 10.0 * d.debye_length));
-    let h = |k: usize| floor * (reach / floor).powf(k as f64 / (SAMPLES - 1) as f64);
-    let v: Vec<f64> = (0..SAMPLES).map(|k| e(h(k)) / kt).collect();
-    let top = (0..SAMPLES).fold(0, |m, k| if v[k] > v[m] { k } else { m });
-    let mut line = format!("{:.3} kT at the floor ({:.2e} m)", v[0], h(0));
-    if v[top] > 0.0 && top + 1 < SAMPLES {
-        line.push_str(&format!(", barrier {:.3} kT at {:.2e} m", v[top], h(top)));
-        let low = (top..SAMPLES).fold(top, |m, k| if v[k] < v[m] { k } else { m });
-        if v[low] < 0.0 {
-            line.push_str(&format!(", secondary minimum {:.3} kT at {:.2e} m", v[low], h(low)));
+/// The shape of one colloidal energy profile (energies in kT, gaps in m).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Profile {
+    /// The energy at the floor, and the floor.
+    pub floor: (f64, f64),
+    /// The largest energy, if positive and short of the reach, and its gap.
+    pub barrier: Option<(f64, f64)>,
+    /// The lowest energy beyond the barrier, if negative, and its gap.
+    pub secondary: Option<(f64, f64)>,
+    /// Where, beyond the secondary minimum, the energy climbs back above -1 kT: the well's outer edge.
+    pub well_edge: Option<f64>,
+}
+
+impl Profile {
+    /// Samples `e` (J) from the floor out.
+    fn of(
+        e: &dyn Fn(f64) -> f64,
+        kt: f64,
+        a: f64,
+        vdw: Option<&VanDerWaals>,
+        dl: Option<&DoubleLayer>,
+        partner: Partner,
+    ) -> Self {
+        let floor = vdw.map_or(1e-3 * a, |v| v.floor(a, partner));
+        let reach = vdw.map_or(0.0, |v| v.cutoff).max(dl.map_or(0.0, |d| 10.0 * d.debye_length));
+        let h = |k: usize| floor * (reach / floor).powf(k as f64 / (SAMPLES - 1) as f64);
+        let v: Vec<f64> = (0..SAMPLES).map(|k| e(h(k)) / kt).collect();
+        let top = (0..SAMPLES).fold(0, |m, k| if v[k] > v[m] { k } else { m });
+        let mut p = Profile { floor: (v[0], h(0)), barrier: None, secondary: None, well_edge: None };
+        if v[top] > 0.0 && top + 1 < SAMPLES {
+            p.barrier = Some((v[top], h(top)));
+            let low = (top..SAMPLES).fold(top, |m, k| if v[k] < v[m] { k } else { m });
+            if v[low] < 0.0 {
+                p.secondary = Some((v[low], h(low)));
+                p.well_edge = (low..SAMPLES).find(|&k| v[k] > -1.0).map(h).filter(|_| v[low] < -1.0);
+            }
         }
-    } else if v[0] < 0.0 {
-        line.push_str(", no barrier (favourable)");
+        p
     }
-    line
+
+    fn describe(&self) -> String {
+        let mut line = format!("{:.3} kT at the floor ({:.2e} m)", self.floor.0, self.floor.1);
+        if let Some((e, h)) = self.barrier {
+            line.push_str(&format!(", barrier {e:.3} kT at {h:.2e} m"));
+            if let Some((e, h)) = self.secondary {
+                line.push_str(&format!(", secondary minimum {e:.3} kT at {h:.2e} m"));
+            }
+        } else if self.floor.0 < 0.0 {
+            line.push_str(", no barrier (favourable)");
+        }
+        line
+    }
+}
+
+/// The profile of the first particle against the collector, if the scene has one and colloidal forces.
+pub fn collector_profile(scene: &Scene) -> Option<Profile> {
+    let (vdw, dl) = (scene.van_der_waals(), scene.double_layer());
+    if vdw.is_none() && dl.is_none() {
+        return None;
+    }
+    let ball = scene.flow.as_ref()?.ball()?;
+    let p = scene.particles.first()?;
+    let psi = |m: Option<&str>| m.and_then(|m| scene.materials[m].surface_potential);
+    let (pa, pb) = (psi(p.material.as_deref()), psi(scene.flow.as_ref().and_then(FlowSpec::collector_material)));
+    let kt = kt(scene, dl.as_ref());
+    let partner = Partner::Ball(ball.radius);
+    let e = |h: f64| energy(vdw.as_ref(), dl.as_ref(), kt, p.radius, pa, partner, pb, h);
+    Some(Profile::of(&e, kt, p.radius, vdw.as_ref(), dl.as_ref(), partner))
+}
+
+fn kt(scene: &Scene, dl: Option<&DoubleLayer>) -> f64 {
+    match (dl, scene.fluid.temperature) {
+        (Some(d), _) => d.kt(),
+        (None, t) if t > 0.0 => crate::system::K_B * t,
+        _ => crate::system::K_B * 298.15,
+    }
 }
 
 #[cfg(test)]

@@ -3,7 +3,7 @@
 
 mod cell;
 mod checkpointer;
-mod dlvo;
+pub mod dlvo;
 pub mod outputs;
 mod paths;
 mod plan;

@@ -35,6 +35,9 @@ pub enum Fate {
     Captured,
     Escaped,
     TimedOut,
+    /// Timed out held in the secondary minimum of an unfavourable double layer (between the barrier and the
+    /// well's outer edge, where the energy is back above -1 kT).
+    Retained,
 }
 
 /// One colloid: where it was released (far-upstream radius of its stream tube, m), how it ended, when, and
@@ -63,6 +66,16 @@ pub struct Filtration {
     pub captured: usize,
     pub escaped: usize,
     pub timed_out: usize,
+    /// Held in the secondary minimum at the end (`Fate::Retained`), and their flux on the collector-area basis.
+    pub retained: usize,
+    pub efficiency_secondary: f64,
+    /// The colloid-collector energy profile: barrier and secondary minimum (kT, gap in m), if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub profile: Option<crate::runner::dlvo::Profile>,
+    /// With a barrier (unfavourable deposition): the same study without the double layer, from the same seeds,
+    /// and the attachment efficiency `alpha = eta_0 / eta_0(favourable)` with its 95 % interval.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub attachment: Option<Attachment>,
     pub particle_radius: f64,
     pub collector_radius: f64,
     pub cell_radius: Option<f64>,
@@ -82,6 +95,22 @@ pub struct Filtration {
     pub releases: Vec<Release>,
 }
 
+/// The attachment efficiency of an unfavourable study against its favourable twin (the double layer
+/// removed, everything else and every seed the same).
+#[derive(Clone, Debug, Serialize)]
+pub struct Attachment {
+    pub favourable_efficiency: f64,
+    pub favourable_captured: usize,
+    /// `alpha = captured / favourable_captured`.
+    pub alpha: f64,
+    /// Wilson's 95 % interval of `alpha`, read as the fraction of the favourable captures that the barrier
+    /// lets through (exact where the unfavourable captures are among the favourable ones, the common case
+    /// with common seeds; the number of those that are not is `not_favourable`).
+    pub ci_low: f64,
+    pub ci_high: f64,
+    pub not_favourable: usize,
+}
+
 /// `Gamma(4/3)`.
 const GAMMA_4_3: f64 = 0.892_979_511_569_249_2;
 
@@ -99,6 +128,8 @@ struct Setup {
     f_release: f64,
     floor: f64,
     max_time: f64,
+    /// The secondary minimum's well (from the barrier's gap to its outer edge, m), if there is one.
+    well: Option<(f64, f64)>,
 }
 
 impl Setup {
@@ -172,7 +203,9 @@ pub fn run(study: &StudyFile, progress: bool) -> Result<Filtration, String> {
             "{file}: study.release_radius = {release_radius:e}: at most {largest:e} m, the stream tube the release surface holds"
         ));
     }
-    let setup = Setup { collector, reach, f_release, floor, max_time };
+    let profile = crate::runner::dlvo::collector_profile(s);
+    let well = profile.and_then(|p| Some((p.barrier?.1, p.well_edge?)));
+    let setup = Setup { collector, reach, f_release, floor, max_time, well };
     let cell = happel.then(|| setup.collector.cell_radius());
     let cell_basis = |eta: f64| cell.map(|b| eta * ac * ac / (b * b));
     let (correlations, correlations_skipped) = match filter.groups() {
@@ -253,6 +286,7 @@ pub fn run(study: &StudyFile, progress: bool) -> Result<Filtration, String> {
         .collect::<Result<_, String>>()?;
     bar.finish_and_clear();
     let captured = releases.iter().filter(|r| r.fate == Fate::Captured).count();
+    let retained = releases.iter().filter(|r| r.fate == Fate::Retained).count();
     let (lo, hi) = wilson(captured, n);
     let scale = (release_radius / ac).powi(2);
     let eta = scale * captured as f64 / n as f64;
@@ -264,6 +298,10 @@ pub fn run(study: &StudyFile, progress: bool) -> Result<Filtration, String> {
             ));
         }
     }
+    let attachment = match profile.and_then(|p| p.barrier) {
+        Some(_) if s.double_layer.is_some() => Some(attachment(study, &releases, progress)?),
+        _ => None,
+    };
     Ok(numbers(Filtration {
         efficiency: eta,
         efficiency_cell: cell_basis(eta),
@@ -275,10 +313,33 @@ pub fn run(study: &StudyFile, progress: bool) -> Result<Filtration, String> {
         captured,
         escaped: releases.iter().filter(|r| r.fate == Fate::Escaped).count(),
         timed_out: releases.iter().filter(|r| r.fate == Fate::TimedOut).count(),
+        retained,
+        efficiency_secondary: scale * retained as f64 / n as f64,
         collector_radius: ac,
         cell_radius: cell,
+        profile,
+        attachment,
         ..Filtration::empty(releases)
     }))
+}
+
+/// The favourable twin of an unfavourable study (module docs) and `alpha`, from the same seeds.
+fn attachment(study: &StudyFile, releases: &[Release], progress: bool) -> Result<Attachment, String> {
+    let mut twin = StudyFile { scene: study.scene.clone(), study: study.study.clone(), file: study.file.clone() };
+    twin.scene.double_layer = None;
+    let fav = run(&twin, progress)?;
+    let hit = |r: &Release| r.fate == Fate::Captured;
+    let captured = releases.iter().filter(|r| hit(r)).count();
+    let both = releases.iter().zip(&fav.releases).filter(|(u, f)| hit(u) && hit(f)).count();
+    let (lo, hi) = wilson(both, fav.captured.max(1));
+    Ok(Attachment {
+        favourable_efficiency: fav.efficiency,
+        favourable_captured: fav.captured,
+        alpha: captured as f64 / fav.captured.max(1) as f64,
+        ci_low: lo,
+        ci_high: hi,
+        not_favourable: captured - both,
+    })
 }
 
 impl Filtration {
@@ -295,6 +356,10 @@ impl Filtration {
             captured: 0,
             escaped: 0,
             timed_out: 0,
+            retained: 0,
+            efficiency_secondary: 0.0,
+            profile: None,
+            attachment: None,
             particle_radius: 0.0,
             collector_radius: 0.0,
             cell_radius: None,
@@ -358,7 +423,11 @@ fn trajectory(study: &StudyFile, setup: &Setup, rho: f64, phi: f64, seed: u64) -
             // and forth at once, and one that wanders out upstream is carried back by the approach stream
             Fate::Escaped
         } else if t > setup.max_time {
-            Fate::TimedOut
+            let gap = d.norm() - ac - a;
+            match setup.well {
+                Some((inner, outer)) if gap > inner && gap < outer => Fate::Retained,
+                _ => Fate::TimedOut,
+            }
         } else {
             continue;
         };
