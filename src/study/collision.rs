@@ -321,11 +321,7 @@ pub fn sweep(
     values: &[String],
     out: &Path,
 ) -> Result<Vec<Efficiency>, String> {
-    let (numbers, results) = super::sweep_points(path, sets, key, values, |k, study| {
-        let result = run(study, false)?;
-        write(&result, &out.join(k.to_string()))?;
-        Ok(result)
-    })?;
+    let (numbers, results) = super::sweep_points(path, sets, key, values, out, |s| run(s, false), write)?;
     let mut csv = format!("{key},efficiency,extrapolation_error,offset,attraction_number,trajectories\n");
     for (x, r) in numbers.iter().zip(&results) {
         let q = r.attraction_number.map_or(String::new(), |q| format!("{q:e}"));
@@ -339,15 +335,13 @@ pub fn sweep(
     }
     crate::io::write_text(&out.join("sweep.csv"), &csv).map_err(|e| e.to_string())?;
     use crate::plot::{Axes, Series, Style};
-    let positive = numbers.iter().all(|&x| x > 0.0);
-    let (lo, hi) = numbers.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &x| (l.min(x.abs()), h.max(x.abs())));
     let points: Vec<(f64, f64)> = numbers.iter().zip(&results).map(|(&x, r)| (x, r.efficiency)).collect();
     let errors = results.iter().map(|r| r.extrapolation_error.max(r.tolerance * r.efficiency)).collect();
     let axes = Axes {
         title: "Collision efficiency".into(),
         x_label: key.to_string(),
         y_label: "collision efficiency".into(),
-        log_x: positive && hi > 10.0 * lo,
+        log_x: super::log_axis(&numbers),
         log_y: false,
     };
     let series = [Series::new("dhd study collision", points, Style::Line).with_y_errors(errors)];

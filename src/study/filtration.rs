@@ -511,11 +511,7 @@ pub fn sweep(
     values: &[String],
     out: &Path,
 ) -> Result<Vec<Filtration>, String> {
-    let (numbers, results) = super::sweep_points(path, sets, key, values, |k, study| {
-        let result = run(study, false)?;
-        write(&result, &out.join(k.to_string()))?;
-        Ok(result)
-    })?;
+    let (numbers, results) = super::sweep_points(path, sets, key, values, out, |s| run(s, false), write)?;
     let names: Vec<String> = results[0].correlations.iter().map(|c| c.0.clone()).collect();
     let mut csv = format!(
         "{key},particle_diameter,efficiency,ci_low,ci_high,efficiency_cell,released,captured,levich{}\n",
@@ -538,8 +534,6 @@ pub fn sweep(
     }
     crate::io::write_text(&out.join("sweep.csv"), &csv).map_err(|e| e.to_string())?;
     use crate::plot::{Axes, Series, Style};
-    let positive = numbers.iter().all(|&x| x > 0.0);
-    let (lo, hi) = numbers.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &x| (l.min(x.abs()), h.max(x.abs())));
     let measured: Vec<(f64, f64)> = numbers.iter().zip(&results).map(|(&x, r)| (x, r.efficiency)).collect();
     let bars = results.iter().map(|r| (r.ci_low, r.ci_high)).collect();
     let mut series =
@@ -553,7 +547,7 @@ pub fn sweep(
         title: "Single-collector contact efficiency (collector-area basis)".into(),
         x_label: key.to_string(),
         y_label: "eta_0".into(),
-        log_x: positive && hi > 10.0 * lo,
+        log_x: super::log_axis(&numbers),
         log_y: all_positive,
     };
     crate::plot::xy_chart(&out.join("sweep.png"), &axes, &series)?;

@@ -80,14 +80,16 @@ pub fn parse_sweep(arg: &str) -> Result<(String, Vec<String>), String> {
     Ok((key.to_string(), values))
 }
 
-/// Runs `point` on the study at each value of the swept key (in parallel, each point as it would run alone,
-/// `point(k, study)` for the `k`-th value), returning the values as numbers and the results in order.
+/// Runs the study at each value of the swept key (in parallel, each point as it would run alone) and writes
+/// the `k`-th point's outputs into `out/k/`, returning the values as numbers and the results in order.
 pub fn sweep_points<T: Send>(
     path: &Path,
     sets: &[String],
     key: &str,
     values: &[String],
-    point: impl Fn(usize, &StudyFile) -> Result<T, String> + Sync,
+    out: &Path,
+    run: impl Fn(&StudyFile) -> Result<T, String> + Sync,
+    write: impl Fn(&T, &Path) -> Result<(), String> + Sync,
 ) -> Result<(Vec<f64>, Vec<T>), String> {
     use rayon::prelude::*;
     let numbers: Vec<f64> = values
@@ -100,7 +102,9 @@ pub fn sweep_points<T: Send>(
         .map(|(k, v)| {
             let mut point_sets = sets.to_vec();
             point_sets.push(format!("{key}={v}"));
-            point(k, &StudyFile::load(path, &point_sets)?)
+            let result = run(&StudyFile::load(path, &point_sets)?)?;
+            write(&result, &out.join(k.to_string()))?;
+            Ok(result)
         })
         .collect::<Result<_, String>>()?;
     Ok((numbers, results))
@@ -127,4 +131,10 @@ pub fn bisect(
         }
     }
     Ok((lo, hi))
+}
+
+/// A sweep's values are drawn on a log axis when all are positive and they span more than a decade.
+pub fn log_axis(values: &[f64]) -> bool {
+    let (lo, hi) = values.iter().fold((f64::INFINITY, 0.0f64), |(l, h), &x| (l.min(x.abs()), h.max(x.abs())));
+    values.iter().all(|&x| x > 0.0) && hi > 10.0 * lo
 }
