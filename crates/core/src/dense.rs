@@ -34,28 +34,16 @@ const SMALL: usize = 13;
 pub fn cholesky(mut a: MatMut<'_, f64>, buf: &mut MemBuffer) -> Result<(), usize> {
     let n = a.nrows();
     if n < SMALL {
-        // on a local copy: faer's indexing costs more than these few flops
-        let mut l = [[0.0; SMALL]; SMALL];
         for j in 0..n {
-            for i in j..n {
-                l[i][j] = a[(i, j)];
-            }
-        }
-        for j in 0..n {
-            let d = l[j][j] - (0..j).map(|k| l[j][k] * l[j][k]).sum::<f64>();
+            let d = a[(j, j)] - (0..j).map(|k| a[(j, k)] * a[(j, k)]).sum::<f64>();
             // NaN fails too
             if d.is_nan() || d <= 0.0 {
                 return Err(j);
             }
             let d = d.sqrt();
-            l[j][j] = d;
+            a[(j, j)] = d;
             for i in j + 1..n {
-                l[i][j] = (l[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>()) / d;
-            }
-        }
-        for j in 0..n {
-            for i in j..n {
-                a[(i, j)] = l[i][j];
+                a[(i, j)] = (a[(i, j)] - (0..j).map(|k| a[(i, k)] * a[(j, k)]).sum::<f64>()) / d;
             }
         }
         return Ok(());
@@ -73,17 +61,11 @@ pub fn spd_inverse(mut out: MatMut<'_, f64>, l: MatRef<'_, f64>, buf: &mut MemBu
     let n = l.nrows();
     if n < SMALL {
         // W = L^-1 (lower), then the lower triangle of A^-1 = W^T W
-        let mut c = [[0.0; SMALL]; SMALL];
-        for j in 0..n {
-            for i in j..n {
-                c[i][j] = l[(i, j)];
-            }
-        }
         let mut w = [[0.0; SMALL]; SMALL];
         for j in 0..n {
-            w[j][j] = 1.0 / c[j][j];
+            w[j][j] = 1.0 / l[(j, j)];
             for i in j + 1..n {
-                w[i][j] = -(j..i).map(|k| c[i][k] * w[k][j]).sum::<f64>() / c[i][i];
+                w[i][j] = -(j..i).map(|k| l[(i, k)] * w[k][j]).sum::<f64>() / l[(i, i)];
             }
         }
         for j in 0..n {
