@@ -9,6 +9,7 @@ use crate::scene::Scene;
 use std::path::Path;
 
 /// A study file's scene and its `[study]` table.
+#[derive(Clone)]
 pub struct StudyFile {
     pub scene: Scene,
     pub study: toml::Table,

@@ -18,6 +18,13 @@
 //! With Brownian motion it releases `trajectories` colloids, each with its own seed, in parallel, and reports
 //! `p` with Wilson's 95 % interval.
 
+mod attachment;
+pub mod levich;
+mod output;
+
+pub use attachment::Attachment;
+pub use output::{sweep, write};
+
 use super::correlations::Filter;
 use super::StudyFile;
 use crate::flow::Collector;
@@ -26,7 +33,6 @@ use crate::scene::FlowSpec;
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
 use serde::Serialize;
-use std::path::Path;
 
 /// How a trajectory ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -84,8 +90,8 @@ pub struct Filtration {
     pub a_s: f64,
     pub speed: f64,
     pub diffusivity: f64,
-    /// The Levich boundary-layer limit `C A_s^(1/3) N_Pe^(-2/3)`, `C = (3 pi)^(2/3) / (2^(1/3) Gamma(4/3))`
-    /// = 3.966: diffusion alone of point colloids at high Peclet number (with Brownian motion).
+    /// The Levich boundary-layer limit `C A_s^(1/3) N_Pe^(-2/3)` ([`levich::efficiency`]): diffusion alone of
+    /// point colloids at high Peclet number (with Brownian motion).
     pub levich: Option<f64>,
     /// The published correlations' `eta_0` for this colloid and collector (`correlations.rs`; name, value),
     /// empty where they do not apply, and then why.
@@ -93,30 +99,6 @@ pub struct Filtration {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub correlations_skipped: Option<String>,
     pub releases: Vec<Release>,
-}
-
-/// The attachment efficiency of an unfavourable study against its favourable twin (the double layer
-/// removed, everything else and every seed the same).
-#[derive(Clone, Debug, Serialize)]
-pub struct Attachment {
-    pub favourable_efficiency: f64,
-    pub favourable_captured: usize,
-    /// `alpha = captured / favourable_captured`.
-    pub alpha: f64,
-    /// Wilson's 95 % interval of `alpha`, read as the fraction of the favourable captures that the barrier
-    /// lets through (exact where the unfavourable captures are among the favourable ones, the common case
-    /// with common seeds; the number of those that are not is `not_favourable`).
-    pub ci_low: f64,
-    pub ci_high: f64,
-    pub not_favourable: usize,
-}
-
-/// `Gamma(4/3)`.
-const GAMMA_4_3: f64 = 0.892_979_511_569_249_2;
-
-/// The Levich constant `C` of `eta = C A_s^(1/3) N_Pe^(-2/3)` (docs/studies.md derives it).
-pub fn levich_constant() -> f64 {
-    (3.0 * std::f64::consts::PI).powf(2.0 / 3.0) / (2f64.cbrt() * GAMMA_4_3)
 }
 
 /// The geometry and limits of one study.
@@ -187,8 +169,7 @@ pub fn run(study: &StudyFile, progress: bool) -> Result<Filtration, String> {
     let max_time = study.positive("max_time", 20.0 * passage, "s")?;
     let filter = filter(study, &collector);
     let diffusivity = filter.kt / (6.0 * std::f64::consts::PI * filter.viscosity * a);
-    let levich = (diffusivity > 0.0)
-        .then(|| levich_constant() * filter.a_s.cbrt() * (2.0 * speed * ac / diffusivity).powf(-2.0 / 3.0));
+    let levich = (diffusivity > 0.0).then(|| levich::efficiency(filter.a_s, speed, ac, diffusivity));
     // Brownian default: three times the capture tube that diffusion, interception and settling would make
     // alone (the Levich limit, Happel's stream function at a_c + a_p and u_s / U at that radius), so that about
     // a tenth of the colloids are captured; without noise the bisection starts from the whole surface
@@ -205,67 +186,107 @@ pub fn run(study: &StudyFile, progress: bool) -> Result<Filtration, String> {
     }
     let profile = crate::runner::dlvo::collector_profile(s);
     let well = profile.and_then(|p| Some((p.barrier?.1, p.well_edge?)));
-    let setup = Setup { collector, reach, f_release, floor, max_time, well };
-    let cell = happel.then(|| setup.collector.cell_radius());
-    let cell_basis = |eta: f64| cell.map(|b| eta * ac * ac / (b * b));
     let (correlations, correlations_skipped) = match filter.groups() {
         Ok(g) => (g.all().into_iter().map(|c| (c.name.to_string(), c.eta)).collect(), None),
         Err(why) => (Vec::new(), Some(why.to_string())),
     };
-    let numbers = |r: Filtration| Filtration {
+    let base = Filtration {
+        efficiency: 0.0,
+        efficiency_cell: None,
+        ci_low: 0.0,
+        ci_high: 0.0,
+        method: "",
+        release_radius,
+        released: 0,
+        captured: 0,
+        escaped: 0,
+        timed_out: 0,
+        retained: 0,
+        efficiency_secondary: 0.0,
+        profile,
+        attachment: None,
         particle_radius: a,
+        collector_radius: ac,
+        cell_radius: happel.then(|| collector.cell_radius()),
         a_s: filter.a_s,
         speed,
         diffusivity,
         levich,
-        correlations: correlations.clone(),
-        correlations_skipped: correlations_skipped.clone(),
-        ..r
+        correlations,
+        correlations_skipped,
+        releases: Vec::new(),
     };
+    let setup = Setup { collector, reach, f_release, floor, max_time, well };
     if s.fluid.temperature == 0.0 {
-        let g = s.gravity.acceleration;
-        let along = Vector3::from(g).normalize().cross(&setup.collector.velocity.normalize()).norm();
-        if Vector3::from(g).norm() > 0.0 && along > 1e-9 {
-            return Err(format!(
-                "{file}: gravity.acceleration: without Brownian motion the study bisects on an axisymmetric capture \
-                 tube; give gravity along the flow, or a temperature"
-            ));
-        }
-        let mut releases = Vec::new();
-        let mut follow = |rho: f64| -> Result<bool, String> {
-            let r = trajectory(study, &setup, rho, 0.0, s.integrator.seed)?;
-            let captured = r.fate == Fate::Captured;
-            releases.push(r);
-            Ok(captured)
-        };
-        if follow(release_radius)? {
-            return Err(format!(
-                "{file}: study.release_radius: a colloid released at its rim ({release_radius:e} m) is captured; release over a wider tube"
-            ));
-        }
-        let (lo, hi) = super::bisect(0.0, release_radius, 1e-4, follow)?;
-        let eta = (0.5 * (lo + hi) / ac).powi(2);
-        return Ok(numbers(Filtration {
-            efficiency: eta,
-            efficiency_cell: cell_basis(eta),
-            ci_low: (lo / ac).powi(2),
-            ci_high: (hi / ac).powi(2),
-            method: "bisection on the release radius (deterministic)",
-            release_radius,
-            released: releases.len(),
-            captured: releases.iter().filter(|r| r.fate == Fate::Captured).count(),
-            escaped: releases.iter().filter(|r| r.fate == Fate::Escaped).count(),
-            timed_out: releases.iter().filter(|r| r.fate == Fate::TimedOut).count(),
-            collector_radius: ac,
-            cell_radius: cell,
-            ..Filtration::empty(releases)
-        }));
+        bisection(study, &setup, base)
+    } else {
+        monte_carlo(study, &setup, base, progress)
     }
+}
+
+impl Filtration {
+    /// `self` with the outcome: `eta_0` and its interval (collector-area basis), and the releases counted.
+    fn with(self, eta: f64, (lo, hi): (f64, f64), method: &'static str, releases: Vec<Release>) -> Filtration {
+        let count = |f: Fate| releases.iter().filter(|r| r.fate == f).count();
+        let cell = |eta: f64| self.cell_radius.map(|b| eta * (self.collector_radius / b).powi(2));
+        let scale = (self.release_radius / self.collector_radius).powi(2);
+        Filtration {
+            efficiency: eta,
+            efficiency_cell: cell(eta),
+            ci_low: lo,
+            ci_high: hi,
+            method,
+            released: releases.len(),
+            captured: count(Fate::Captured),
+            escaped: count(Fate::Escaped),
+            timed_out: count(Fate::TimedOut),
+            retained: count(Fate::Retained),
+            efficiency_secondary: scale * count(Fate::Retained) as f64 / releases.len() as f64,
+            releases,
+            ..self
+        }
+    }
+}
+
+/// Without Brownian motion: bisection on the release radius for the limiting stream tube (module docs).
+fn bisection(study: &StudyFile, setup: &Setup, base: Filtration) -> Result<Filtration, String> {
+    let (s, file) = (&study.scene, &study.file);
+    let g = Vector3::from(s.gravity.acceleration);
+    if g.norm() > 0.0 && g.normalize().cross(&setup.collector.velocity.normalize()).norm() > 1e-9 {
+        return Err(format!(
+            "{file}: gravity.acceleration: without Brownian motion the study bisects on an axisymmetric capture \
+             tube; give gravity along the flow, or a temperature"
+        ));
+    }
+    let mut releases = Vec::new();
+    let mut follow = |rho: f64| -> Result<bool, String> {
+        let r = trajectory(study, setup, rho, 0.0, s.integrator.seed)?;
+        let captured = r.fate == Fate::Captured;
+        releases.push(r);
+        Ok(captured)
+    };
+    let rim = base.release_radius;
+    if follow(rim)? {
+        return Err(format!(
+            "{file}: study.release_radius: a colloid released at its rim ({rim:e} m) is captured; release over a wider tube"
+        ));
+    }
+    let (lo, hi) = super::bisect(0.0, rim, 1e-4, follow)?;
+    let ac = base.collector_radius;
+    let bracket = ((lo / ac).powi(2), (hi / ac).powi(2));
+    let eta = (0.5 * (lo + hi) / ac).powi(2);
+    Ok(base.with(eta, bracket, "bisection on the release radius (deterministic)", releases))
+}
+
+/// With Brownian motion: `trajectories` colloids over the release tube, each from its own seed, in parallel.
+fn monte_carlo(study: &StudyFile, setup: &Setup, base: Filtration, progress: bool) -> Result<Filtration, String> {
+    let (s, file) = (&study.scene, &study.file);
     let n = study.positive("trajectories", 200.0, "a count")?.round() as usize;
     if n == 0 {
         return Err(format!("{file}: study.trajectories: release at least one colloid, e.g. trajectories = 200"));
     }
     let seed = study.positive("seed", s.integrator.seed.max(1) as f64, "an integer")? as u64;
+    let rim = base.release_radius;
     use rayon::prelude::*;
     let bar = if progress { indicatif::ProgressBar::new(n as u64) } else { indicatif::ProgressBar::hidden() };
     bar.set_style(
@@ -279,99 +300,31 @@ pub fn run(study: &StudyFile, progress: bool) -> Result<Filtration, String> {
             let mut rng =
                 rand_chacha::ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(k as u64));
             let (u, phi) = (rng.random::<f64>(), rng.random::<f64>() * std::f64::consts::TAU);
-            let r = trajectory(study, &setup, release_radius * u.sqrt(), phi, rng.random::<u64>());
+            let r = trajectory(study, setup, rim * u.sqrt(), phi, rng.random::<u64>());
             bar.inc(1);
             r
         })
         .collect::<Result<_, String>>()?;
     bar.finish_and_clear();
-    let captured = releases.iter().filter(|r| r.fate == Fate::Captured).count();
-    let retained = releases.iter().filter(|r| r.fate == Fate::Retained).count();
-    let (lo, hi) = wilson(captured, n);
-    let scale = (release_radius / ac).powi(2);
-    let eta = scale * captured as f64 / n as f64;
-    if let Some(r) = releases.iter().filter(|r| r.fate == Fate::Captured).map(|r| r.tube_radius).reduce(f64::max) {
-        if r > 0.9 * release_radius {
+    let captured = releases.iter().filter(|r| r.fate == Fate::Captured);
+    if let Some(r) = captured.clone().map(|r| r.tube_radius).reduce(f64::max) {
+        if r > 0.9 * rim {
             return Err(format!(
-                "{file}: study.release_radius: a colloid from the outer tenth of the release tube ({r:e} of {release_radius:e} m) \
+                "{file}: study.release_radius: a colloid from the outer tenth of the release tube ({r:e} of {rim:e} m) \
                  was captured; release over a wider tube"
             ));
         }
     }
-    let attachment = match profile.and_then(|p| p.barrier) {
-        Some(_) if s.double_layer.is_some() => Some(attachment(study, &releases, progress)?),
+    let captured = captured.count();
+    let scale = (rim / base.collector_radius).powi(2);
+    let (lo, hi) = wilson(captured, n);
+    let attachment = match base.profile.and_then(|p| p.barrier) {
+        Some(_) if s.double_layer.is_some() => Some(attachment::attachment(study, &releases, progress)?),
         _ => None,
     };
-    Ok(numbers(Filtration {
-        efficiency: eta,
-        efficiency_cell: cell_basis(eta),
-        ci_low: lo * scale,
-        ci_high: hi * scale,
-        method: "Monte Carlo over the release tube (Brownian)",
-        release_radius,
-        released: n,
-        captured,
-        escaped: releases.iter().filter(|r| r.fate == Fate::Escaped).count(),
-        timed_out: releases.iter().filter(|r| r.fate == Fate::TimedOut).count(),
-        retained,
-        efficiency_secondary: scale * retained as f64 / n as f64,
-        collector_radius: ac,
-        cell_radius: cell,
-        profile,
-        attachment,
-        ..Filtration::empty(releases)
-    }))
-}
-
-/// The favourable twin of an unfavourable study (module docs) and `alpha`, from the same seeds.
-fn attachment(study: &StudyFile, releases: &[Release], progress: bool) -> Result<Attachment, String> {
-    let mut twin = StudyFile { scene: study.scene.clone(), study: study.study.clone(), file: study.file.clone() };
-    twin.scene.double_layer = None;
-    let fav = run(&twin, progress)?;
-    let hit = |r: &Release| r.fate == Fate::Captured;
-    let captured = releases.iter().filter(|r| hit(r)).count();
-    let both = releases.iter().zip(&fav.releases).filter(|(u, f)| hit(u) && hit(f)).count();
-    let (lo, hi) = wilson(both, fav.captured.max(1));
-    Ok(Attachment {
-        favourable_efficiency: fav.efficiency,
-        favourable_captured: fav.captured,
-        alpha: captured as f64 / fav.captured.max(1) as f64,
-        ci_low: lo,
-        ci_high: hi,
-        not_favourable: captured - both,
-    })
-}
-
-impl Filtration {
-    /// The fields `run` fills in last, empty.
-    fn empty(releases: Vec<Release>) -> Filtration {
-        Filtration {
-            efficiency: 0.0,
-            efficiency_cell: None,
-            ci_low: 0.0,
-            ci_high: 0.0,
-            method: "",
-            release_radius: 0.0,
-            released: 0,
-            captured: 0,
-            escaped: 0,
-            timed_out: 0,
-            retained: 0,
-            efficiency_secondary: 0.0,
-            profile: None,
-            attachment: None,
-            particle_radius: 0.0,
-            collector_radius: 0.0,
-            cell_radius: None,
-            a_s: 1.0,
-            speed: 0.0,
-            diffusivity: 0.0,
-            levich: None,
-            correlations: Vec::new(),
-            correlations_skipped: None,
-            releases,
-        }
-    }
+    let eta = scale * captured as f64 / n as f64;
+    let method = "Monte Carlo over the release tube (Brownian)";
+    Ok(Filtration { attachment, ..base.with(eta, (lo * scale, hi * scale), method, releases) })
 }
 
 /// The numbers the correlations are made of, from the study's scene and collector.
@@ -434,122 +387,4 @@ fn trajectory(study: &StudyFile, setup: &Setup, rho: f64, phi: f64, seed: u64) -
         let angle = (fate == Fate::Captured).then(|| (-d.normalize().dot(&e)).clamp(-1.0, 1.0).acos().to_degrees());
         return Ok(Release { tube_radius: rho, fate, time: t, angle });
     }
-}
-
-/// Writes `efficiency.json`, `captures.csv` (polar angle from the front stagnation point, time) and, for a
-/// Monte Carlo release, `deposition.png`: the deposition flux against the polar angle.
-pub fn write(result: &Filtration, out: &Path) -> Result<(), String> {
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let json = serde_json::to_string_pretty(result).map_err(|e| e.to_string())?;
-    crate::io::write_text(&out.join("efficiency.json"), &json).map_err(|e| e.to_string())?;
-    let mut csv = String::from("tube_radius,angle_deg,time\n");
-    for r in result.releases.iter().filter(|r| r.fate == Fate::Captured) {
-        csv.push_str(&format!("{:e},{:.4},{:e}\n", r.tube_radius, r.angle.unwrap_or(f64::NAN), r.time));
-    }
-    crate::io::write_text(&out.join("captures.csv"), &csv).map_err(|e| e.to_string())?;
-    if result.diffusivity > 0.0 {
-        deposition_map(result, &out.join("deposition.png"))?;
-    }
-    Ok(())
-}
-
-/// The local deposition flux `j(theta) / (U C_0)` in 10-degree bands of the collector (captures per band over
-/// the band's area, scaled by the released flux `U C_0 pi R_rel^2`), beside the Levich boundary layer's
-/// `D^(2/3) (beta U)^(1/3) sin(theta) / (Gamma(4/3) 9^(1/3) a_c^(2/3) J(theta)^(1/3) U)`, `beta = 3 A_s / 2`,
-/// `J = (theta - sin(theta) cos(theta)) / 2` (point colloids, diffusion alone; docs/studies.md).
-fn deposition_map(r: &Filtration, path: &Path) -> Result<(), String> {
-    use crate::plot::{Axes, Series, Style};
-    let (bands, ac) = (18, r.collector_radius);
-    let mut counts = vec![0usize; bands];
-    for a in r.releases.iter().filter_map(|x| x.angle) {
-        counts[((a / 180.0 * bands as f64) as usize).min(bands - 1)] += 1;
-    }
-    let width = std::f64::consts::PI / bands as f64;
-    let scale = r.release_radius.powi(2) / (2.0 * ac * ac * r.released as f64);
-    let band = |k: usize| ((k as f64 * width).cos() - ((k + 1) as f64 * width).cos(), (k as f64 + 0.5) * width);
-    let measured: Vec<(f64, f64)> =
-        (0..bands).map(|k| (band(k).1.to_degrees(), counts[k] as f64 * scale / band(k).0)).collect();
-    let n = r.released as f64;
-    let bars = (0..bands)
-        .map(|k| {
-            let (lo, hi) = wilson(counts[k], r.released);
-            (lo * n * scale / band(k).0, hi * n * scale / band(k).0)
-        })
-        .collect();
-    let beta = 1.5 * r.a_s;
-    let levich: Vec<(f64, f64)> = (1..=90)
-        .map(|k| {
-            let t = k as f64 * std::f64::consts::PI / 90.0 - 1e-3;
-            let j = 0.5 * (t - t.sin() * t.cos());
-            let q = r.diffusivity.powf(2.0 / 3.0) * (beta * r.speed).cbrt() * t.sin()
-                / (GAMMA_4_3 * 9f64.cbrt() * ac.powf(2.0 / 3.0) * j.cbrt() * r.speed);
-            (t.to_degrees(), q)
-        })
-        .collect();
-    let axes = Axes {
-        title: format!("Deposition on the collector: {} of {} colloids", r.captured, r.released),
-        x_label: "polar angle from the front stagnation point (degrees)".into(),
-        y_label: "deposition flux / (U C0)".into(),
-        log_x: false,
-        log_y: false,
-    };
-    let series = [
-        Series::new("dhd (10-degree bands, 95 % interval)", measured, Style::Points).with_y_intervals(bars),
-        Series::new("Levich boundary layer (point colloids, diffusion alone)", levich, Style::Dashed),
-    ];
-    crate::plot::xy_chart(path, &axes, &series)
-}
-
-/// Runs the study at each value of the swept key (`--sweep`, in parallel, each point as it would run alone),
-/// writing each point's outputs to `out/K/`, `out/sweep.csv` (the swept value, the colloid's diameter, `eta_0`
-/// with its interval, the cell basis, the counts, the Levich limit and the correlations) and `out/sweep.png`:
-/// `eta_0` against the swept value with the correlations beside it.
-pub fn sweep(
-    path: &Path,
-    sets: &[String],
-    key: &str,
-    values: &[String],
-    out: &Path,
-) -> Result<Vec<Filtration>, String> {
-    let (numbers, results) = super::sweep_points(path, sets, key, values, out, |s| run(s, false), write)?;
-    let names: Vec<String> = results[0].correlations.iter().map(|c| c.0.clone()).collect();
-    let mut csv = format!(
-        "{key},particle_diameter,efficiency,ci_low,ci_high,efficiency_cell,released,captured,levich{}\n",
-        names.iter().map(|n| format!(",{n}")).collect::<String>()
-    );
-    let optional = |x: Option<f64>| x.map_or(String::new(), |x| format!("{x:e}"));
-    for (x, r) in numbers.iter().zip(&results) {
-        csv.push_str(&format!(
-            "{x:e},{:e},{:e},{:e},{:e},{},{},{},{}{}\n",
-            2.0 * r.particle_radius,
-            r.efficiency,
-            r.ci_low,
-            r.ci_high,
-            optional(r.efficiency_cell),
-            r.released,
-            r.captured,
-            optional(r.levich),
-            r.correlations.iter().map(|c| format!(",{:e}", c.1)).collect::<String>()
-        ));
-    }
-    crate::io::write_text(&out.join("sweep.csv"), &csv).map_err(|e| e.to_string())?;
-    use crate::plot::{Axes, Series, Style};
-    let measured: Vec<(f64, f64)> = numbers.iter().zip(&results).map(|(&x, r)| (x, r.efficiency)).collect();
-    let bars = results.iter().map(|r| (r.ci_low, r.ci_high)).collect();
-    let mut series =
-        vec![Series::new("dhd study filtration (95 % interval)", measured, Style::Points).with_y_intervals(bars)];
-    for (k, name) in names.iter().enumerate() {
-        let curve = numbers.iter().zip(&results).filter_map(|(&x, r)| r.correlations.get(k).map(|c| (x, c.1)));
-        series.push(Series::new(name.clone(), curve.collect(), Style::Line));
-    }
-    let all_positive = results.iter().all(|r| r.ci_low > 0.0 && r.correlations.iter().all(|c| c.1 > 0.0));
-    let axes = Axes {
-        title: "Single-collector contact efficiency (collector-area basis)".into(),
-        x_label: key.to_string(),
-        y_label: "eta_0".into(),
-        log_x: super::log_axis(&numbers),
-        log_y: all_positive,
-    };
-    crate::plot::xy_chart(&out.join("sweep.png"), &axes, &series)?;
-    Ok(results)
 }
