@@ -66,7 +66,7 @@ fn interception_and_gravity(rep: &mut Report, effort: Effort) {
 /// and the discretisation's, both lowering the count: Euler's drift off the curved streamlines (40 U dt / a_c,
 /// the coefficient measured on the interception limit) and the crossings of the capture surface missed
 /// within a step (0.58 sigma / delta, sigma = sqrt(2 D dt), delta the boundary layer's thickness at the
-/// equator, `Gamma(4/3) (9 D J(pi/2) a_c^2 / (beta U))^(1/3)`).
+/// equator, `levich::thickness`).
 fn levich(rep: &mut Report, effort: Effort, out: Option<&Path>) {
     let runs: &[(f64, f64, usize)] = match effort {
         Effort::Quick => &[(1e4, 7e-5, 3000)],
@@ -82,8 +82,7 @@ fn levich(rep: &mut Report, effort: Effort, out: Option<&Path>) {
         let want = r.levich.expect("Brownian");
         let p = r.captured as f64 / n as f64;
         let se = r.efficiency * ((1.0 - p) / (n as f64 * p)).sqrt();
-        let beta = 1.5 * r.a_s;
-        let delta = 0.893 * (9.0 * d * std::f64::consts::FRAC_PI_4 * ac * ac / (beta * u)).cbrt();
+        let delta = crate::study::filtration::levich::thickness(std::f64::consts::FRAC_PI_2, r.a_s, u, ac, d);
         let discretisation = 40.0 * u * dt / ac + 0.58 * (2.0 * d * dt).sqrt() / delta;
         let tolerance = 3.0 * se / want + pe.powf(-1.0 / 3.0) + discretisation;
         rep.checks.push(Check::new(

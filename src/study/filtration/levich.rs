@@ -23,6 +23,12 @@ pub fn local_flux(theta: f64, a_s: f64, speed: f64, collector_radius: f64, diffu
         / (GAMMA_4_3 * 9f64.cbrt() * collector_radius.powf(2.0 / 3.0) * j.cbrt() * speed)
 }
 
+/// The layer's thickness at `theta`: the gap over which the far concentration would fall at the wall's
+/// gradient, `D C_0 / j(theta)`.
+pub fn thickness(theta: f64, a_s: f64, speed: f64, collector_radius: f64, diffusivity: f64) -> f64 {
+    diffusivity / (speed * local_flux(theta, a_s, speed, collector_radius, diffusivity))
+}
+
 #[cfg(test)]
 mod tests {
     /// The local flux integrates over the collector to the total: `2 int_0^pi j sin(theta) dtheta = eta`.
