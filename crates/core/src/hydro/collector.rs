@@ -181,7 +181,8 @@ impl OneBodyCorrection for CollectorHydro {
             Some(s) => q6 * exact_resistance(&s, a, mu) * q6.transpose(),
             None => {
                 let m = rpy_pair_mobility(a, ac, &(n * r), mu);
-                let rpy = m.try_inverse().expect("the RPY pair mobility is positive definite");
+                // positive definite for every separation: only a NaN position fails, which the step reports
+                let rpy = m.try_inverse()?;
                 rpy.fixed_view::<6, 6>(0, 0).into_owned()
             }
         };
