@@ -91,6 +91,17 @@ pub fn geodesic(k: usize) -> Vec<Vector3<f64>> {
     v
 }
 
+/// The blob radius that tiles a unit shell of `directions`: half the mean distance between neighbouring blobs.
+pub fn tiling_radius(directions: &[Vector3<f64>]) -> f64 {
+    let nearest = |i: usize| {
+        (0..directions.len())
+            .filter(|&j| j != i)
+            .map(|j| (directions[i] - directions[j]).norm())
+            .fold(f64::MAX, f64::min)
+    };
+    0.5 * (0..directions.len()).map(nearest).sum::<f64>() / directions.len() as f64
+}
+
 /// Buffers of one resistance evaluation, grown on first use and kept.
 struct Work {
     /// The blob mobility (`3 B x 3 B`, lower triangle), then its Cholesky factor.
@@ -137,18 +148,12 @@ impl Multiblob {
     /// (so that blobs tile the shell), scaled so that an isolated sphere has exactly its Stokes drag.
     pub fn new(shell: Shell) -> Multiblob {
         let directions = geodesic(shell.subdivisions());
-        let nearest = |i: usize| {
-            (0..directions.len())
-                .filter(|&j| j != i)
-                .map(|j| (directions[i] - directions[j]).norm())
-                .fold(f64::MAX, f64::min)
-        };
-        let spacing = (0..directions.len()).map(nearest).sum::<f64>() / directions.len() as f64;
+        let blob_radius = tiling_radius(&directions);
         let mut m = Multiblob {
             shell,
             directions,
             shell_radius: 1.0,
-            blob_radius: 0.5 * spacing,
+            blob_radius,
             work: Default::default(),
             pair_work: Default::default(),
         };

@@ -146,7 +146,7 @@ pub fn image_blocks(ai: f64, aj: f64, xi: &Vector3<f64>, xj: &Vector3<f64>, mu: 
 
 /// Image part of `(1 + a^2/6 lap_x)(1 + b^2/6 lap_y) G(x, y)` times `8 pi mu`: target radius `a` at `x`,
 /// source radius `b` at `y`.
-fn translation(a: f64, b: f64, x: &Vector3<f64>, y: &Vector3<f64>) -> Matrix3<f64> {
+pub(crate) fn translation(a: f64, b: f64, x: &Vector3<f64>, y: &Vector3<f64>) -> Matrix3<f64> {
     let (x3, y3) = (x.z, y.z);
     let r = Vector3::new(x.x - y.x, x.y - y.y, x3 + y3);
     let r2 = r.norm_squared();

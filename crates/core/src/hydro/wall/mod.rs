@@ -4,5 +4,8 @@
 
 pub mod blake;
 pub mod near;
+pub mod shear;
+mod shear_table;
+pub mod shell;
 pub mod sphere_plane;
 pub mod table;
