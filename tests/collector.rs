@@ -109,3 +109,39 @@ fn an_unknown_collector_material_is_an_error() {
     let e = Scene::parse(&text, "collector", &[]).expect_err("an error").to_string();
     assert!(e.contains("flow.collector_material") && e.contains("glass"), "{e}");
 }
+
+/// A free particle a thousandth of the collector's size near its equator in Stokes flow past it: the flow is
+/// a shear along the surface there, and the particle lags the flow at its centre as a sphere in a shear along
+/// a plane wall does (Goldman, Cox & Brenner 1967b: `V = R^-1 (F_held, T_held)` from their table and the
+/// exact sphere-plane resistance), to the table's 4e-3 and the curvature's `O(a / a_c)` (3e-3 at 1000).
+/// Without the strain coupling it would move with the flow at its centre (ratio 1).
+#[test]
+fn a_particle_near_the_collector_lags_the_flow_as_near_a_wall() {
+    use dhd::hydro::wall::near::exact_resistance;
+    let (ac, u0) = (1e3 * A, 1e-3);
+    // Goldman, Cox & Brenner (1967b): h/a, F*, T*
+    for (ha, f_star, t_star) in [(1.0453, 1.6682, 0.94769), (1.1276, 1.6160, 0.95374), (1.5431, 1.4391, 0.97419)] {
+        let x = Vector3::new(ac + A * ha, 0.0, 0.0);
+        let tau = 2.0 * 1000.0 * A * A / (9.0 * MU);
+        let text = format!(
+            "[fluid]\nviscosity = {MU:e}\n[hydrodynamics]\nmodel = \"rpy+lubrication\"\nroughness = 1e-6\n\
+             [integrator]\nscheme = \"drag-implicit\"\ndt = {:e}\nsteps = 1\n\
+             [flow]\nkind = \"sphere\"\nradius = {ac:e}\nvelocity = [0, 0, {:e}]\n\
+             [[particles]]\nposition = [{:e}, 0, 0]\nradius = {A:e}\ndensity = 1000\n",
+            1e10 * tau,
+            -u0,
+            x.x
+        );
+        let mut sim = Scene::parse(&text, "collector shear", &[]).expect("scene").simulation();
+        sim.step().expect("step");
+        let got = sim.system.state.velocity[2];
+        // Stokes flow past a sphere at its equator: u = B(r) U, B = 1 - 3/(4 r) - 1/(4 r^3)
+        let r = x.x / ac;
+        let flow = -u0 * (1.0 - 0.75 / r - 0.25 / r.powi(3));
+        let s = exact_resistance(&exact(ha - 1.0), 1.0, 1.0);
+        let held = Vector6::new(6.0 * PI * ha * f_star, 0.0, 0.0, 0.0, 4.0 * PI * t_star, 0.0);
+        let lag = (s.try_inverse().expect("positive definite") * held)[0] / ha;
+        assert!((got / flow - lag).abs() < 7e-3, "h = {ha} a: V / u_inf = {} vs the wall's {lag}", got / flow);
+        assert!(lag < 0.95, "the check discriminates: {lag}");
+    }
+}

@@ -66,6 +66,100 @@ fn with_rpy_a_sphere_has_the_rotne_prager_blake_mobility() {
     }
 }
 
+/// Goldman, Cox & Brenner (1967b), Table 1 (contact: O'Neill 1968): `h/a`, `F*`, `T*` of a sphere held in the
+/// shear `u = gamma z e_x` (force by `6 pi mu a h gamma`, torque by `4 pi mu a^3 gamma`).
+const GCB: [(f64, f64, f64); 6] = [
+    (3.7622, 1.1671, 0.99711),
+    (1.5431, 1.4391, 0.97419),
+    (1.1276, 1.6160, 0.95374),
+    (1.0453, 1.6682, 0.94769),
+    (1.005004, 1.6969, 0.94442),
+    (1.003202, 1.6982, 0.94427),
+];
+
+/// Velocity and spin of a free sphere (no force, no torque, no gravity) at height `h` above a floor in the shear
+/// `u = rate z e_x`, after one drag-implicit step from rest with `dt = 1e10 tau`.
+fn in_shear(model: &str, h: f64, rate: f64) -> Vector6<f64> {
+    let tau = 2.0 * 1000.0 * A * A / (9.0 * MU);
+    let text = format!(
+        "[fluid]\nviscosity = {MU:e}\n[hydrodynamics]\nmodel = \"{model}\"\nroughness = 1e-6\n\
+         [flow]\nkind = \"shear\"\nrate = {rate}\nvelocity_direction = [1, 0, 0]\ngradient_direction = [0, 0, 1]\n\
+         [integrator]\nscheme = \"drag-implicit\"\ndt = {:e}\nsteps = 1\n\
+         [[walls]]\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\nhydrodynamic = true\n\
+         [[particles]]\nposition = [0, 0, {h:e}]\nradius = {A:e}\ndensity = 1000\n",
+        1e10 * tau
+    );
+    let mut sim = Scene::parse(&text, "wall shear", &[]).expect("scene").simulation();
+    sim.step().expect("step");
+    Vector6::from_column_slice(&sim.system.state.velocity[0..6])
+}
+
+/// A free sphere in a shear along a wall lags the flow at its centre and spins slower than the flow's
+/// rotation (Goldman, Cox & Brenner 1967b): with `rpy+lubrication` its motion is the exact resistance's
+/// answer to their held force and torque, `V = R^-1 (F_held, T_held)`, to the program's table of `F*` and
+/// `T*` (its stated accuracy, 1e-3 and 3.5e-3, carried through `R^-1`: below 4e-3 of `gamma h` and
+/// `gamma / 2`). With `rpy` alone (no near field) it moves with the flow at its centre.
+#[test]
+fn a_free_sphere_in_wall_shear_moves_as_goldman_cox_and_brenner_say() {
+    let rate = 100.0;
+    for (ha, f_star, t_star) in GCB {
+        let h = ha * A;
+        let got = in_shear("rpy+lubrication", h, rate);
+        let r: Matrix6<f64> = exact_resistance(&exact(ha - 1.0), A, MU);
+        let held = Vector6::new(
+            6.0 * PI * MU * A * h * rate * f_star,
+            0.0,
+            0.0,
+            0.0,
+            4.0 * PI * MU * A.powi(3) * rate * t_star,
+            0.0,
+        );
+        let want = r.try_inverse().expect("positive definite") * held;
+        let (u, w) = (rate * h, rate / 2.0);
+        assert!((got[0] - want[0]).abs() < 4e-3 * u, "h = {ha} a: U = {:e} vs {:e}", got[0], want[0]);
+        assert!((got[4] - want[4]).abs() < 4e-3 * w, "h = {ha} a: W = {:e} vs {:e}", got[4], want[4]);
+        assert!(got[0] < u && got[4] < w, "h = {ha} a: it lags");
+        for (k, scale) in [(1, u), (2, u), (3, w), (5, w)] {
+            assert!(got[k].abs() < 1e-9 * scale, "h = {ha} a: component {k} = {:e}", got[k]);
+        }
+        let rpy = in_shear("rpy", h, rate);
+        assert!((rpy[0] - u).abs() < 1e-9 * u && (rpy[4] - w).abs() < 1e-9 * w, "rpy at h = {ha} a: {rpy}");
+    }
+}
+
+/// The flow must vanish on a hydrodynamic wall: a shear whose zero plane it is.
+#[test]
+fn a_shear_must_vanish_on_the_wall() {
+    let text = "[fluid]\nviscosity = 1e-3\n[hydrodynamics]\nmodel = \"rpy\"\n\
+                [flow]\nkind = \"shear\"\nrate = 1\nvelocity_direction = [1, 0, 0]\ngradient_direction = [0, 0, 1]\n\
+                [integrator]\ndt = 1e-6\nsteps = 1\n\
+                [[walls]]\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\nhydrodynamic = true\n\
+                [[particles]]\nposition = [0, 0, 2e-6]\nradius = 1e-6\ndensity = 1000\n";
+    assert!(Scene::parse(text, "ok.toml", &[]).is_ok());
+    for bad in [
+        text.replace("gradient_direction = [0, 0, 1]", "gradient_direction = [0, 1, 0]"),
+        text.replace("gradient_direction = [0, 0, 1]\n", "gradient_direction = [0, 0, 1]\norigin = [0, 0, 1e-6]\n"),
+    ] {
+        let e = Scene::parse(&bad, "bad.toml", &[]).expect_err("must fail").to_string();
+        assert!(e.contains("flow.origin") && e.contains("walls.0"), "{e}");
+        assert_eq!(e.lines().count(), 1, "{e}");
+    }
+    // nor does a uniform flow, in either form
+    let shear = "kind = \"shear\"\nrate = 1\nvelocity_direction = [1, 0, 0]\ngradient_direction = [0, 0, 1]\n";
+    for (bad, key) in [
+        (text.replace(shear, "kind = \"uniform\"\nvelocity = [1e-6, 0, 0]\n"), "flow.velocity"),
+        (
+            text.replace(&format!("[flow]\n{shear}"), "")
+                .replace("viscosity = 1e-3\n", "viscosity = 1e-3\nvelocity = [1e-6, 0, 0]\n"),
+            "fluid.velocity",
+        ),
+    ] {
+        let e = Scene::parse(&bad, "bad.toml", &[]).expect_err("must fail").to_string();
+        assert!(e.contains(key) && e.contains("walls.0"), "{e}");
+        assert_eq!(e.lines().count(), 1, "{e}");
+    }
+}
+
 /// A wall needs a material or `hydrodynamic = true`, and only `rpy` and `rpy+lubrication` see walls.
 #[test]
 fn wall_errors_name_the_key() {

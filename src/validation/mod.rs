@@ -22,6 +22,7 @@ mod schemes;
 mod shear;
 mod viscosity;
 mod wall_brownian;
+mod wall_shear;
 mod walls;
 
 pub use crate::problems::scene;
@@ -108,7 +109,7 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 27] = [
+pub const CASES: [(&str, &str, CaseFn); 28] = [
     (
         "stokes_drag",
         "terminal velocity, angular velocity and settling of one sphere; discrete relaxation",
@@ -211,6 +212,11 @@ pub const CASES: [(&str, &str, CaseFn); 27] = [
         "wall_approach",
         "a sphere settling onto a wall: time to each gap against Brenner's resistance integrated; rpy alone too soon",
         walls::wall_approach,
+    ),
+    (
+        "wall_shear",
+        "flows meeting a no-slip surface: the held sphere against Goldman, Cox & Brenner, a free one's lag, the collector's shear and stagnation",
+        wall_shear::wall_shear,
     ),
     (
         "wall_diffusion",

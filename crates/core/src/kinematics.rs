@@ -77,6 +77,11 @@ impl Kinematics {
     }
 
     /// Number of generalised velocities.
+    /// Number of spheres.
+    pub fn spheres(&self) -> usize {
+        self.role.len()
+    }
+
     pub fn dofs(&self) -> usize {
         self.dofs
     }

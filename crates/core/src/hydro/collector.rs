@@ -24,7 +24,9 @@ use super::twobody::functions::singular;
 use super::twobody::table::XI_MAX;
 use super::wall::blake::frame;
 use super::wall::near::{exact_resistance, far_resistance};
+use super::wall::shear;
 use super::wall::sphere_plane::WallScalars;
+use crate::flow::Flow;
 use crate::geometry::Ball;
 use nalgebra::{Matrix6, Vector3};
 use std::f64::consts::PI;
@@ -198,6 +200,25 @@ impl OneBodyCorrection for CollectorHydro {
                 }
         });
         Some(std::array::from_fn(|k| std::array::from_fn(|l| d[(k, l)])))
+    }
+
+    fn couples_flow(&self) -> bool {
+        self.exact
+    }
+
+    /// The curved wall's held-sphere loads (docs/physics.md §10.5): above the switch ratio the particle sees
+    /// the collector's surface as a wall the flow meets with no slip, and feels the plane's `super::wall::shear`
+    /// loads beyond what its `R_11` gives, to `O(1/lambda)`. At comparable sizes the flow about the collector is
+    /// not a shear on the particle's scale, and nothing is added.
+    fn flow_force(&self, _i: usize, a: f64, x: &Vector3<f64>, mu: f64, flow: &dyn Flow) -> Option<[f64; 6]> {
+        let lambda = self.ball.radius / a;
+        if !self.exact || lambda <= SWITCH_RATIO {
+            return None;
+        }
+        let delta = (self.ball.height(x) / a - 1.0).max(self.roughness);
+        let s = self.scalars(lambda, delta)?;
+        let q = frame(&self.ball.normal(x));
+        shear::surface_flow_force(&q, flow, x, delta, a, mu, &exact_resistance(&s, a, mu))
     }
 }
 

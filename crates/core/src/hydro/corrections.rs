@@ -2,6 +2,7 @@
 //! exact two-sphere near field), one-body corrections (a sphere near a wall) and excluded pairs (members of
 //! one rigid body), and how they are added into the lower triangle of `R`.
 
+use crate::flow::Flow;
 use crate::geometry::CellList;
 use crate::system::System;
 use faer::Mat;
@@ -54,6 +55,17 @@ pub trait OneBodyCorrection: Send + Sync {
     /// The 6x6 correction of sphere `i` (radius `a`, centre `x`), rows and columns `(F, T)`; `None` where
     /// it is negligible.
     fn correction(&self, i: usize, a: f64, x: &Vector3<f64>, mu: f64) -> Option<[[f64; 6]; 6]>;
+    /// Whether [`flow_force`](Self::flow_force) can be nonzero (the hydrodynamics then evaluates it at every
+    /// update).
+    fn couples_flow(&self) -> bool {
+        false
+    }
+    /// The force and torque (6, on the sphere) that the ambient `flow` exerts on sphere `i` beyond what the
+    /// resistance gives for the flow's motion at its centre (a surface's near field: the wall's
+    /// `R_FE : E_inf`, docs/physics.md §10.2); `None` where it is negligible.
+    fn flow_force(&self, _i: usize, _a: f64, _x: &Vector3<f64>, _mu: f64, _flow: &dyn Flow) -> Option<[f64; 6]> {
+        None
+    }
 }
 
 /// What the hydrodynamics adds to `R = M_inf^-1` (§3): pair terms, one-body terms, and the pairs that get
@@ -70,6 +82,10 @@ pub struct Corrections {
 impl Corrections {
     pub fn is_empty(&self) -> bool {
         self.pairs.is_empty() && self.one_body.is_empty()
+    }
+    /// Whether any one-body term couples the ambient flow to force (a wall's or a collector's near field).
+    pub fn couple_flow(&self) -> bool {
+        self.one_body.iter().any(|c| c.couples_flow())
     }
     pub(super) fn excludes(&self, i: usize, j: usize) -> bool {
         !self.excluded.is_empty() && self.excluded.binary_search(&(i.min(j), i.max(j))).is_ok()
@@ -138,8 +154,8 @@ fn pair_corrections<C: std::ops::Deref<Target = dyn PairCorrection>>(
     }
 }
 
-/// `R_FE e` of the far field and the pair corrections into `force` (6N), with the ambient strains of the
-/// system's flow at the spheres written into `strain` (5N); zero where the flow does not strain.
+/// `R_FE e` of the far field and the pair corrections and the one-body flow forces into `force` (6N), with the
+/// ambient strains of the system's flow at the spheres written into `strain` (5N).
 pub(super) fn strain_force(
     c: &Corrections,
     far: Option<&super::Far>,
@@ -150,6 +166,14 @@ pub(super) fn strain_force(
 ) {
     force.fill(0.0);
     let x = &system.state.positions;
+    let mu = system.fluid.viscosity;
+    for one in c.one_body.iter().filter(|c| c.couples_flow()) {
+        for (i, (p, xi)) in system.particles.iter().zip(x).enumerate() {
+            if let Some(f) = one.flow_force(i, p.radius, xi, mu, &*system.flow) {
+                force[6 * i..6 * i + 6].iter_mut().zip(f).for_each(|(o, v)| *o += v);
+            }
+        }
+    }
     for (i, xi) in x.iter().enumerate() {
         strain[5 * i..5 * i + 5].copy_from_slice(&super::stresslet::to_vector(&system.flow.strain_rate(xi)));
     }

@@ -167,9 +167,9 @@ struct DenseBuffers {
     shifted_dt: Option<f64>,
     /// A 6N vector of scratch.
     vec: Vec<f64>,
-    /// `stokesian` in a straining flow: the ambient strains at the spheres (5N) and the force they exert
-    /// through the hydrodynamics (6N, `R_FE e`), for the configuration of the last update; empty for the
-    /// force-torque-level models.
+    /// `stokesian`, or a wall or collector near field: the ambient strains at the spheres (5N) and the force
+    /// they exert through the hydrodynamics (6N, `R_FE e`), for the configuration of the last update; empty
+    /// where nothing couples strain to force.
     strain: Vec<f64>,
     strain_force: Vec<f64>,
     /// Radii of the particles (refilled at each update).
@@ -271,6 +271,7 @@ impl Hydrodynamics {
         let kinematics = system.kinematics.clone();
         let (n, n_spheres) = (kinematics.dofs(), 6 * system.len());
         let select = !kinematics.is_identity();
+        let strains = model == Model::Stokesian || corrections.couple_flow();
         // with fixed spheres R is formed, projected and factored (the flow the free spheres see needs it)
         let brownian = brownian || select;
         let storage = match model {
@@ -293,8 +294,8 @@ impl Hydrodynamics {
                     shifted: Mat::zeros(n, n),
                     shifted_dt: None,
                     vec: vec![0.0; n],
-                    strain: if model == Model::Stokesian { vec![0.0; 5 * n_spheres / 6] } else { Vec::new() },
-                    strain_force: if model == Model::Stokesian { vec![0.0; n_spheres] } else { Vec::new() },
+                    strain: if strains { vec![0.0; 5 * n_spheres / 6] } else { Vec::new() },
+                    strain_force: if strains { vec![0.0; n_spheres] } else { Vec::new() },
                     radii: Vec::with_capacity(n_spheres / 6),
                     cells: crate::geometry::CellList::new(),
                     stack: dense::scratch(n_spheres),
@@ -529,6 +530,11 @@ impl Hydrodynamics {
 
     /// Registers a one-body correction (a wall); applies from the next [`update`](Self::update).
     pub fn add_one_body(&mut self, c: Arc<dyn OneBodyCorrection>) {
+        if let (Storage::Dense(b), true) = (&mut self.storage, c.couples_flow()) {
+            let n = self.kinematics.spheres();
+            b.strain.resize(5 * n, 0.0);
+            b.strain_force.resize(6 * n, 0.0);
+        }
         self.corrections.one_body.push(c);
         self.resistance_needed();
     }
@@ -636,9 +642,10 @@ impl Hydrodynamics {
     }
 
     /// Adds to the forces on the degrees of freedom `qp` the force the ambient flow's rate of strain exerts
-    /// through the hydrodynamics (`R_FE e_inf`, `stokesian` only: docs/physics.md §2.3), for the configuration of
-    /// the last [`update`](Self::update). An isolated sphere feels none; between spheres it is what makes a
-    /// shear flow act on pairs.
+    /// through the hydrodynamics (`R_FE e_inf`: `stokesian`'s, docs/physics.md §2.3, and a wall's or a
+    /// collector's, §10.2), for the configuration of the last [`update`](Self::update). An isolated sphere in
+    /// bulk feels none; between spheres it is what makes a shear flow act on pairs, near a wall what makes a
+    /// free sphere lag the shear.
     pub fn add_strain_force(&mut self, qp: &mut [f64]) {
         let Storage::Dense(b) = &mut self.storage else { return };
         if b.strain.is_empty() {
@@ -650,7 +657,7 @@ impl Hydrodynamics {
 
     /// Whether the model carries stresslets ([`stresslets`](Self::stresslets)): `stokesian`.
     pub fn has_stresslets(&self) -> bool {
-        matches!(&self.storage, Storage::Dense(b) if !b.strain.is_empty())
+        self.model == Model::Stokesian && matches!(&self.storage, Storage::Dense(_))
     }
 
     /// The particles' stresslets (5N, the orthonormal basis of [`stresslet`], N m; an isolated rigid sphere in
@@ -675,7 +682,7 @@ impl Hydrodynamics {
     /// [`stresslets`](Self::stresslets) but with the motion given.
     pub fn stresslets_at(&mut self, system: &System, v: &[f64], e: &[f64], out: &mut [f64]) -> bool {
         let Storage::Dense(b) = &mut self.storage else { return false };
-        if b.strain.is_empty() {
+        if self.model != Model::Stokesian {
             return false;
         }
         corrections::stresslets(&self.corrections, self.far_field.as_ref(), &mut b.cells, v, e, out, system)

@@ -125,6 +125,7 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     let materials = read_materials(root)?;
     let bodies = read_bodies(root, &particles, aggregate_bodies, flow.is_some())?;
     let walls = read_walls(root, hydrodynamics.model)?;
+    flow_meets_walls(root, &fluid, flow.as_ref(), &walls)?;
     let forces = read_forces(root)?;
     let double_layer = read_double_layer(root, &fluid, &materials, &particles)?;
     let van_der_waals = read_van_der_waals(root, &particles)?;
@@ -605,6 +606,62 @@ fn read_walls(root: &Tab, model: Model) -> Result<Vec<WallSpec>, SceneError> {
         out.push(WallSpec { point, normal: n.map(|c| c / len), material, hydrodynamic });
     }
     Ok(out)
+}
+
+/// A hydrodynamic wall is a no-slip plane at rest, so the flow must vanish on it (docs/physics.md §10.4): a
+/// simple shear whose zero plane it is. A uniform flow or a collector's flow does not vanish on any plane,
+/// and a simple shear on one plane only (a channel in shear would need a moving wall).
+fn flow_meets_walls(
+    root: &Tab,
+    fluid: &FluidSpec,
+    flow: Option<&FlowSpec>,
+    walls: &[WallSpec],
+) -> Result<(), SceneError> {
+    let Some((k, w)) = walls.iter().enumerate().find(|(_, w)| w.hydrodynamic) else { return Ok(()) };
+    if fluid.velocity != [0.0; 3] {
+        let Some(f) = root.table("fluid")? else { return Ok(()) };
+        return Err(f.error(
+            "velocity",
+            format!(
+                "a uniform flow does not vanish on the hydrodynamic wall walls.{k} (a no-slip plane at rest); use                  [flow] kind = \"shear\" with the wall as its zero plane, or drive the particles by a force"
+            ),
+        ));
+    }
+    let Some(spec) = flow else { return Ok(()) };
+    let Some(f) = root.table("flow")? else { return Ok(()) };
+    let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    match spec {
+        FlowSpec::Uniform { velocity } if *velocity != [0.0; 3] => Err(f.error(
+            "velocity",
+            format!(
+                "a uniform flow does not vanish on the hydrodynamic wall walls.{k} (a no-slip plane at rest); use                  kind = \"shear\" with the wall as its zero plane, or drive the particles by a force"
+            ),
+        )),
+        FlowSpec::Shear { gradient_direction: g, origin, .. } => {
+            for (k, w) in walls.iter().enumerate().filter(|(_, w)| w.hydrodynamic) {
+                let offset = [origin[0] - w.point[0], origin[1] - w.point[1], origin[2] - w.point[2]];
+                let scale = dot(origin, origin).sqrt().max(dot(&w.point, &w.point).sqrt()).max(1e-6);
+                let parallel = (dot(g, &w.normal).abs() - 1.0).abs() < 1e-9;
+                if !parallel || dot(&offset, &w.normal).abs() > 1e-9 * scale {
+                    return Err(f.error(
+                        "origin",
+                        format!(
+                            "the shear must vanish on the hydrodynamic wall walls.{k} (a no-slip plane at rest):                              set gradient_direction = {:?} (its normal) and origin on it, e.g. origin = {:?}; a                              simple shear vanishes on one plane only",
+                            w.normal, w.point
+                        ),
+                    ));
+                }
+            }
+            Ok(())
+        }
+        FlowSpec::Happel { .. } | FlowSpec::Sphere { .. } => Err(f.error(
+            "kind",
+            format!(
+                "a collector's flow does not vanish on the hydrodynamic wall walls.{k}; remove hydrodynamic = true                  from the wall (a contact wall is fine) or the collector"
+            ),
+        )),
+        _ => Ok(()),
+    }
 }
 
 fn read_quaternion(p: &Tab) -> Result<[f64; 4], SceneError> {

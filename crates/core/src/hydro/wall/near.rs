@@ -7,8 +7,10 @@
 use super::super::corrections::OneBodyCorrection;
 use super::super::lubrication::LubricationParams;
 use super::blake::{blocks6, bulk_self, frame, image_blocks};
+use super::shear;
 use super::sphere_plane::WallScalars;
 use super::table::table;
+use crate::flow::Flow;
 use crate::geometry::Plane;
 use nalgebra::{Matrix3, Matrix6, Vector3};
 use std::f64::consts::PI;
@@ -70,6 +72,35 @@ impl OneBodyCorrection for WallLubrication {
             *total.get_or_insert_with(Matrix6::zeros) += g;
         }
         total.map(|m| std::array::from_fn(|k| std::array::from_fn(|l| m[(k, l)])))
+    }
+
+    fn couples_flow(&self) -> bool {
+        true
+    }
+
+    /// Each wall's held-sphere loads (`super::shear`) beyond the resistance the dynamics uses there: the exact
+    /// one within the cutoff, the far field's beyond it, so that a sphere alone above the wall feels Goldman,
+    /// Cox & Brenner's load out to the table's end (`shear::XI_MAX`).
+    fn flow_force(&self, _i: usize, a: f64, x: &Vector3<f64>, mu: f64, flow: &dyn Flow) -> Option<[f64; 6]> {
+        let mut total: Option<[f64; 6]> = None;
+        for (plane, q) in &self.walls {
+            let h = plane.height(x);
+            let xi = (h - a) / a;
+            let seen = xi.max(self.params.roughness);
+            if seen > shear::XI_MAX {
+                continue;
+            }
+            let r = if xi > self.params.cutoff {
+                far_resistance(a, h, mu)
+            } else {
+                exact_resistance(&table().at(seen), a, mu)
+            };
+            if let Some(f) = shear::surface_flow_force(q, flow, x, seen, a, mu, &r) {
+                let t = total.get_or_insert([0.0; 6]);
+                t.iter_mut().zip(f).for_each(|(t, f)| *t += f);
+            }
+        }
+        total
     }
 }
 

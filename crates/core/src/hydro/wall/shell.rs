@@ -2,7 +2,8 @@
 //! multiblob method of `hydro::multiblob` with each pair of blobs coupled through free-space RPY plus Blake's
 //! image ([`super::blake`]), as in Usabiaga et al.'s RigidMultiblobsWall. It solves what the bispherical
 //! solutions of [`super::sphere_plane`] do not cover: the sphere held in a shear flow along the wall (Goldman,
-//! Cox & Brenner 1967b), from which [`super::shear`] is tabulated.
+//! Cox & Brenner 1967b) and in the stagnation flow towards it (Goren & O'Neill 1971), from which
+//! [`super::shear`] is tabulated.
 //!
 //! Properties: the prescribed blob velocities give the blob forces through one Cholesky factorisation of the
 //! `3 n_b` blob mobility (positive definite for every height: blobs closer to the wall than their radius are
@@ -25,6 +26,19 @@ pub struct WallShell {
     radius: f64,
     /// Blob radius.
     blob: f64,
+}
+
+/// Loads on a sphere held at height `h` above the wall `z = 0`, each over its value far from the wall.
+#[derive(Clone, Copy, Debug)]
+pub struct Held {
+    /// In the shear `u = gamma z e_x`: `F_x / (6 pi mu a h gamma)` (Goldman, Cox & Brenner's `F*`).
+    pub shear_force: f64,
+    /// In the shear: `T_y / (4 pi mu a^3 gamma)` (their `T*`).
+    pub shear_torque: f64,
+    /// On the axis of the stagnation flow `u = alpha (x z, y z, -z^2)` towards the wall: `F_z` over
+    /// `6 pi mu a` times the flow at the centre, `-alpha h^2` (Goren & O'Neill 1971); far from the wall it is
+    /// 1 plus Faxen's `a^2 / (3 h^2)`.
+    pub stagnation_force: f64,
 }
 
 /// The blob mobility of a shell at one height, factorised.
@@ -90,13 +104,18 @@ impl WallShell {
         Factored { l: m, blobs, centre }
     }
 
-    /// Force and torque of the sphere held at height `h` in the shear flow `u = z e_x` along the wall, in
-    /// Goldman, Cox & Brenner's normalisation: `F_x / (6 pi mu a h gamma)` and `T_y / (4 pi mu a^3 gamma)`
-    /// (both 1 far from the wall).
-    pub fn held_in_shear(&self, h: f64) -> (f64, f64) {
-        // held: the blobs are at rest, so the disturbance cancels the shear on them
-        let (f, t) = self.factor(Some(h)).load(|p| Vector3::new(-p.z, 0.0, 0.0));
-        (f.x / (6.0 * PI * h), t.y / (4.0 * PI))
+    /// The sphere held at height `h` in the two flows along a no-slip wall that are linear in the gap near it
+    /// (`Held`, in Goldman, Cox & Brenner's and Goren & O'Neill's normalisations); one factorisation for both.
+    pub fn held(&self, h: f64) -> Held {
+        let m = self.factor(Some(h));
+        // held: the blobs are at rest, so the disturbance cancels the ambient flow on them
+        let (f, t) = m.load(|p| Vector3::new(-p.z, 0.0, 0.0));
+        let (g, _) = m.load(|p| Vector3::new(-p.x * p.z, -p.y * p.z, p.z * p.z));
+        Held {
+            shear_force: f.x / (6.0 * PI * h),
+            shear_torque: t.y / (4.0 * PI),
+            stagnation_force: g.z / (6.0 * PI * -h * h),
+        }
     }
 
     /// The isolated shell's rotational drag over the exact `8 pi mu a^3` (below 1: the shell's error).

@@ -23,9 +23,8 @@ fn write_shear_table() {
     let spin = fine.bulk_rotation();
     let value = |xi: f64| {
         let h = 1.0 + xi;
-        let (f4, t4) = fine.held_in_shear(h);
-        let (f3, _) = coarse.held_in_shear(h);
-        (2.0 * f4 - f3, t4 / spin)
+        let (f4, f3) = (fine.held(h), coarse.held(h));
+        (2.0 * f4.shear_force - f3.shear_force, f4.shear_torque / spin, f4.stagnation_force)
     };
     let nodes = 48;
     let (u0, u1) = (XI_MIN.ln(), XI_MAX.ln());
@@ -33,24 +32,25 @@ fn write_shear_table() {
     let mut rows = String::new();
     for k in 0..nodes + 4 {
         let xi = (u0 + (k as f64 - 2.0) * step).exp();
-        let (f, t) = value(xi);
-        rows += &format!("    [{f:.7}, {t:.7}], // xi = {xi:.4e}\n");
-        eprintln!("{k}: xi {xi:.4e} F* {f:.6} T* {t:.6}");
+        let (f, t, g) = value(xi);
+        rows += &format!("    [{f:.7}, {t:.7}, {g:.7}], // xi = {xi:.4e}\n");
+        eprintln!("{k}: xi {xi:.4e} F* {f:.6} T* {t:.6} G* {g:.6}");
     }
-    let (fc, tc) = value(0.0);
+    let (fc, tc, gc) = value(0.0);
     let text = format!(
-        "//! `F*` and `T*` of a sphere held in a shear flow along a wall (docs/physics.md §10.2, [`super::shear`]),\n\
+        "//! `F*`, `T*` (a sphere held in a shear along a wall) and `G*` (in the stagnation flow towards it; docs/physics.md\n\
+         //! §10.2, [`super::shear`]),\n\
          //! written by `cargo test --release -p dhd-core write_shear_table -- --ignored` from\n\
          //! [`super::shell::WallShell`]: `F*` the Richardson extrapolation of 642 and 2562 blobs, `T*` the 2562-blob\n\
-         //! value over that shell's rotational drag in bulk ({spin:.6}).\n\n\
+         //! value over that shell's rotational drag in bulk ({spin:.6}), `G*` the 2562-blob value.\n\n\
          /// Grid nodes from `xi = exp(U0)` to `exp(U1)`; `TABLE` has two more on each side.\n\
          pub const NODES: usize = {nodes};\n\
          pub const U0: f64 = {u0:?};\n\
          pub const U1: f64 = {u1:?};\n\
          /// At contact (`xi = 0`).\n\
-         pub const CONTACT: (f64, f64) = ({fc:.7}, {tc:.7});\n\
-         /// `[F*, T*]` at `xi = exp(U0 + (k - 2) (U1 - U0) / (NODES - 1))`.\n\
-         pub const TABLE: [[f64; 2]; NODES + 4] = [\n{rows}];\n"
+         pub const CONTACT: [f64; 3] = [{fc:.7}, {tc:.7}, {gc:.7}];\n\
+         /// `[F*, T*, G*]` at `xi = exp(U0 + (k - 2) (U1 - U0) / (NODES - 1))`.\n\
+         pub const TABLE: [[f64; 3]; NODES + 4] = [\n{rows}];\n"
     );
     std::fs::write(concat!(env!("CARGO_MANIFEST_DIR"), "/src/hydro/wall/shear_table.rs"), text).unwrap();
 }
@@ -58,7 +58,8 @@ fn write_shear_table() {
 #[test]
 fn table_agrees_with_goldman_cox_brenner() {
     for (h, f_want, t_want) in GCB {
-        let (f, t) = held(h - 1.0).expect("inside the table");
+        let held = held(h - 1.0).expect("inside the table");
+        let (f, t) = (held.shear_force, held.shear_torque);
         // the stated accuracy (module docs): F* 1e-3; T* 3.5e-3 below a gap of 0.1 a, 1e-3 beyond
         let t_tol = if h < 1.1 { 3.5e-3 } else { 1e-3 };
         assert!((f / f_want - 1.0).abs() < 1e-3, "F* at h = {h} a: {f} vs {f_want}");
@@ -73,17 +74,16 @@ fn table_agrees_with_goldman_cox_brenner() {
 fn interpolation_resolves_the_functions() {
     let shell = WallShell::new(1);
     let step = (U1 - U0) / (NODES - 1) as f64;
-    let table: Vec<[f64; 2]> = (0..NODES + 4)
-        .map(|k| {
-            let (f, t) = shell.held_in_shear(1.0 + (U0 + (k as f64 - 2.0) * step).exp());
-            [f, t]
-        })
-        .collect();
-    let contact = shell.held_in_shear(1.0);
+    let row = |xi: f64| {
+        let h = shell.held(1.0 + xi);
+        [h.shear_force, h.shear_torque, h.stagnation_force]
+    };
+    let table: Vec<[f64; 3]> = (0..NODES + 4).map(|k| row((U0 + (k as f64 - 2.0) * step).exp())).collect();
     for xi in [3e-5, 2.2e-4, 3.1e-3, 4.4e-2, 0.63, 2.7, 8.9] {
-        let (f, t) = interpolate(&table, contact, xi);
-        let (fd, td) = shell.held_in_shear(1.0 + xi);
-        assert!((f - fd).abs() < 1e-5 && (t - td).abs() < 1e-5, "xi {xi}: ({f}, {t}) vs ({fd}, {td})");
+        let (got, want) = (interpolate(&table, row(0.0), xi), row(xi));
+        for f in 0..3 {
+            assert!((got[f] / want[f] - 1.0).abs() < 2e-5, "xi {xi}: {got:?} vs {want:?}");
+        }
     }
 }
 
@@ -91,10 +91,11 @@ fn interpolation_resolves_the_functions() {
 fn free(xi: f64) -> (f64, f64) {
     let s = crate::hydro::wall::table::table().at(xi);
     let r = crate::hydro::wall::near::exact_resistance(&s, 1.0, 1.0);
-    let load = strain_load(xi, 1.0, 1.0, &r, &Vector3::x()).expect("inside the table");
-    let v = r.try_inverse().expect("positive definite") * load;
     let h = 1.0 + xi;
-    ((h + v[0]) / h, (0.5 + v[4]) / 0.5)
+    let ambient = Vector6::new(h, 0.0, 0.0, 0.0, 0.5, 0.0);
+    let load = strain_load(xi, 1.0, 1.0, &r, &ambient).expect("inside the table");
+    let v = ambient + r.try_inverse().expect("positive definite") * load;
+    (v[0] / h, v[4] / 0.5)
 }
 
 /// Far from the wall a free sphere lags the flow at its centre by `(5/16) (a/h)^3` (Goldman, Cox & Brenner's

@@ -19,15 +19,21 @@ fn parallel_drag_converges_to_the_exact_one() {
 
 /// Far from the wall the held sphere feels the flow at its centre with Faxen's first reflection: Goldman, Cox
 /// & Brenner's `F* = 1.0587` at `h = 10.0677 a`, to the shell's error there (below 1e-4 at 162 blobs); the
-/// torque carries the shell's low rotational drag, which [`WallShell::bulk_rotation`] measures.
+/// torque carries the shell's low rotational drag, which [`WallShell::bulk_rotation`] measures. In the
+/// stagnation flow Faxen's law with the wall's reflections of the force gives `(1 + x^2/3) X^A(h)`, `x = a / h`
+/// (Brenner's normal resistance), to the stresslet's reflection, `O(x^3)`.
 #[test]
 fn held_sphere_far_from_the_wall() {
     let s = WallShell::new(2);
-    let (f, t) = s.held_in_shear(10.0677);
+    let held = s.held(10.0677);
+    let (f, t) = (held.shear_force, held.shear_torque);
     assert!((f / 1.0587 - 1.0).abs() < 1e-4, "F* = {f}");
-    assert!(
-        (t / s.bulk_rotation() / 0.99981 - 1.0).abs() < 1e-3,
-        "T* = {t} of a shell turning at {}",
-        s.bulk_rotation()
-    );
+    let spin = s.bulk_rotation();
+    assert!((t / spin / 0.99981 - 1.0).abs() < 1e-3, "T* = {t} of a shell turning at {spin}");
+    for h in [5.0, 10.0677, 30.0] {
+        let x: f64 = 1.0 / h;
+        let g = s.held(h).stagnation_force;
+        let want = (1.0 + x * x / 3.0) * exact(h - 1.0).xa;
+        assert!((g - want).abs() < 3.0 * x.powi(3), "G* = {g} vs {want} at h = {h} a");
+    }
 }
