@@ -617,7 +617,7 @@ fn flow_meets_walls(
     flow: Option<&FlowSpec>,
     walls: &[WallSpec],
 ) -> Result<(), SceneError> {
-    let Some((k, w)) = walls.iter().enumerate().find(|(_, w)| w.hydrodynamic) else { return Ok(()) };
+    let Some((k, _)) = walls.iter().enumerate().find(|(_, w)| w.hydrodynamic) else { return Ok(()) };
     if fluid.velocity != [0.0; 3] {
         let Some(f) = root.table("fluid")? else { return Ok(()) };
         return Err(f.error(

@@ -4,6 +4,9 @@
 //! [`super::shell::WallShell`]: `F*` the Richardson extrapolation of 642 and 2562 blobs, `T*` the 2562-blob
 //! value over that shell's rotational drag in bulk (0.999412), `G*` the 2562-blob value.
 
+// ln(10) is the grid's end, not an approximation of the constant
+#![allow(clippy::approx_constant)]
+
 /// Grid nodes from `xi = exp(U0)` to `exp(U1)`; `TABLE` has two more on each side.
 pub const NODES: usize = 48;
 pub const U0: f64 = -9.210340371976182;

@@ -43,6 +43,8 @@ fn write_shear_table() {
          //! written by `cargo test --release -p dhd-core write_shear_table -- --ignored` from\n\
          //! [`super::shell::WallShell`]: `F*` the Richardson extrapolation of 642 and 2562 blobs, `T*` the 2562-blob\n\
          //! value over that shell's rotational drag in bulk ({spin:.6}), `G*` the 2562-blob value.\n\n\
+         // ln(10) is the grid's end, not an approximation of the constant\n\
+         #![allow(clippy::approx_constant)]\n\n\
          /// Grid nodes from `xi = exp(U0)` to `exp(U1)`; `TABLE` has two more on each side.\n\
          pub const NODES: usize = {nodes};\n\
          pub const U0: f64 = {u0:?};\n\
