@@ -260,3 +260,24 @@ fn check_warns_of_a_bare_wall() {
         + "[double_layer]\ndebye_length = 1e-8\n[materials.s]\nyoung = 1e9\npoisson = 0.3\nsurface_potential = -0.05\n";
     assert!(!warned(&charged));
 }
+
+/// An overdamped sphere driven onto a contact wall within its first step is sub-stepped into contact as in
+/// later steps (the state's velocity, the last step's mean, is zero before the first: the scheme predicts it
+/// from the forces). Without that the first step carries it 0.23 um (240 Hertz overlaps of its weight) into
+/// the wall.
+#[test]
+fn an_overdamped_first_step_is_sub_stepped_into_contact() {
+    let text = "[fluid]\nviscosity = 1e-3\ndensity = 1000\n[gravity]\nacceleration = [0, 0, -9.81]\n\
+                [hydrodynamics]\nmodel = \"free-draining\"\n[integrator]\nscheme = \"overdamped\"\ndt = 1e-3\nsteps = 1\n\
+                [materials.soft]\nyoung = 1e6\npoisson = 0.3\n\
+                [[walls]]\npoint = [0, 0, 0]\nnormal = [0, 0, 1]\nmaterial = \"soft\"\n\
+                [[particles]]\nposition = [0, 0, 1.01e-5]\nradius = 1e-5\ndensity = 2500\nmaterial = \"soft\"\n";
+    let mut sim = Scene::parse(text, "first step", &[]).expect("scene").simulation();
+    sim.step().expect("step");
+    let overlap = 1e-5 - sim.system.state.positions[0].z;
+    // Hertz: the buoyant weight 6.2e-11 N on E* = 5.5e5 Pa, R = a: 1e-9 m
+    let (w, e_star, r): (f64, f64, f64) = (4.0 / 3.0 * PI * 1e-15 * 1500.0 * 9.81, 1e6 / (1.0 - 0.09) / 2.0, 1e-5);
+    let hertz = (3.0 * w / (4.0 * e_star * r.sqrt())).powf(2.0 / 3.0);
+    assert!(sim.substeps > 100, "{} sub-steps", sim.substeps);
+    assert!(overlap < 3.0 * hertz, "overlap {overlap:e} against Hertz's {hertz:e}");
+}

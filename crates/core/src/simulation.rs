@@ -4,7 +4,7 @@
 use crate::forces::Force;
 use crate::hydro::lubrication::LubricationParams;
 use crate::hydro::{BrownianStress, Hydrodynamics, Model, NotPositiveDefinite};
-use crate::integrate::{Integrator, Noise, SchemeError};
+use crate::integrate::{Integrator, Noise, Scheme, SchemeError};
 use crate::system::{State, System};
 
 /// Why a step failed. The state is left as it was after the failure; outputs already written are intact.
@@ -179,6 +179,32 @@ impl Simulation {
         &self.qp
     }
 
+    /// The generalised forces on the degrees of freedom (`qp_dof`, with the flow's coupling through the
+    /// hydrodynamics) and the flow's velocity as they see it (`u_inf_dof`), for the current state.
+    fn loads_now(&mut self) {
+        self.forces_now();
+        self.system.kinematics.gather(&self.qp, &mut self.qp_dof);
+        self.hydro.add_strain_force(&mut self.qp_dof);
+        if self.system.flow.is_zero() {
+            self.u_inf_dof.fill(0.0);
+        } else {
+            crate::flow::fill(&*self.system.flow, &self.system.state.positions, &mut self.u_inf);
+            self.hydro.flow_velocity(&self.u_inf, &mut self.u_inf_dof);
+        }
+    }
+
+    /// The spheres' noise-free overdamped velocities `u_inf + M Q` (6N, docs/physics.md §5.4), with the flow at
+    /// the spheres left in `u_inf`. Allocates.
+    fn drift_velocity(&mut self) -> Vec<f64> {
+        self.loads_now();
+        let mut u = self.qp_dof.clone();
+        self.hydro.solve_resistance(&mut u);
+        u.iter_mut().zip(&self.u_inf_dof).for_each(|(u, w)| *u += w);
+        let mut v = vec![0.0; 6 * self.system.len()];
+        self.system.kinematics.spread(&u, &mut v);
+        v
+    }
+
     /// Advances one step of `dt` (docs/physics.md §5.6): hydrodynamics once at the start, then as many
     /// sub-steps as the stiffest force asks for (contact: `t_c / 50`), with the hydrodynamic matrices held
     /// and refreshed only when a particle has moved more than `refresh` of its radius. On failure the
@@ -213,6 +239,14 @@ impl Simulation {
             self.hydro_valid = true;
             self.updates += 1;
         }
+        if step == 0
+            && self.integrator.scheme() == Scheme::Overdamped
+            && self.system.state.velocity.iter().all(|v| *v == 0.0)
+        {
+            // an overdamped state's velocity is the last step's mean, zero before the first: the contact
+            // sub-steps would not see a sphere driven onto a surface within it
+            self.system.state.velocity = self.drift_velocity();
+        }
         let mut done = 0.0;
         let mut h = self.dt;
         let mut first = true;
@@ -234,15 +268,7 @@ impl Simulation {
                 self.refreshes += 1;
             }
             first = false;
-            self.forces_now();
-            self.system.kinematics.gather(&self.qp, &mut self.qp_dof);
-            self.hydro.add_strain_force(&mut self.qp_dof);
-            if self.system.flow.is_zero() {
-                self.u_inf_dof.fill(0.0);
-            } else {
-                crate::flow::fill(&*self.system.flow, &self.system.state.positions, &mut self.u_inf);
-                self.hydro.flow_velocity(&self.u_inf, &mut self.u_inf_dof);
-            }
+            self.loads_now();
             let (qp, u_inf) = (&self.qp_dof, &self.u_inf_dof);
             if let Some(r) = &mut self.rattle {
                 r.remember(&self.system.state.positions);
@@ -297,19 +323,12 @@ impl Simulation {
             return Ok(false);
         }
         self.update_to_now()?;
-        let (n, dofs) = (self.system.len(), self.system.kinematics.dofs());
-        self.forces_now();
-        self.system.kinematics.gather(&self.qp, &mut self.qp_dof);
-        self.hydro.add_strain_force(&mut self.qp_dof);
-        let mut u = self.qp_dof.clone();
-        self.hydro.solve_resistance(&mut u);
+        let dofs = self.system.kinematics.dofs();
+        let mut v = self.drift_velocity();
+        if !self.system.flow.is_zero() {
+            v.iter_mut().zip(&self.u_inf).for_each(|(v, f)| *v -= f);
+        }
         let mut w = vec![0.0; dofs];
-        crate::flow::fill(&*self.system.flow, &self.system.state.positions, &mut self.u_inf);
-        self.hydro.flow_velocity(&self.u_inf, &mut w);
-        u.iter_mut().zip(&w).for_each(|(u, w)| *u += w);
-        let mut v = vec![0.0; 6 * n];
-        self.system.kinematics.spread(&u, &mut v);
-        v.iter_mut().zip(&self.u_inf).for_each(|(v, f)| *v -= f);
         let e: Vec<f64> = (self.system.state.positions.iter())
             .flat_map(|x| crate::hydro::stresslet::to_vector(&self.system.flow.strain_rate(x)))
             .collect();
