@@ -52,6 +52,9 @@ pub struct CollectorHydro {
     offsets: std::sync::OnceLock<[f64; 5]>,
     /// Per size ratio (its bits): the two-sphere and curved-wall scalars at the join `JO_FROM`.
     joins: std::sync::RwLock<std::collections::HashMap<u64, Join>>,
+    /// Per sphere: the scalars of its last [`OneBodyCorrection::correction`], keyed by its centre and radius,
+    /// which [`OneBodyCorrection::flow_force`] of the same update reuses.
+    last: std::sync::Mutex<Vec<Option<([f64; 4], WallScalars)>>>,
 }
 
 impl CollectorHydro {
@@ -63,7 +66,26 @@ impl CollectorHydro {
             tables: ScalarCache::default(),
             offsets: Default::default(),
             joins: Default::default(),
+            last: Default::default(),
         }
+    }
+
+    /// [`CollectorHydro::scalars`] of sphere `i` (radius `a`, centre `x`, gap `delta`), remembered for the
+    /// flow force of the same configuration.
+    fn scalars_of(&self, i: usize, a: f64, x: &Vector3<f64>, delta: f64) -> Option<WallScalars> {
+        let key = [x.x, x.y, x.z, a];
+        let mut last = self.last.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(Some((k, s))) = last.get(i) {
+            if *k == key {
+                return Some(*s);
+            }
+        }
+        let s = self.scalars(self.ball.radius / a, delta)?;
+        if last.len() <= i {
+            last.resize(i + 1, None);
+        }
+        last[i] = Some((key, s));
+        Some(s)
     }
 
     /// The exact `R_11` scalars (wall convention of [`WallScalars`]) of a sphere at gap `delta` (in its radii)
@@ -166,7 +188,7 @@ fn curved_wall(lambda: f64, delta: f64) -> WallScalars {
 }
 
 impl OneBodyCorrection for CollectorHydro {
-    fn correction(&self, _i: usize, a: f64, x: &Vector3<f64>, mu: f64) -> Option<[[f64; 6]; 6]> {
+    fn correction(&self, i: usize, a: f64, x: &Vector3<f64>, mu: f64) -> Option<[[f64; 6]; 6]> {
         let ac = self.ball.radius;
         let n = self.ball.normal(x);
         // a particle in or against the collector is seen at the smallest gap
@@ -179,7 +201,7 @@ impl OneBodyCorrection for CollectorHydro {
         let q = frame(&n);
         q6.fixed_view_mut::<3, 3>(0, 0).copy_from(&q);
         q6.fixed_view_mut::<3, 3>(3, 3).copy_from(&q);
-        let r11 = match self.exact.then(|| self.scalars(ac / a, delta)).flatten() {
+        let r11 = match self.exact.then(|| self.scalars_of(i, a, x, delta)).flatten() {
             Some(s) => q6 * exact_resistance(&s, a, mu) * q6.transpose(),
             None => {
                 let m = rpy_pair_mobility(a, ac, &(n * r), mu);
@@ -210,13 +232,16 @@ impl OneBodyCorrection for CollectorHydro {
     /// the collector's surface as a wall the flow meets with no slip, and feels the plane's `super::wall::shear`
     /// loads beyond what its `R_11` gives, to `O(1/lambda)`. At comparable sizes the flow about the collector is
     /// not a shear on the particle's scale, and nothing is added.
-    fn flow_force(&self, _i: usize, a: f64, x: &Vector3<f64>, mu: f64, flow: &dyn Flow) -> Option<[f64; 6]> {
+    fn flow_force(&self, i: usize, a: f64, x: &Vector3<f64>, mu: f64, flow: &dyn Flow) -> Option<[f64; 6]> {
         let lambda = self.ball.radius / a;
         if !self.exact || lambda <= SWITCH_RATIO {
             return None;
         }
         let delta = (self.ball.height(x) / a - 1.0).max(self.roughness);
-        let s = self.scalars(lambda, delta)?;
+        if delta > super::wall::shear::XI_MAX {
+            return None;
+        }
+        let s = self.scalars_of(i, a, x, delta)?;
         let q = frame(&self.ball.normal(x));
         shear::surface_flow_force(&q, flow, x, delta, a, mu, &exact_resistance(&s, a, mu))
     }

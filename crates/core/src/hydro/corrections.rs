@@ -154,8 +154,9 @@ fn pair_corrections<C: std::ops::Deref<Target = dyn PairCorrection>>(
     }
 }
 
-/// `R_FE e` of the far field and the pair corrections and the one-body flow forces into `force` (6N), with the
-/// ambient strains of the system's flow at the spheres written into `strain` (5N).
+/// The one-body flow forces and, with `pair_strains` (the stresslet level), `R_FE e` of the far field and the
+/// pair corrections into `force` (6N), with the ambient strains of the system's flow at the spheres written
+/// into `strain` (5N).
 pub(super) fn strain_force(
     c: &Corrections,
     far: Option<&super::Far>,
@@ -163,6 +164,7 @@ pub(super) fn strain_force(
     strain: &mut [f64],
     force: &mut [f64],
     system: &System,
+    pair_strains: bool,
 ) {
     force.fill(0.0);
     let x = &system.state.positions;
@@ -173,6 +175,9 @@ pub(super) fn strain_force(
                 force[6 * i..6 * i + 6].iter_mut().zip(f).for_each(|(o, v)| *o += v);
             }
         }
+    }
+    if !pair_strains {
+        return;
     }
     for (i, xi) in x.iter().enumerate() {
         strain[5 * i..5 * i + 5].copy_from_slice(&super::stresslet::to_vector(&system.flow.strain_rate(xi)));

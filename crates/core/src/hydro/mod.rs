@@ -622,6 +622,7 @@ impl Hydrodynamics {
                         &mut b.strain,
                         &mut b.strain_force,
                         system,
+                        self.model == Model::Stokesian,
                     );
                 }
                 if let Some(s) = &b.spheres {
