@@ -41,6 +41,9 @@ pub const JO_FROM: f64 = 0.2;
 /// The two-sphere and curved-wall scalars (as arrays) where they are joined.
 type Join = ([f64; 5], [f64; 5]);
 
+/// A sphere's scalars with the key they were computed for: its centre and radius.
+type Remembered = ([f64; 4], WallScalars);
+
 /// The collector's one-body term (module docs).
 pub struct CollectorHydro {
     ball: Ball,
@@ -54,7 +57,7 @@ pub struct CollectorHydro {
     joins: std::sync::RwLock<std::collections::HashMap<u64, Join>>,
     /// Per sphere: the scalars of its last [`OneBodyCorrection::correction`], keyed by its centre and radius,
     /// which [`OneBodyCorrection::flow_force`] of the same update reuses.
-    last: std::sync::Mutex<Vec<Option<([f64; 4], WallScalars)>>>,
+    last: std::sync::Mutex<Vec<Option<Remembered>>>,
 }
 
 impl CollectorHydro {
