@@ -119,8 +119,7 @@ fn an_unknown_collector_material_is_an_error() {
 fn a_particle_near_the_collector_lags_the_flow_as_near_a_wall() {
     use dhd::hydro::wall::near::exact_resistance;
     let (ac, u0) = (1e3 * A, 1e-3);
-    // Goldman, Cox & Brenner (1967b): h/a, F*, T*
-    for (ha, f_star, t_star) in [(1.0453, 1.6682, 0.94769), (1.1276, 1.6160, 0.95374), (1.5431, 1.4391, 0.97419)] {
+    for &(ha, f_star, t_star) in &dhd::hydro::wall::shear::GOLDMAN_COX_BRENNER[3..6] {
         let x = Vector3::new(ac + A * ha, 0.0, 0.0);
         let tau = 2.0 * 1000.0 * A * A / (9.0 * MU);
         let text = format!(

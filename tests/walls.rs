@@ -3,6 +3,7 @@
 //! is `R^-1 Q (1 - O(1e-10))`.
 
 use dhd::hydro::wall::near::exact_resistance;
+use dhd::hydro::wall::shear::GOLDMAN_COX_BRENNER;
 use dhd::hydro::wall::sphere_plane::exact;
 use dhd::scene::Scene;
 use nalgebra::{Matrix6, Vector3, Vector6};
@@ -66,17 +67,6 @@ fn with_rpy_a_sphere_has_the_rotne_prager_blake_mobility() {
     }
 }
 
-/// Goldman, Cox & Brenner (1967b), Table 1 (contact: O'Neill 1968): `h/a`, `F*`, `T*` of a sphere held in the
-/// shear `u = gamma z e_x` (force by `6 pi mu a h gamma`, torque by `4 pi mu a^3 gamma`).
-const GCB: [(f64, f64, f64); 6] = [
-    (3.7622, 1.1671, 0.99711),
-    (1.5431, 1.4391, 0.97419),
-    (1.1276, 1.6160, 0.95374),
-    (1.0453, 1.6682, 0.94769),
-    (1.005004, 1.6969, 0.94442),
-    (1.003202, 1.6982, 0.94427),
-];
-
 /// Velocity and spin of a free sphere (no force, no torque, no gravity) at height `h` above a floor in the shear
 /// `u = rate z e_x`, after one drag-implicit step from rest with `dt = 1e10 tau`.
 fn in_shear(model: &str, h: f64, rate: f64) -> Vector6<f64> {
@@ -102,7 +92,8 @@ fn in_shear(model: &str, h: f64, rate: f64) -> Vector6<f64> {
 #[test]
 fn a_free_sphere_in_wall_shear_moves_as_goldman_cox_and_brenner_say() {
     let rate = 100.0;
-    for (ha, f_star, t_star) in GCB {
+    // Goldman, Cox & Brenner's table from 3.76 a to 1.0032 a
+    for &(ha, f_star, t_star) in &GOLDMAN_COX_BRENNER[1..8] {
         let h = ha * A;
         let got = in_shear("rpy+lubrication", h, rate);
         let r: Matrix6<f64> = exact_resistance(&exact(ha - 1.0), A, MU);

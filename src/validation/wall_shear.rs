@@ -10,7 +10,7 @@
 
 use super::{Check, Effort, Report};
 use crate::hydro::wall::near::exact_resistance;
-use crate::hydro::wall::shear::held;
+use crate::hydro::wall::shear::{held, GOLDMAN_COX_BRENNER as GCB};
 use crate::hydro::wall::sphere_plane::exact;
 use crate::plot::{Axes, Series, Style};
 use crate::scene::Scene;
@@ -20,19 +20,6 @@ use std::path::Path;
 
 const MU: f64 = 1e-3;
 const A: f64 = 1e-6;
-
-/// Goldman, Cox & Brenner (1967b), Table 1 (the contact row is O'Neill's 1968): `h/a`, `F*`, `T*`.
-const GCB: [(f64, f64, f64); 9] = [
-    (10.0677, 1.0587, 0.99981),
-    (3.7622, 1.1671, 0.99711),
-    (2.3524, 1.2780, 0.99010),
-    (1.5431, 1.4391, 0.97419),
-    (1.1276, 1.6160, 0.95374),
-    (1.0453, 1.6682, 0.94769),
-    (1.005004, 1.6969, 0.94442),
-    (1.003202, 1.6982, 0.94427),
-    (1.0, 1.7005, 0.94399),
-];
 
 /// Velocity and spin of a free sphere one drag-implicit step from rest (`dt = 1e10 tau`) in `flow`, with
 /// `walls` (TOML) and the particle at `x`. The near field reaches 10 radii, where the wall's table ends (with

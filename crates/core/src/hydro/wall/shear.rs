@@ -28,6 +28,21 @@ use crate::hydro::twobody::table::cubic_weights;
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 use std::f64::consts::PI;
 
+/// Goldman, Cox & Brenner's (1967b) Table 1 (the contact row is O'Neill's 1968): `h/a`, `F*`, `T*` of a sphere
+/// held in a shear along a wall. Published numbers for the checks (`tests`, `dhd validate wall_shear`); the
+/// program's own values are [`held`]'s.
+pub const GOLDMAN_COX_BRENNER: [(f64, f64, f64); 9] = [
+    (10.0677, 1.0587, 0.99981),
+    (3.7622, 1.1671, 0.99711),
+    (2.3524, 1.2780, 0.99010),
+    (1.5431, 1.4391, 0.97419),
+    (1.1276, 1.6160, 0.95374),
+    (1.0453, 1.6682, 0.94769),
+    (1.005004, 1.6969, 0.94442),
+    (1.003202, 1.6982, 0.94427),
+    (1.0, 1.7005, 0.94399),
+];
+
 /// Smallest gap of the grid; below it the functions go linearly to their contact values.
 pub const XI_MIN: f64 = 1e-4;
 /// Largest gap of the table: beyond it the strain coupling is dropped (the free sphere's lag there,

@@ -1,20 +1,7 @@
 use super::*;
 use crate::hydro::wall::shell::WallShell;
 
-/// Goldman, Cox & Brenner (1967b), Table 1 (the contact values are O'Neill's 1968): `h/a`, `F*`, `T*`.
-const GCB: [(f64, f64, f64); 9] = [
-    (10.0677, 1.0587, 0.99981),
-    (3.7622, 1.1671, 0.99711),
-    (2.3524, 1.2780, 0.99010),
-    (1.5431, 1.4391, 0.97419),
-    (1.1276, 1.6160, 0.95374),
-    (1.0453, 1.6682, 0.94769),
-    (1.005004, 1.6969, 0.94442),
-    (1.003202, 1.6982, 0.94427),
-    (1.0, 1.7005, 0.94399),
-];
-
-/// Writes `shear_table.rs` from the blob shells (about 6 minutes on 2 cores):
+/// Writes `shear_table.rs` from the blob shells (about 4 minutes on 2 cores):
 /// `cargo test --release -p dhd-core write_shear_table -- --ignored`.
 #[test]
 #[ignore]
@@ -59,7 +46,7 @@ fn write_shear_table() {
 
 #[test]
 fn table_agrees_with_goldman_cox_brenner() {
-    for (h, f_want, t_want) in GCB {
+    for (h, f_want, t_want) in GOLDMAN_COX_BRENNER {
         let held = held(h - 1.0).expect("inside the table");
         let (f, t) = (held.shear_force, held.shear_torque);
         // the stated accuracy (module docs): F* 1e-3; T* 3.5e-3 below a gap of 0.1 a, 1e-3 beyond
