@@ -20,6 +20,7 @@ pub use dhd_scene::{io, scene};
 
 pub mod bench;
 pub mod chart;
+pub mod planner;
 pub mod plot;
 pub mod problems;
 pub mod runner;

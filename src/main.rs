@@ -37,6 +37,14 @@ enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
     },
+    /// The numbers that decide what a scene needs: relaxation times against the step, Stokes, Peclet and
+    /// Reynolds numbers per particle size, volume fraction, smallest gap, the step against the stiffest
+    /// collision (docs/planner.md).
+    Plan {
+        scene: PathBuf,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+    },
     /// Run a study: many trajectories of a scene with a number at the end (docs/studies.md).
     Study {
         #[command(subcommand)]
@@ -118,6 +126,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run { scene, out, sets, resume } => cmd_run(&scene, &out, &sets, resume),
         Command::Check { scene, sets } => cmd_check(&scene, &sets),
+        Command::Plan { scene, sets } => cmd_plan(&scene, &sets),
         Command::Study { kind: StudyKind::Collision { study, out, sets, sweep } } => {
             cmd_collision(&study, &out, &sets, sweep.as_deref())
         }
@@ -171,6 +180,17 @@ fn cmd_check(path: &Path, sets: &[String]) -> Result<(), String> {
         println!("{line}");
     }
     println!("{}: ok", path.display());
+    Ok(())
+}
+
+fn cmd_plan(path: &Path, sets: &[String]) -> Result<(), String> {
+    // a study file is a scene with a [study] table
+    let study = std::fs::read_to_string(path).is_ok_and(|t| t.lines().any(|l| l.trim() == "[study]"));
+    let scene = if study { dhd::study::StudyFile::load(path, sets)?.scene } else { load(path, sets)? };
+    let numbers = dhd::planner::numbers::numbers(&scene);
+    for line in dhd::planner::numbers::table(&scene, &numbers) {
+        println!("{line}");
+    }
     Ok(())
 }
 

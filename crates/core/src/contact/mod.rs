@@ -181,6 +181,15 @@ impl Contact {
             .collect()
     }
 
+    /// The shortest Hertz collision time (§6) of sphere `i` at approach speed `v`: against a sphere like it
+    /// and against each contact wall; `None` if it has no material. What `dt` must resolve where it collides.
+    pub fn shortest_collision(&self, sys: &System, i: usize, v: f64) -> Option<f64> {
+        let m = self.materials[i].as_ref()?;
+        let (a, mass) = (sys.particles[i].radius, sys.particles[i].mass());
+        let like = Pair::new(m, m, a / 2.0, mass / 2.0).duration(v);
+        Some(self.walls.iter().filter_map(|w| self.wall_pair(sys, i, w)).map(|p| p.duration(v)).fold(like, f64::min))
+    }
+
     fn wall_pair(&self, sys: &System, i: usize, w: &Wall) -> Option<Pair> {
         let m = self.materials[i].as_ref()?;
         let a = sys.particles[i].radius;
