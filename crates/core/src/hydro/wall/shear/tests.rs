@@ -88,9 +88,9 @@ fn free(xi: f64) -> (f64, f64) {
 }
 
 /// Far from the wall a free sphere lags the flow at its centre by `(5/16) (a/h)^3` (Goldman, Cox & Brenner's
-/// reflections; the next term is `O((a/h)^5)`). Near contact it slows like `0.7431 / (-0.2 ln xi)` (their
-/// lubrication limit, whose coefficient follows from the contact values and the logarithms' coefficients
-/// alone); with the constants of the exact resistance (docs/physics.md §10.2) the asymptote is
+/// reflections; the next term is `O((a/h)^5)`). Near contact it slows like `0.7431 / (-0.2 ln xi)` (the
+/// lubrication limit, whose coefficient follows from the contact values 1.7005, 0.944 and the logarithms'
+/// coefficients alone); with the constants of the exact resistance (docs/physics.md §10.2) the asymptote is
 /// `0.7431 / (0.4939 - 0.2 ln xi)`, to a relative `0.2 / ln(xi)^2`. A wrong sign of the coupling would give
 /// the coefficient 0.617.
 #[test]
