@@ -87,13 +87,11 @@ impl WallShell {
                 if h.is_some() {
                     block += translation(b, b, &seen(&blobs[i]), &seen(&blobs[j])) / (8.0 * PI);
                 }
+                // the lower triangle is all the factorisation reads
                 for p in 0..3 {
                     for q in 0..3 {
                         if 3 * i + p >= 3 * j + q {
                             m[(3 * i + p, 3 * j + q)] = block[(p, q)];
-                        }
-                        if 3 * j + q >= 3 * i + p {
-                            m[(3 * j + q, 3 * i + p)] = block[(p, q)];
                         }
                     }
                 }
@@ -129,7 +127,7 @@ impl Factored {
     /// relative to the ambient flow: the blob forces on the fluid are `lambda = M^-1 v`, the sphere feels
     /// `-sum lambda`.
     pub fn load(&self, v: impl Fn(&Vector3<f64>) -> Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-        let mut rhs: Vec<f64> = self.blobs.iter().flat_map(|p| v(p).iter().copied().collect::<Vec<_>>()).collect();
+        let mut rhs: Vec<f64> = self.blobs.iter().flat_map(|p| v(p).data.0[0]).collect();
         let mut buf = dense::scratch(rhs.len());
         dense::cholesky_solve(self.l.as_ref(), &mut rhs, &mut buf);
         let (mut f, mut t) = (Vector3::zeros(), Vector3::zeros());
