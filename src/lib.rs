@@ -16,11 +16,10 @@
 pub use dhd_core::{
     body, contact, dense, flow, forces, geometry, hydro, integrate, kinematics, mass, simulation, system,
 };
-pub use dhd_scene::{io, scene};
+pub use dhd_scene::{io, plan as planner, scene};
 
 pub mod bench;
 pub mod chart;
-pub mod planner;
 pub mod plot;
 pub mod problems;
 pub mod runner;

@@ -186,9 +186,26 @@ fn cmd_check(path: &Path, sets: &[String]) -> Result<(), String> {
 fn cmd_plan(path: &Path, sets: &[String]) -> Result<(), String> {
     // a study file is a scene with a [study] table
     let study = std::fs::read_to_string(path).is_ok_and(|t| t.lines().any(|l| l.trim() == "[study]"));
-    let scene = if study { dhd::study::StudyFile::load(path, sets)?.scene } else { load(path, sets)? };
-    let numbers = dhd::planner::numbers::numbers(&scene);
-    for line in dhd::planner::numbers::table(&scene, &numbers) {
+    let read = |sets: &[String]| -> Result<dhd::scene::Scene, String> {
+        if study {
+            Ok(dhd::study::StudyFile::load(path, sets)?.scene)
+        } else {
+            load(path, sets)
+        }
+    };
+    let scene = read(sets)?;
+    // `auto`: the numbers are the reference's (the plan may have dropped the noise); otherwise the plan is advice
+    let (reference, plan) = match &scene.plan {
+        Some(plan) => {
+            let mut all = sets.to_vec();
+            all.push(format!("hydrodynamics.model=\"{}\"", plan.reference));
+            all.push(format!("integrator.scheme=\"{}\"", plan.reference_scheme));
+            (read(&all)?, plan.clone())
+        }
+        None => (scene.clone(), dhd::planner::plan(&scene)),
+    };
+    let numbers = dhd::planner::numbers::numbers(&reference);
+    for line in dhd::planner::numbers::table(&reference, &numbers).into_iter().chain(plan.table()) {
         println!("{line}");
     }
     Ok(())

@@ -59,3 +59,37 @@ fn plan_reads_every_config() {
         }
     }
 }
+
+/// `auto` as users run it: `dhd run` with both keys `auto` prints the plan, records it in `run.json` and names
+/// the choices in `scene.resolved.toml` (which then runs as it is).
+#[test]
+fn an_auto_run_records_its_plan() {
+    let out = std::env::temp_dir().join(format!("dhd-auto-run-{}", std::process::id()));
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_dhd"))
+        .args(["run", concat!(env!("CARGO_MANIFEST_DIR"), "/configs/settling_doublet.toml"), "--out"])
+        .arg(&out)
+        .args([
+            "--set",
+            "hydrodynamics.model=\"auto\"",
+            "--set",
+            "integrator.scheme=\"auto\"",
+            "--set",
+            "integrator.steps=20",
+        ])
+        .output()
+        .expect("dhd run");
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{stderr}");
+    assert!(stderr.contains("plan at tolerance 1e-2 against rpy+lubrication"), "{stderr}");
+    let info: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("run.json")).expect("run.json")).expect("json");
+    let plan = &info["plan"];
+    assert_eq!(plan["model"], "rpy+lubrication", "{plan}");
+    assert_eq!(plan["scheme"], "drag-implicit", "{plan}");
+    assert!(plan["decisions"].as_array().is_some_and(|d| d.len() >= 3), "{plan}");
+    let resolved = std::fs::read_to_string(out.join("scene.resolved.toml")).expect("resolved");
+    assert!(!resolved.contains("\"auto\"") && resolved.contains("rpy+lubrication"), "{resolved}");
+    let again = dhd::scene::Scene::load(&out.join("scene.resolved.toml"), &[]).expect("the resolved scene reads");
+    assert!(again.plan.is_none() && again.hydrodynamics.reuse_distance == plan["reuse_distance"].as_f64().unwrap());
+    std::fs::remove_dir_all(&out).ok();
+}

@@ -9,8 +9,9 @@ mod paths;
 mod plan;
 mod snapshots;
 
+pub use crate::planner::needs::{available_memory, check_memory, matrix_bytes};
 pub use checkpointer::Checkpointer;
-pub use plan::{available_memory, check_memory, matrix_bytes, plan};
+pub use plan::plan;
 
 use crate::contact::Contact;
 use crate::io::checkpoint;
@@ -170,6 +171,7 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
         "hydrodynamic_updates_within_steps": sim.refreshes,
         "status": status,
         "collector_events": watch.map(|w| w.exits),
+        "plan": scene.plan,
     });
     io::write_text(&out.join("run.json"), &serde_json::to_string_pretty(&info).expect("json"))?;
     match (failure, interrupted) {

@@ -341,6 +341,22 @@ impl Simulation {
         Ok(true)
     }
 
+    /// The spheres' noise-free overdamped velocities now, `u_inf + M Q` (6N: `U_1, W_1, U_2, ...`, SI units),
+    /// the hydrodynamics brought to the current configuration first. Allocates; not for hot loops.
+    /// Schemes that never solve with `R` do not factor it: a fresh set of hydrodynamics that does serves then.
+    pub fn velocities(&mut self) -> Result<Vec<f64>, NotPositiveDefinite> {
+        if self.hydro.factors_resistance() {
+            self.update_to_now()?;
+            return Ok(self.drift_velocity());
+        }
+        let mut factored = self.hydro.fresh(&self.system, true);
+        factored.update(&self.system)?;
+        std::mem::swap(&mut self.hydro, &mut factored);
+        let v = self.drift_velocity();
+        std::mem::swap(&mut self.hydro, &mut factored);
+        Ok(v)
+    }
+
     /// Brings the held hydrodynamics to the current configuration, if it is not there.
     fn update_to_now(&mut self) -> Result<(), NotPositiveDefinite> {
         if !self.hydro_valid || self.moved_beyond(&self.anchor, 0.0) {

@@ -5,4 +5,5 @@
 //! files in docs/outputs.md.
 
 pub mod io;
+pub mod plan;
 pub mod scene;

@@ -390,6 +390,11 @@ impl Hydrodynamics {
         }
     }
 
+    /// Whether `R` is factored ([`solve_resistance`](Self::solve_resistance) works).
+    pub fn factors_resistance(&self) -> bool {
+        self.brownian
+    }
+
     /// `x = R^-1 rhs` in place, from the Cholesky factor of `R` (needs the factor).
     pub fn solve_resistance(&mut self, rhs: &mut [f64]) {
         assert!(self.brownian, "R was not factored");

@@ -133,6 +133,34 @@ pub struct HydroSpec {
     pub blobs_per_sphere: Option<u64>,
 }
 
+/// `[plan]`: what `hydrodynamics.model = "auto"` and `integrator.scheme = "auto"` plan by (docs/planner.md).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct PlanSpec {
+    /// Relative error budget on the velocities and the observables, default 0.01.
+    pub tolerance: f64,
+    /// The model the answer must agree with; default `rpy+lubrication`, or `stokesian` where close clusters
+    /// of three or more spheres make the pairwise near field over-count (docs/planner.md).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference: Option<Model>,
+    /// `hydrodynamics.model = "auto"` (a resolved scene names the chosen model instead).
+    #[serde(skip)]
+    pub auto_model: bool,
+    /// `integrator.scheme = "auto"`.
+    #[serde(skip)]
+    pub auto_scheme: bool,
+}
+
+impl PlanSpec {
+    /// The models a plan can take as its reference.
+    pub const REFERENCES: [&'static str; 4] = ["stokesian", "rpy+lubrication", "rpy", "free-draining"];
+}
+
+impl Default for PlanSpec {
+    fn default() -> Self {
+        PlanSpec { tolerance: 0.01, reference: None, auto_model: false, auto_scheme: false }
+    }
+}
+
 /// `[integrator]`.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct IntegratorSpec {
@@ -287,6 +315,12 @@ pub struct BodySpec {
 /// A fully resolved scene: every default filled in, every generator expanded.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct Scene {
+    /// `[plan]`: the error budget of `auto` (docs/planner.md).
+    #[serde(rename = "plan")]
+    pub budget: PlanSpec,
+    /// What `auto` chose and why, when the scene asked for it (not a key: `run.json` records it).
+    #[serde(skip)]
+    pub plan: Option<crate::plan::Plan>,
     pub fluid: FluidSpec,
     pub gravity: GravitySpec,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -332,17 +366,27 @@ impl Scene {
 
     /// Parses scene text; `file` names it in errors.
     pub fn parse(text: &str, file: &str, sets: &[String]) -> Result<Scene, SceneError> {
-        let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
             let msg = e.message().replace('\n', " ");
             let line = e.span().map(|s| 1 + text[..s.start.min(text.len())].matches('\n').count());
             let at = line.map(|l| format!(" at line {l}")).unwrap_or_default();
             SceneError::new(file, "", None, format!("TOML syntax error{at}: {msg}"))
         })?;
-        let overridden = overrides::apply(&mut table, sets)?;
-        let origin = Origin { file: file.to_string(), overridden };
-        let scene = parse::read(&Tab::root(&origin, &table))?;
-        scene.check_geometry(file)?;
-        Ok(scene)
+        // read again (`auto`) with the plan's choices after the user's sets
+        let read = |extra: &[String]| {
+            let mut table = table.clone();
+            let all: Vec<String> = sets.iter().chain(extra).cloned().collect();
+            let overridden = overrides::apply(&mut table, &all)?;
+            let origin = Origin { file: file.to_string(), overridden };
+            let scene = parse::read(&Tab::root(&origin, &table))?;
+            scene.check_geometry(file)?;
+            Ok(scene)
+        };
+        let scene = read(&[])?;
+        if !(scene.budget.auto_model || scene.budget.auto_scheme) {
+            return Ok(scene);
+        }
+        crate::plan::resolve(scene, &read)
     }
 
     pub fn model(&self) -> Model {

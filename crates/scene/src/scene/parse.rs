@@ -11,7 +11,8 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     let missing = |name: &str, hint: &str| {
         SceneError::new(&root.error(name, "").source, name, None, format!("missing table [{name}]; {hint}"))
     };
-    let hydrodynamics = read_hydro(root)?;
+    let mut budget = read_plan(root)?;
+    let mut hydrodynamics = read_hydro(root, &mut budget)?;
     let dry = hydrodynamics.model == Model::None;
     let fluid = match root.table("fluid")? {
         Some(f) => {
@@ -55,8 +56,21 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     };
 
     let it = root.table("integrator")?.ok_or_else(|| missing("integrator", "add [integrator] with dt and steps"))?;
-    let scheme = Scheme::parse(&it.str_or("scheme", Scheme::DragImplicit.name())?)
-        .ok_or_else(|| it.error("scheme", format!("unknown scheme; use one of {}", Scheme::names())))?;
+    let scheme_name = it.str_or("scheme", Scheme::DragImplicit.name())?;
+    let scheme = match scheme_name.as_str() {
+        "auto" => {
+            budget.auto_scheme = true;
+            // the reference the planner simplifies: exact OU for Brownian scenes, drag-implicit otherwise
+            if fluid.temperature > 0.0 {
+                Scheme::Exponential
+            } else {
+                Scheme::DragImplicit
+            }
+        }
+        _ => Scheme::parse(&scheme_name).ok_or_else(|| {
+            it.error("scheme", format!("unknown scheme; use one of {}, or \"auto\"", Scheme::names()))
+        })?,
+    };
     let dt = positive(&it, "dt", it.f64_req("dt", "time step in s, e.g. 1.0e-7")?, "time step in s")?;
     let steps = it.u64_or("steps", 0)?;
     if steps == 0 {
@@ -93,6 +107,11 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
             let format = read_formats(&o)?;
             let volume = match o.f64_or("volume", 0.0)? {
                 0.0 => None,
+                // `auto` keeps the stresslets the relative viscosity is made of
+                v if v > 0.0 && budget.auto_model && budget.reference.is_none() => {
+                    hydrodynamics.model = Model::Stokesian;
+                    Some(v)
+                }
                 v if v > 0.0 && hydrodynamics.model != Model::Stokesian => {
                     return Err(o.error(
                         "volume",
@@ -147,6 +166,8 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     }
     root.finish()?;
     Ok(Scene {
+        budget,
+        plan: None,
         fluid,
         gravity,
         flow,
@@ -163,12 +184,43 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     })
 }
 
-fn read_hydro(root: &Tab) -> Result<HydroSpec, SceneError> {
+/// `[plan]`: the error budget `auto` plans by (docs/planner.md).
+fn read_plan(root: &Tab) -> Result<PlanSpec, SceneError> {
+    let Some(p) = root.table("plan")? else {
+        return Ok(PlanSpec::default());
+    };
+    let tolerance = p.f64_or("tolerance", PlanSpec::default().tolerance)?;
+    if !(tolerance > 0.0 && tolerance < 1.0) {
+        return Err(p.error("tolerance", "must lie in (0, 1): the relative error budget, e.g. 0.01 for 1 %"));
+    }
+    let reference = match p.raw("reference") {
+        None => None,
+        Some(_) => {
+            let name = p.str_or("reference", "")?;
+            let model = Model::parse(&name).filter(|m| PlanSpec::REFERENCES.contains(&m.name())).ok_or_else(|| {
+                p.error("reference", format!("unknown model; use one of {}", PlanSpec::REFERENCES.join(", ")))
+            })?;
+            Some(model)
+        }
+    };
+    p.finish()?;
+    Ok(PlanSpec { tolerance, reference, ..PlanSpec::default() })
+}
+
+fn read_hydro(root: &Tab, budget: &mut PlanSpec) -> Result<HydroSpec, SceneError> {
     let lub = LubricationParams::default();
     let hydrodynamics = match root.table("hydrodynamics")? {
         Some(h) => {
-            let mut model = Model::parse(&h.str_or("model", "rpy")?)
-                .ok_or_else(|| h.error("model", format!("unknown model; use one of {}", Model::names())))?;
+            let name = h.str_or("model", "rpy")?;
+            if name == "auto" {
+                budget.auto_model = true;
+            }
+            let mut model = match name.as_str() {
+                "auto" => budget.reference.unwrap_or(Model::RpyLubrication),
+                _ => Model::parse(&name).ok_or_else(|| {
+                    h.error("model", format!("unknown model; use one of {}, or \"auto\"", Model::names()))
+                })?,
+            };
             let blobs_per_sphere = match model {
                 Model::Multiblob(_) => {
                     let n = h.u64_or("blobs_per_sphere", Shell::default().blobs() as u64)?;

@@ -2,9 +2,9 @@
 //! against the step, the driven speed and its Stokes, Peclet and Reynolds numbers; for the scene the volume
 //! fraction, the smallest gap and the step against the stiffest collision.
 
-use crate::geometry::CellList;
 use crate::scene::{FlowSpec, Scene};
-use crate::system::System;
+use dhd_core::geometry::CellList;
+use dhd_core::system::System;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
 
@@ -67,28 +67,7 @@ pub struct SceneNumbers {
 pub fn numbers(scene: &Scene) -> SceneNumbers {
     let system = scene.system();
     let mu = scene.fluid.viscosity;
-    let g = Vector3::from(scene.gravity.acceleration);
-    let speeds: Vec<(f64, &'static str)> = system
-        .particles
-        .iter()
-        .zip(&scene.particles)
-        .zip(&system.state.positions)
-        .map(|((p, spec), x)| {
-            let drag = 6.0 * PI * mu * p.radius;
-            let volume = 4.0 / 3.0 * PI * p.radius.powi(3);
-            let settling = ((p.density - scene.fluid.density) * volume * g).norm() / drag;
-            let force = Vector3::from(spec.force).norm() / drag;
-            let launched = (Vector3::from(spec.velocity) - system.flow.velocity(x)).norm();
-            let gradient = if system.flow.is_zero() {
-                0.0
-            } else {
-                crate::flow::central_gradient(&*system.flow, x, 1e-3 * p.radius).norm() * p.radius
-            };
-            [(settling, "settling"), (force, "force"), (gradient, "flow gradient"), (launched, "initial velocity")]
-                .into_iter()
-                .fold((0.0, "none"), |best, c| if c.0 > best.0 { c } else { best })
-        })
-        .collect();
+    let speeds = driven(scene, &system);
     let mut classes: Vec<SizeClass> = Vec::new();
     for (p, &(speed, by)) in system.particles.iter().zip(&speeds) {
         match classes.iter_mut().find(|c| c.radius == p.radius && c.density == p.density) {
@@ -128,6 +107,33 @@ pub fn numbers(scene: &Scene) -> SceneNumbers {
         smallest_gap: smallest_gap(scene, &system),
         dt_over_collision,
     }
+}
+
+/// Each particle's driven speed relative to the fluid and what sets it (see [`SizeClass::speed`]).
+pub fn driven(scene: &Scene, system: &System) -> Vec<(f64, &'static str)> {
+    let mu = scene.fluid.viscosity;
+    let g = Vector3::from(scene.gravity.acceleration);
+    system
+        .particles
+        .iter()
+        .zip(&scene.particles)
+        .zip(&system.state.positions)
+        .map(|((p, spec), x)| {
+            let drag = 6.0 * PI * mu * p.radius;
+            let volume = 4.0 / 3.0 * PI * p.radius.powi(3);
+            let settling = ((p.density - scene.fluid.density) * volume * g).norm() / drag;
+            let force = Vector3::from(spec.force).norm() / drag;
+            let launched = (Vector3::from(spec.velocity) - system.flow.velocity(x)).norm();
+            let gradient = if system.flow.is_zero() {
+                0.0
+            } else {
+                dhd_core::flow::central_gradient(&*system.flow, x, 1e-3 * p.radius).norm() * p.radius
+            };
+            [(settling, "settling"), (force, "force"), (gradient, "flow gradient"), (launched, "initial velocity")]
+                .into_iter()
+                .fold((0.0, "none"), |best, c| if c.0 > best.0 { c } else { best })
+        })
+        .collect()
 }
 
 fn bounding_box(system: &System) -> f64 {
@@ -173,7 +179,7 @@ fn smallest_gap(scene: &Scene, system: &System) -> Option<Gap> {
 
 /// The numbers as lines of a table (docs/planner.md).
 pub fn table(scene: &Scene, n: &SceneNumbers) -> Vec<String> {
-    let (mu, kt, rho) = (scene.fluid.viscosity, crate::system::K_B * scene.fluid.temperature, scene.fluid.density);
+    let (mu, kt, rho) = (scene.fluid.viscosity, dhd_core::system::K_B * scene.fluid.temperature, scene.fluid.density);
     let dt = scene.integrator.dt;
     let mut out = vec![
         if n.volume_fraction.is_nan() {
