@@ -75,9 +75,16 @@ enum Command {
         /// minutes and 8 GB).
         #[arg(long, num_args = 1.., value_delimiter = ',', default_values_t = vec![10, 30, 100, 300, 1000])]
         sizes: Vec<usize>,
-        /// Folder for bench.md and scaling.png.
+        /// Folder for bench.md and scaling.png (with --plans: plans.md).
         #[arg(long, default_value = "bench-report")]
         out: PathBuf,
+        /// Instead of the kernels: every scene in `configs/` and the planner's showcase scenes run with
+        /// `auto` and with its reference, observables compared and time per step measured (docs/planner.md).
+        #[arg(long)]
+        plans: bool,
+        /// With --plans: at most this many steps of each scene.
+        #[arg(long, default_value_t = 40)]
+        steps: u64,
     },
 }
 
@@ -134,7 +141,8 @@ fn main() -> ExitCode {
             cmd_filtration(&study, &out, &sets, sweep.as_deref())
         }
         Command::Validate { cases, out, quick } => cmd_validate(&cases, &out, quick),
-        Command::Bench { sizes, out } => cmd_bench(&sizes, &out),
+        Command::Bench { out, plans: true, steps, .. } => cmd_bench_plans(&out, steps),
+        Command::Bench { sizes, out, .. } => cmd_bench(&sizes, &out),
         Command::Chart { out, quick } => cmd_chart(&out, quick),
     };
     match result {
@@ -352,6 +360,29 @@ fn cmd_chart(out: &Path, quick: bool) -> Result<(), String> {
         );
     }
     eprintln!("wrote {} in {}", files.join(", "), out.display());
+    Ok(())
+}
+
+fn cmd_bench_plans(out: &Path, steps: u64) -> Result<(), String> {
+    let configs = Path::new("configs");
+    if !configs.is_dir() {
+        return Err("bench --plans: run it from the repository's root (it reads the scenes in configs/)".into());
+    }
+    if steps == 0 {
+        return Err("bench --plans --steps: give at least 1".into());
+    }
+    dhd::io::prepare_dir(out).map_err(|e| e.to_string())?;
+    let rows = bench::measure_plans(configs, steps);
+    let table = bench::plans_table(&rows);
+    let text = format!(
+        "`dhd bench --plans --steps {steps}`: each scene run with `hydrodynamics.model = \"auto\"` and \
+         `integrator.scheme = \"auto\"` and with the reference the plan simplifies (near-field cutoff 10), the same \
+         steps and seed; {} threads.\n\n{table}",
+        rayon::current_num_threads()
+    );
+    dhd::io::write_text(&out.join("plans.md"), &text).map_err(|e| e.to_string())?;
+    print!("{table}");
+    eprintln!("-> {}", out.join("plans.md").display());
     Ok(())
 }
 

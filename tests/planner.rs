@@ -3,7 +3,7 @@
 
 use dhd::hydro::Model;
 use dhd::integrate::Scheme;
-use dhd::planner::estimates::{far_field, loads};
+use dhd::planner::estimates::{far_field, largest_of, loads};
 use dhd::planner::Plan;
 use dhd::scene::Scene;
 use nalgebra::Vector3;
@@ -138,8 +138,9 @@ fn the_near_field_cutoff_bounds_its_error() {
 }
 
 /// Heavy grains at `kT > 0`: the noise is dropped, and the positions with and without it differ by the
-/// estimated Brownian displacement over the run, relative to Stokes' settling distance (27 spheres, 81 components:
-/// the sample's rms is within 8 % of its expectation; 5 standard errors allowed).
+/// estimated Brownian displacement over the run, relative to Stokes' settling distance: its rms (27 spheres, 81
+/// components: the sample's rms is within 8 % of its expectation; 5 standard errors allowed), and the largest of
+/// the 27 below the estimate, which is the expected largest.
 #[test]
 fn heavy_grains_drop_their_noise() {
     let x = lattice(3, 40.0 * A, 0.0, 1);
@@ -166,32 +167,45 @@ fn heavy_grains_drop_their_noise() {
     let travel = 2.0 / 9.0 * 1500.0 * 9.81 * A * A / 1e-3 * 0.1;
     let rms = (quiet.iter().zip(&loud).map(|(a, b)| (a - b).norm_squared()).sum::<f64>() / x.len() as f64).sqrt();
     let measured = rms / travel;
-    println!("noise: measured {measured:.3e}, estimated {est:.3e}");
-    assert!((measured / est - 1.0).abs() < 5.0 * 0.075, "measured {measured:e} against {est:e}");
+    let largest = quiet.iter().zip(&loud).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max) / travel;
+    let rms_estimate = est / largest_of(x.len());
+    println!("noise: rms {measured:.3e} (estimated {rms_estimate:.3e}), largest {largest:.3e} (estimated {est:.3e})");
+    assert!((measured / rms_estimate - 1.0).abs() < 5.0 * 0.08, "measured {measured:e} against {rms_estimate:e}");
+    assert!(largest <= est, "the largest {largest:e} against {est:e}");
 }
 
-/// A dilute Brownian suspension at `dt >> tau`: overdamped, its error `tau` over the frame interval, against the
-/// exact Ornstein-Uhlenbeck mean-square displacement `6 D (t - tau (1 - exp(-t / tau)))`, whose relative
-/// difference from `6 D t` is below it at every frame.
+/// A dilute Brownian suspension at `dt >> tau`: overdamped (the reference too, beyond 10 `tau_min`), the far
+/// field kept and the near field dropped, at a fraction of the reference's cost. Against an inertial reference
+/// (`scheme = "exponential"`, where the decision is advice) overdamped's estimated error is the collective
+/// relaxation time over the frame interval, which bounds the exact Ornstein-Uhlenbeck lag of the mean-square
+/// displacement, `tau (1 - exp(-t / tau)) / t`, at every frame.
 #[test]
 fn a_dilute_brownian_suspension_is_overdamped() {
     let (a, rho) = (5e-7, 1050.0);
     let x = lattice(4, 30.0 * a, 0.0, 1);
     let head = "temperature = 300\n[hydrodynamics]\nmodel = \"auto\"\n[integrator]\nscheme = \"auto\"\ndt = 1e-4\nsteps = 1000";
-    let auto = Scene::parse(&scene(head, &x, a, rho), "colloids", &[]).expect("scene");
+    let text = scene(head, &x, a, rho);
+    let auto = Scene::parse(&text, "colloids", &[]).expect("scene");
     let plan = plan_of(&auto);
-    assert_eq!(plan.scheme, Scheme::Overdamped, "{:?}", plan.decisions);
-    assert!(plan.brownian);
+    assert_eq!((plan.scheme, plan.model), (Scheme::Overdamped, Model::Rpy), "{:?}", plan.decisions);
+    assert!(plan.brownian && plan.cost < 0.5, "{plan:?}");
+    let inertial = Scene::parse(&text, "colloids", &["integrator.scheme=\"exponential\"".into()]).expect("scene");
+    let advice = plan_of(&inertial);
+    assert_eq!(advice.scheme, Scheme::Exponential, "not auto: the scene's scheme runs");
+    let est = decision(advice, "inertia and scheme").error;
+    assert!(
+        decision(advice, "inertia and scheme").chosen == "overdamped"
+            && !decision(advice, "inertia and scheme").applied
+    );
     let tau = 2.0 * rho * a * a / (9.0 * 1e-3);
-    let est = decision(plan, "inertia and scheme").error;
     let frame = 100.0 * 1e-4;
-    assert!((est / (tau / frame) - 1.0).abs() < 1e-9, "{est:e}");
+    let system = inertial.system();
+    let c = far_field(&system, &loads(&system, &vec![Vector3::zeros(); x.len()])).coherent;
+    assert!((est / (tau * (1.0 + c) / frame) - 1.0).abs() < 1e-9, "{est:e} against tau (1 + {c}) / t_f");
     for k in 1..=10 {
         let t = frame * k as f64;
-        let lag = tau * (1.0 - (-t / tau).exp()) / t;
-        assert!(lag <= est);
+        assert!(tau * (1.0 - (-t / tau).exp()) / t <= est);
     }
-    assert!(plan.cost < 0.5, "cost {}", plan.cost);
 }
 
 /// The refresh: a settling cluster of 27 spheres (rpy, non-Brownian) holding its hydrodynamics for the planned

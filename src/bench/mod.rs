@@ -13,9 +13,11 @@ use nalgebra::{UnitQuaternion, Vector3};
 use std::time::Instant;
 
 mod filtration;
+mod plans;
 mod studies;
 mod walls;
 pub use filtration::*;
+pub use plans::*;
 pub use studies::*;
 pub use walls::*;
 

@@ -537,9 +537,10 @@ impl Setting {
     /// Largest `sqrt(6 D T) / (U T)` over the particles, and which size it is.
     fn noise(&self) -> (f64, String) {
         let mut worst = (0.0, String::new());
+        let largest = super::estimates::largest_of(self.system.len());
         for i in 0..self.system.len() {
             let drift = self.speed[i] * self.run_time;
-            let e = if drift > 0.0 { self.diffusion(i) / drift } else { f64::INFINITY };
+            let e = if drift > 0.0 { largest * self.diffusion(i) / drift } else { f64::INFINITY };
             if e > worst.0 || worst.1.is_empty() {
                 worst = (e, format!("radius {:.3e} m", self.radius(i)));
             }
@@ -547,28 +548,35 @@ impl Setting {
         worst
     }
 
-    /// The scheme: overdamped where inertia is invisible at the budget (Stokes number and `tau` over the frame
+    /// The scheme: the reference's where it is overdamped (no simplification is cheaper); overdamped where
+    /// inertia is invisible at the budget (Stokes number and the collective relaxation time over the frame
     /// interval both within it, and `dt` in its valid range, at least 10 `tau_min`); otherwise explicit where its
     /// first-order error `dt / 2 tau_min` is within the budget and no near field stiffens it (it is then far
     /// inside its stable range and the cheapest); otherwise drag-implicit, or exponential where the drag-implicit
-    /// kinetic temperature's error `dt / 2 tau_min` exceeds the budget in a Brownian scene.
+    /// kinetic temperature's error `dt / 2 tau_min` exceeds the budget in a Brownian scene. The collective time
+    /// is `tau (1 + c)`, `c` the coherent far-field sum: a cluster's mass adds while its drag is shared (a
+    /// settling aggregate of 150 relaxes 14 times slower than one primary).
     fn scheme(&self, scene: &Scene, model: Model, brownian: bool, tol: f64) -> (Scheme, f64, String) {
         let mu = self.system.fluid.viscosity.max(f64::MIN_POSITIVE);
         let dt = scene.integrator.dt;
-        let tau = |i: usize| 2.0 * self.system.particles[i].density * self.radius(i).powi(2) / (9.0 * mu);
+        let collective = 1.0 + self.far.coherent;
+        let tau = |i: usize| collective * 2.0 * self.system.particles[i].density * self.radius(i).powi(2) / (9.0 * mu);
         let n = self.system.len();
-        let stokes = (0..n).map(|i| tau(i) * self.speed[i] / self.radius(i)).fold(0.0, f64::max);
+        let stokes = (0..n).map(|i| tau(i) * self.moving(i) / self.radius(i)).fold(0.0, f64::max);
         let tau_max = (0..n).map(tau).fold(0.0, f64::max);
         let tau_min = stokes::tau_min(&self.system);
         let lag = tau_max / self.frame_time.min(self.run_time).max(f64::MIN_POSITIVE);
         let overdamped = stokes.max(lag);
         let first_order = dt / (2.0 * tau_min);
         let why = format!(
-            "Stokes {stokes:.2e}, tau / frame interval {lag:.2e}, dt / tau_min {:.2e} (first-order error {first_order:.2e})",
+            "Stokes {stokes:.2e}, collective tau / frame interval {lag:.2e}, dt / tau_min {:.2e} (first-order error {first_order:.2e})",
             dt / tau_min
         );
         if model == Model::None {
             return (Scheme::DragImplicit, 0.0, format!("{why}; dry grains: no drag to be implicit in"));
+        }
+        if scene.integrator.scheme == Scheme::Overdamped {
+            return (Scheme::Overdamped, 0.0, format!("{why}; the reference is overdamped"));
         }
         if overdamped <= tol && dt >= 10.0 * tau_min {
             return (Scheme::Overdamped, overdamped, why);

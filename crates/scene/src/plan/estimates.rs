@@ -135,6 +135,13 @@ pub fn gap_where(error: impl Fn(f64) -> f64, tolerance: f64, floor: f64) -> Opti
     Some(hi.exp())
 }
 
+/// The largest of `n` Brownian displacements over their rms, `sqrt(6 D T)`: `|x|^2 / 2DT` is chi-square with 3
+/// degrees of freedom, whose largest of `n` is about `2 ln n + 3 + 2 ln(1 + ln n)` (1 for a single particle).
+pub fn largest_of(n: usize) -> f64 {
+    let l = (n.max(1) as f64).ln();
+    ((2.0 * l + 3.0 + 2.0 * (1.0 + l).ln()) / 3.0).sqrt()
+}
+
 /// Relative error of the velocities of a sphere in a close cluster of `size` spheres when the pair corrections
 /// are added pairwise (`rpy+lubrication`) instead of at the stresslet level (`stokesian`): measured, docs/physics.md
 /// §2.3 (touching chains of 3, 5 and 10 are 5, 11 and 19 % too resistant; a fractal aggregate of 150 settles at

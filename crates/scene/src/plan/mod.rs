@@ -116,6 +116,14 @@ pub fn resolve(scene: Scene, read: &dyn Fn(&[String]) -> Result<Scene, SceneErro
             }
         }
     }
+    if reference.budget.auto_scheme && reference.fluid.temperature > 0.0 {
+        // the exact OU scheme is the reference where a step can resolve tau; beyond 10 tau_min an inertial scheme
+        // would sub-step short-range forces at the thermal velocity sqrt(kT / m), so overdamped is (docs/planner.md)
+        let system = reference.system();
+        if reference.integrator.dt >= 10.0 * dhd_core::hydro::stokes::tau_min(&system) {
+            reference.integrator.scheme = Scheme::Overdamped;
+        }
+    }
     let plan = plan(&reference);
     let mut resolved = read(&plan.sets)?;
     resolved.plan = Some(plan);

@@ -60,7 +60,8 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
     let scheme = match scheme_name.as_str() {
         "auto" => {
             budget.auto_scheme = true;
-            // the reference the planner simplifies: exact OU for Brownian scenes, drag-implicit otherwise
+            // the reference the planner simplifies: exact OU for Brownian scenes (overdamped beyond 10 tau_min,
+            // plan::resolve), drag-implicit otherwise
             if fluid.temperature > 0.0 {
                 Scheme::Exponential
             } else {
