@@ -192,7 +192,7 @@ pub fn plan(scene: &Scene) -> Plan {
             &mut budget,
         );
     }
-    let (reuse, reuse_error, updates) = s.reuse(model, cutoff, brownian, budget.max(0.0));
+    let (reuse, reuse_error, updates, sensitivity) = s.reuse(model, cutoff, brownian, budget.max(0.0));
     if dense {
         take(
             Decision {
@@ -200,7 +200,7 @@ pub fn plan(scene: &Scene) -> Plan {
                 estimate: if brownian {
                     "Brownian: a held R loses the drift".into()
                 } else {
-                    format!("held-hydrodynamics error per radius moved {:.2e}", s.sensitivity(model, cutoff))
+                    format!("held-hydrodynamics error per radius moved {sensitivity:.2e}")
                 },
                 chosen: if reuse > 0.0 {
                     format!("reuse_distance {reuse:.3e} ({:.0} % of steps update)", 100.0 * updates)
@@ -400,7 +400,9 @@ impl Setting {
                 f[i] / (6.0 * PI * mu * system.particles[i].radius) + launched
             })
             .collect();
-        let speed = driven(scene, &system).into_iter().map(|s| s.0).collect();
+        let driven = driven(scene, &system);
+        let dt_over_collision = super::numbers::dt_over_collision(scene, &system, &driven);
+        let speed = driven.into_iter().map(|s| s.0).collect();
         let flow_speed = x.iter().map(|x| system.flow.velocity(x).norm()).collect();
         let gradient = x
             .iter()
@@ -426,7 +428,7 @@ impl Setting {
             gradient,
             far,
             roughness: scene.hydrodynamics.roughness,
-            dt_over_collision: super::numbers::numbers(scene).dt_over_collision,
+            dt_over_collision,
             system,
         }
     }
@@ -639,19 +641,19 @@ impl Setting {
 
     /// The reuse distance (radii) of a non-Brownian dense model within `budget`, its error (a held `R` after the
     /// geometry has changed by `d` radii is off by `d` times [`Setting::sensitivity`]) and the fraction of steps
-    /// that update. No reuse where every step would update anyway, or with noise.
-    fn reuse(&self, model: Model, cutoff: Option<f64>, brownian: bool, budget: f64) -> (f64, f64, f64) {
+    /// that update, and the sensitivity. No reuse where every step would update anyway, or with noise.
+    fn reuse(&self, model: Model, cutoff: Option<f64>, brownian: bool, budget: f64) -> (f64, f64, f64, f64) {
         if brownian || Hydrodynamics::dense_matrices(model, false, false) == 0 {
-            return (0.0, 0.0, 1.0);
+            return (0.0, 0.0, 1.0, 0.0);
         }
         let sensitivity = self.sensitivity(model, cutoff);
         let reuse = if sensitivity > 0.0 { (budget / sensitivity).min(REUSE_MAX) } else { REUSE_MAX };
         let n = self.system.len();
         let per_step = (0..n).map(|i| self.moving(i) / self.radius(i)).fold(0.0, f64::max) * self.dt;
         if reuse <= per_step {
-            return (0.0, 0.0, 1.0);
+            return (0.0, 0.0, 1.0, sensitivity);
         }
-        (reuse, reuse * sensitivity, per_step / reuse)
+        (reuse, reuse * sensitivity, per_step / reuse, sensitivity)
     }
 }
 

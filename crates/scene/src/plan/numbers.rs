@@ -93,12 +93,7 @@ pub fn numbers(scene: &Scene) -> SceneNumbers {
         None if system.len() > 1 => (bounding_box(&system), "the spheres' bounding box"),
         None => (f64::NAN, "one particle and no output.volume"),
     };
-    let dt_over_collision = scene.contact().and_then(|c| {
-        (0..system.len())
-            .filter_map(|i| c.shortest_collision(&system, i, speeds[i].0.max(1e-12)))
-            .reduce(f64::min)
-            .map(|t| scene.integrator.dt / t)
-    });
+    let dt_over_collision = dt_over_collision(scene, &system, &speeds);
     SceneNumbers {
         particles: system.len(),
         classes,
@@ -107,6 +102,16 @@ pub fn numbers(scene: &Scene) -> SceneNumbers {
         smallest_gap: smallest_gap(scene, &system),
         dt_over_collision,
     }
+}
+
+/// `dt` over the shortest Hertz collision time at the driven `speeds`; `None` without contact materials.
+pub fn dt_over_collision(scene: &Scene, system: &System, speeds: &[(f64, &'static str)]) -> Option<f64> {
+    scene.contact().and_then(|c| {
+        (0..system.len())
+            .filter_map(|i| c.shortest_collision(system, i, speeds[i].0.max(1e-12)))
+            .reduce(f64::min)
+            .map(|t| scene.integrator.dt / t)
+    })
 }
 
 /// Each particle's driven speed relative to the fluid and what sets it (see [`SizeClass::speed`]).
