@@ -235,3 +235,20 @@ fn the_reuse_distance_bounds_its_error() {
     println!("reuse {:.3e}: {updates} updates, real {real:.3e}, estimated {est:.3e}", plan.reuse_distance);
     assert!(updates < 400 && real > 0.0 && real <= est, "real {real:e} against {est:e}");
 }
+
+/// A colloid just upstream of a collector needs the near field for the collector alone (no pair, no wall): the
+/// plan keeps it with the smallest cutoff the scene accepts, and the planned scene reads.
+#[test]
+fn a_colloid_at_a_collector_keeps_the_near_field() {
+    let a = 5e-7;
+    let text = format!(
+        "[fluid]\nviscosity = 1e-3\ndensity = 1000\ntemperature = 0\n[flow]\nkind = \"sphere\"\nradius = 1e-4\n\
+         velocity = [0, 0, 1e-4]\n[hydrodynamics]\nmodel = \"auto\"\n[integrator]\ndt = 1e-4\nsteps = 10\n\
+         [[particles]]\nposition = [0, 0, {:e}]\nradius = {a:e}\ndensity = 1050\n",
+        -(1e-4 + a * 1.05)
+    );
+    let auto = Scene::parse(&text, "collector", &[]).expect("the planned scene reads");
+    let plan = plan_of(&auto);
+    assert_eq!(plan.model, Model::RpyLubrication, "{:?}", plan.decisions);
+    assert!(plan.lubrication_cutoff.is_some_and(|c| c > auto.hydrodynamics.roughness), "{plan:?}");
+}

@@ -332,11 +332,13 @@ impl NearField {
     }
 
     /// The smallest cutoff whose summed error is within `budget` (bisection in `ln xi`; the error falls with the
-    /// cutoff), at most `XI_MAX`.
+    /// cutoff), at most `XI_MAX`, at least twice the roughness.
     fn cutoff(&self, budget: f64) -> f64 {
         let (mut lo, mut hi) = (self.roughness.ln(), XI_MAX.ln());
         if self.summed(self.roughness).0 <= budget {
-            return self.roughness;
+            // no pair or wall needs it (the collector, which has no cutoff, may): the smallest cutoff a scene
+            // accepts, above the roughness
+            return 2.0 * self.roughness;
         }
         for _ in 0..40 {
             let mid = 0.5 * (lo + hi);
