@@ -73,6 +73,12 @@ pub struct Simulation {
     qp_dof: Vec<f64>,
     /// The background flow at the current positions (6N), refilled every sub-step.
     u_inf: Vec<f64>,
+    /// With hydrodynamic blocks and an inertial scheme without noise: the spheres' accelerations over the
+    /// last sub-step (6N), so that the force a sphere exerts on the fluid is `Q_p - m du/dt`, not `Q_p`
+    /// ([`Hydrodynamics::add_group_coupling`]); empty otherwise.
+    accel: Vec<f64>,
+    /// `Q_p - m du/dt` (6N), the loads the groups' coupling carries.
+    fluid_force: Vec<f64>,
     /// The flow the degrees of freedom see (`u_inf` itself when every sphere is free; with fixed spheres,
     /// the velocity the free ones would have without forces: [`Hydrodynamics::flow_velocity`]).
     u_inf_dof: Vec<f64>,
@@ -97,12 +103,31 @@ impl Simulation {
         model: Model,
         lubrication: LubricationParams,
         forces: Vec<Box<dyn Force>>,
+        integrator: Box<dyn Integrator>,
+        dt: f64,
+        seed: u64,
+    ) -> Self {
+        let hydro =
+            Hydrodynamics::new(model, &system, Simulation::factors_resistance(&system, &*integrator), lubrication);
+        Simulation::with_hydrodynamics(system, hydro, forces, integrator, dt, seed)
+    }
+
+    /// Whether the hydrodynamics of `system` stepped by `integrator` must factor `R` (for the noise, or for a
+    /// scheme that solves with it): the `brownian` of [`Hydrodynamics::new`].
+    pub fn factors_resistance(system: &System, integrator: &dyn Integrator) -> bool {
+        system.fluid.kt() > 0.0 || integrator.solves_with_resistance()
+    }
+
+    /// As [`new`](Self::new) with hydrodynamics built by the caller (e.g. [`Hydrodynamics::in_blocks`]), with
+    /// `brownian` from [`factors_resistance`](Self::factors_resistance).
+    pub fn with_hydrodynamics(
+        system: System,
+        mut hydro: Hydrodynamics,
+        forces: Vec<Box<dyn Force>>,
         mut integrator: Box<dyn Integrator>,
         dt: f64,
         seed: u64,
     ) -> Self {
-        let factor_r = system.fluid.kt() > 0.0 || integrator.solves_with_resistance();
-        let mut hydro = Hydrodynamics::new(model, &system, factor_r, lubrication);
         integrator.setup(&system, &mut hydro);
         let qp = vec![0.0; 6 * system.len()];
         let u_inf = vec![0.0; 6 * system.len()];
@@ -125,6 +150,8 @@ impl Simulation {
             updates: 0,
             qp,
             qp_dof,
+            accel: Vec::new(),
+            fluid_force: Vec::new(),
             u_inf,
             u_inf_dof,
             saved,
@@ -138,7 +165,7 @@ impl Simulation {
     /// Sizes the hydrodynamics and the scheme again for the system's degrees of freedom (after merges,
     /// or when a checkpoint brings other bodies).
     pub fn rebuild(&mut self) {
-        let factor_r = self.system.fluid.kt() > 0.0 || self.integrator.solves_with_resistance();
+        let factor_r = Simulation::factors_resistance(&self.system, &*self.integrator);
         self.hydro = self.hydro.fresh(&self.system, factor_r);
         self.integrator.setup(&self.system, &mut self.hydro);
         let dofs = self.system.kinematics.dofs();
@@ -191,6 +218,26 @@ impl Simulation {
             crate::flow::fill(&*self.system.flow, &self.system.state.positions, &mut self.u_inf);
             self.hydro.flow_velocity(&self.u_inf, &mut self.u_inf_dof);
         }
+        if self.hydro.blocks().is_none() {
+            return;
+        }
+        let lagging = self.integrator.scheme() != crate::integrate::Scheme::Overdamped && self.system.fluid.kt() == 0.0;
+        if lagging && self.accel.len() != self.qp.len() {
+            self.accel = vec![0.0; self.qp.len()];
+            self.fluid_force = vec![0.0; self.qp.len()];
+        }
+        if !lagging {
+            return self.hydro.add_group_coupling(&self.system, &self.qp, &mut self.u_inf_dof);
+        }
+        // the force on the fluid is the drag, Q_p - m du/dt, with the last sub-step's acceleration
+        for (i, p) in self.system.particles.iter().enumerate() {
+            let (m, j) = (p.mass(), p.inertia());
+            for k in 0..6 {
+                let m = if k < 3 { m } else { j };
+                self.fluid_force[6 * i + k] = self.qp[6 * i + k] - m * self.accel[6 * i + k];
+            }
+        }
+        self.hydro.add_group_coupling(&self.system, &self.fluid_force, &mut self.u_inf_dof);
     }
 
     /// The spheres' noise-free overdamped velocities `u_inf + M Q` (6N, docs/physics.md §5.4), with the flow at
@@ -273,9 +320,18 @@ impl Simulation {
             if let Some(r) = &mut self.rattle {
                 r.remember(&self.system.state.positions);
             }
+            let lagging = !self.accel.is_empty();
+            if lagging {
+                self.accel.copy_from_slice(&self.system.state.velocity);
+            }
             self.integrator
                 .integrate(&mut self.system, &mut self.hydro, qp, u_inf, h, &mut self.noise)
                 .map_err(|e| fail(FailureKind::Scheme(e)))?;
+            if lagging {
+                for (a, u) in self.accel.iter_mut().zip(&self.system.state.velocity) {
+                    *a = (u - *a) / h;
+                }
+            }
             if let Some(r) = &self.rattle {
                 r.correct(&mut self.system.state, h)
                     .map_err(|e| fail(FailureKind::Constraint { pair: e.pair, error: e.error }))?;

@@ -4,6 +4,7 @@
 //! itself ([`FarResistance`]: the multiblob model, the stresslet-level Schur complement of `stokesian`). A new one is a
 //! new implementation, with no change to the hydrodynamics or the integrators.
 
+use super::rpy::PairBlocks;
 use super::NotPositiveDefinite;
 use faer::MatMut;
 use nalgebra::Vector3;
@@ -72,6 +73,10 @@ pub trait FarField: Send + Sync {
     /// Whether `div M_inf = 0` for every configuration, so that only the corrections can make the
     /// Brownian drift `kT div M` non-zero (docs/physics.md §5.5).
     fn divergence_free(&self) -> bool;
+    /// The blocks coupling sphere `j` (radius `aj` at `xj`) to a different sphere `i`: the off-diagonal 6x6 of
+    /// [`assemble_lower`](Self::assemble_lower), for the far field one group of spheres induces on another
+    /// ([`super::blocks`]).
+    fn pair(&self, ai: f64, aj: f64, xi: &Vector3<f64>, xj: &Vector3<f64>, viscosity: f64) -> PairBlocks;
 }
 
 /// Free-space Rotne-Prager-Yamakawa with translation-rotation coupling, regularised for overlapping
@@ -88,5 +93,8 @@ impl FarField for Rpy {
     }
     fn divergence_free(&self) -> bool {
         true
+    }
+    fn pair(&self, ai: f64, aj: f64, xi: &Vector3<f64>, xj: &Vector3<f64>, viscosity: f64) -> PairBlocks {
+        super::rpy::pair_blocks(ai, aj, &(xi - xj), viscosity)
     }
 }

@@ -2,6 +2,7 @@
 //! (docs/physics.md §2-§4). Integrators see only the [`Hydrodynamics`] operations, never the storage, so a
 //! new model (lubrication, walls) changes nothing in `integrate`.
 
+pub mod blocks;
 pub mod brownian_stress;
 pub mod collector;
 pub mod corrections;
@@ -145,6 +146,8 @@ enum Storage {
     Diagonal { r: Vec<f64> },
     /// Dense `R` (lower triangle) and its factors.
     Dense(Box<DenseBuffers>),
+    /// Far-apart groups, each with dense hydrodynamics of its own ([`blocks`]).
+    Blocks(Box<blocks::Blocks>),
 }
 
 struct DenseBuffers {
@@ -219,6 +222,19 @@ impl Hydrodynamics {
     /// Buffers for `system`. `brownian = false` (kT = 0) skips every factor that only the noise needs.
     /// Near-field models register their [`lubrication::Lubrication`] correction with `lub`.
     pub fn new(model: Model, system: &System, brownian: bool, lub: lubrication::LubricationParams) -> Self {
+        Hydrodynamics::in_blocks(model, system, brownian, lub, 0.0)
+    }
+
+    /// As [`new`](Self::new), with spheres grouped by `block_gap` (relative, as the lubrication cutoff; 0: one
+    /// group) into separate dense blocks coupled through the far field ([`blocks`]). Needs a far-field
+    /// mobility (`rpy`, `rpy+lubrication`) and free spheres.
+    pub fn in_blocks(
+        model: Model,
+        system: &System,
+        brownian: bool,
+        lub: lubrication::LubricationParams,
+        block_gap: f64,
+    ) -> Self {
         let mut corrections = Corrections::default();
         match model {
             Model::RpyLubrication => {
@@ -257,7 +273,7 @@ impl Hydrodynamics {
             }
             _ => None,
         };
-        Hydrodynamics::build(model, system, brownian, lub, far_field, corrections)
+        Hydrodynamics::build(model, system, brownian, lub, far_field, corrections, block_gap)
     }
 
     fn build(
@@ -267,6 +283,7 @@ impl Hydrodynamics {
         lub: lubrication::LubricationParams,
         far_field: Option<Far>,
         corrections: Corrections,
+        block_gap: f64,
     ) -> Self {
         let kinematics = system.kinematics.clone();
         let (n, n_spheres) = (kinematics.dofs(), 6 * system.len());
@@ -275,6 +292,13 @@ impl Hydrodynamics {
         // with fixed spheres R is formed, projected and factored (the flow the free spheres see needs it)
         let brownian = brownian || select;
         let storage = match model {
+            _ if block_gap > 0.0 => {
+                assert!(
+                    matches!(far_field, Some(Far::Mobility(_))) && kinematics.is_identity(),
+                    "blocks need a far-field mobility and free spheres (the scene checks this)"
+                );
+                Storage::Blocks(Box::new(blocks::Blocks::new(block_gap)))
+            }
             // a body's K^T R K of Stokes drags is a 6x6 block, not a diagonal
             Model::FreeDraining if !kinematics.has_bodies() => Storage::Diagonal { r: vec![0.0; n] },
             Model::None => Storage::Diagonal { r: vec![0.0; n] },
@@ -324,7 +348,23 @@ impl Hydrodynamics {
     /// It keeps the far field and every registered correction and exclusion.
     pub fn fresh(&self, system: &System, factor_r: bool) -> Hydrodynamics {
         let (far_field, corrections) = (self.far_field.clone(), self.corrections.clone());
-        Hydrodynamics::build(self.model, system, factor_r, self.lub, far_field, corrections)
+        Hydrodynamics::build(self.model, system, factor_r, self.lub, far_field, corrections, self.block_gap())
+    }
+
+    /// The relative gap that groups spheres into blocks (0: one dense block, or no dense matrix at all).
+    pub fn block_gap(&self) -> f64 {
+        match &self.storage {
+            Storage::Blocks(b) => b.gap(),
+            _ => 0.0,
+        }
+    }
+
+    /// The blocks, if the spheres are grouped ([`in_blocks`](Self::in_blocks)).
+    pub fn blocks(&self) -> Option<&blocks::Blocks> {
+        match &self.storage {
+            Storage::Blocks(b) => Some(b),
+            _ => None,
+        }
     }
 
     /// Replaces the far field of a model that has one (`rpy`, `rpy+lubrication`): e.g. a wall-corrected
@@ -332,6 +372,7 @@ impl Hydrodynamics {
     pub fn set_far_field(&mut self, far_field: Far) {
         assert!(self.far_field.is_some(), "model {} has no far field to replace", self.model);
         self.far_field = Some(far_field);
+        self.regroup();
     }
 
     /// The far field, if the model has one.
@@ -382,6 +423,7 @@ impl Hydrodynamics {
     pub fn dense_bytes(&self) -> u64 {
         match &self.storage {
             Storage::Diagonal { .. } => 0,
+            Storage::Blocks(b) => b.dense_bytes(),
             Storage::Dense(b) => [&b.mobility, &b.resistance, &b.noise, &b.shifted]
                 .into_iter()
                 .chain(b.spheres.as_ref().map(|s| &s.r))
@@ -400,6 +442,7 @@ impl Hydrodynamics {
         assert!(self.brownian, "R was not factored");
         match &mut self.storage {
             Storage::Diagonal { r } => rhs.iter_mut().zip(r.iter()).for_each(|(x, r)| *x /= r),
+            Storage::Blocks(b) => b.in_place(rhs, |h, x| h.solve_resistance(x)),
             // M rhs = L_M (L_M^T rhs)
             Storage::Dense(b) if b.factor_only => {
                 dense::lower_t_mul(b.mobility.as_ref(), rhs, &mut b.vec);
@@ -415,6 +458,7 @@ impl Hydrodynamics {
         assert!(self.brownian, "R was not factored");
         match &mut self.storage {
             Storage::Diagonal { r } => xi.iter_mut().zip(r.iter()).for_each(|(x, r)| *x /= r.sqrt()),
+            Storage::Blocks(b) => b.in_place(xi, |h, x| h.noise_displacement(x)),
             Storage::Dense(b) if b.factor_only => {
                 b.vec.copy_from_slice(xi);
                 dense::lower_mul(b.mobility.as_ref(), &b.vec, xi);
@@ -483,6 +527,9 @@ impl Hydrodynamics {
         if self.modes.as_ref().is_some_and(|md| md.valid) {
             return Ok(());
         }
+        if let Storage::Blocks(_) = self.storage {
+            return Err("the modes of hydrodynamic blocks are not formed: use a scheme other than exponential".into());
+        }
         self.ensure_resistance();
         let n = m.len();
         let md = self.modes.get_or_insert_with(|| {
@@ -511,6 +558,7 @@ impl Hydrodynamics {
                 md.lambda.iter_mut().zip(e.values.iter()).for_each(|(l, v)| *l = v.max(0.0));
             }
             (Storage::Dense(_), None) => unreachable!("dense modes own an eigensolver"),
+            (Storage::Blocks(_), _) => unreachable!("refused above"),
         }
         md.valid = true;
         Ok(())
@@ -531,6 +579,7 @@ impl Hydrodynamics {
     pub fn add_correction(&mut self, c: Box<dyn PairCorrection>) {
         self.corrections.pairs.push(Arc::from(c));
         self.resistance_needed();
+        self.regroup();
     }
 
     /// Registers a one-body correction (a wall); applies from the next [`update`](Self::update).
@@ -542,6 +591,7 @@ impl Hydrodynamics {
         }
         self.corrections.one_body.push(c);
         self.resistance_needed();
+        self.regroup();
     }
 
     /// Pairs that get no pair correction (members of one rigid body).
@@ -549,6 +599,14 @@ impl Hydrodynamics {
         self.corrections.excluded.extend(pairs.into_iter().map(|(i, j)| (i.min(j), i.max(j))));
         self.corrections.excluded.sort_unstable();
         self.corrections.excluded.dedup();
+        self.regroup();
+    }
+
+    /// Blocks are rebuilt with the registered far field and corrections at the next update.
+    fn regroup(&mut self) {
+        if let Storage::Blocks(b) = &mut self.storage {
+            b.invalidate();
+        }
     }
 
     /// `R` is now more than `M_inf^-1`: it must be formed (and factored for the noise).
@@ -576,6 +634,13 @@ impl Hydrodynamics {
         let mu = system.fluid.viscosity;
         match &mut self.storage {
             Storage::Diagonal { r } if self.model == Model::None => r.fill(0.0),
+            Storage::Blocks(b) => {
+                let (far_field, corrections) = (&self.far_field, &self.corrections);
+                let (model, brownian, lub) = (self.model, self.brownian, self.lub);
+                b.update(system, |sub| {
+                    Hydrodynamics::build(model, sub, brownian, lub, far_field.clone(), corrections.clone(), 0.0)
+                })?;
+            }
             Storage::Diagonal { r } => {
                 for (i, o) in self.kinematics.free_spheres() {
                     let a = system.particles[i].radius;
@@ -653,6 +718,9 @@ impl Hydrodynamics {
     /// bulk feels none; between spheres it is what makes a shear flow act on pairs, near a wall what makes a
     /// free sphere lag the shear.
     pub fn add_strain_force(&mut self, qp: &mut [f64]) {
+        if let Storage::Blocks(b) = &mut self.storage {
+            return b.in_place(qp, |h, q| h.add_strain_force(q));
+        }
         let Storage::Dense(b) = &mut self.storage else { return };
         if b.strain.is_empty() {
             return;
@@ -707,6 +775,14 @@ impl Hydrodynamics {
         dense::cholesky_solve(b.noise.as_ref(), out, &mut b.stack);
     }
 
+    /// Adds to the flow the degrees of freedom see (`out`) the far field that far-apart groups induce on each
+    /// other through the loads `q` on the spheres (6N), [`blocks::Blocks::add_coupling`]; nothing without blocks.
+    pub fn add_group_coupling(&self, system: &System, q: &[f64], out: &mut [f64]) {
+        if let (Storage::Blocks(b), Some(Far::Mobility(far))) = (&self.storage, &self.far_field) {
+            b.add_coupling(&**far, system, q, out);
+        }
+    }
+
     /// `out = R x`.
     pub fn resistance_mul(&self, x: &[f64], out: &mut [f64]) {
         match &self.storage {
@@ -715,6 +791,7 @@ impl Hydrodynamics {
                     out[k] = r[k] * x[k];
                 }
             }
+            Storage::Blocks(b) => b.map(x, out, |h, x, o| h.resistance_mul(x, o)),
             // R x = L_M^-T (L_M^-1 x)
             Storage::Dense(b) if b.factor_only && !b.resistance_formed => {
                 out.copy_from_slice(x);
@@ -736,6 +813,7 @@ impl Hydrodynamics {
                     out[k] = r[k].sqrt() * xi[k];
                 }
             }
+            Storage::Blocks(b) => b.map(xi, out, |h, x, o| h.noise_mul(x, o)),
             Storage::Dense(b) if b.factor_only => {
                 out.copy_from_slice(xi);
                 dense::lower_t_solve(b.mobility.as_ref(), out);
@@ -750,6 +828,9 @@ impl Hydrodynamics {
     /// `x = L_M S^-1 L_M^T rhs`: a triangular product and a Cholesky of `S` (`2 n^3 / 3` flops) replace the
     /// inverse and the Cholesky of `M_m + dt R` (`n^3`), and the noise needs no factor of `R` at all.
     pub fn solve_shifted(&mut self, m: &Mass, dt: f64, rhs: &mut [f64]) -> Result<(), NotPositiveDefinite> {
+        if let Storage::Blocks(b) = &mut self.storage {
+            return b.solve_shifted(m, dt, rhs);
+        }
         let m = m.diagonal();
         let kin = &self.kinematics;
         match &mut self.storage {
@@ -758,6 +839,7 @@ impl Hydrodynamics {
                     rhs[k] /= m[k] + dt * r[k];
                 }
             }
+            Storage::Blocks(_) => unreachable!("solved above"),
             Storage::Dense(b) if b.factor_only => {
                 let n = m.len();
                 if b.shifted_dt != Some(dt) {
@@ -804,7 +886,7 @@ impl Hydrodynamics {
         self.ensure_resistance();
         match &self.storage {
             Storage::Dense(b) => Some(b.resistance.as_ref()),
-            Storage::Diagonal { .. } => None,
+            Storage::Diagonal { .. } | Storage::Blocks(_) => None,
         }
     }
 }
@@ -903,6 +985,9 @@ mod tests {
         }
         fn divergence_free(&self) -> bool {
             false
+        }
+        fn pair(&self, ai: f64, aj: f64, xi: &Vector3<f64>, xj: &Vector3<f64>, mu: f64) -> rpy::PairBlocks {
+            far_field::Rpy.pair(ai, aj, xi, xj, 2.0 * mu)
         }
     }
 

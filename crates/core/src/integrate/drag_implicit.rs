@@ -77,7 +77,8 @@ impl Integrator for DragImplicit {
     ) -> Result<(), SchemeError> {
         system.kinematics.velocity_of(&system.state, &mut self.u);
         let u = &self.u;
-        let flow = !system.flow.is_zero();
+        // a flow, or the far field of other groups of spheres (hydrodynamic blocks)
+        let flow = !system.flow.is_zero() || u_inf.iter().any(|v| *v != 0.0);
         for k in 0..u.len() {
             self.rhs[k] = if flow { u[k] - u_inf[k] } else { u[k] };
         }

@@ -166,6 +166,36 @@ pub fn plan(scene: &Scene) -> Plan {
         );
     }
 
+    // blocks: far-apart groups as dense blocks of their own, from half of what is left (the cutoff and the
+    // refresh share the rest)
+    let final_scheme = if auto_scheme { scheme } else { reference_scheme };
+    let mut blocks = Blocks::one();
+    if let Some(why_not) = blocks_refused(scene, model, final_scheme, brownian) {
+        if matches!(model, Model::Rpy | Model::RpyLubrication) && scene.particles.len() > 1 {
+            take(
+                Decision {
+                    what: "blocks",
+                    estimate: why_not.into(),
+                    chosen: "one dense block".into(),
+                    error: 0.0,
+                    applied: auto_model,
+                },
+                &mut budget,
+            );
+        }
+    } else {
+        let (choice, why) = s.blocks(model, final_scheme, brownian, &near, budget / 2.0);
+        let chosen = if choice.count > 1 {
+            format!("{} blocks at gap {:.3} (largest {} spheres)", choice.count, choice.gap, choice.largest)
+        } else {
+            "one dense block".into()
+        };
+        take(Decision { what: "blocks", estimate: why, chosen, error: choice.error, applied: auto_model }, &mut budget);
+        if auto_model {
+            blocks = choice;
+        }
+    }
+
     // the near-field cutoff, then the refresh, from what is left
     let dense = Hydrodynamics::dense_matrices(model, false, false) > 0;
     let reusable = dense && !brownian;
@@ -232,7 +262,10 @@ pub fn plan(scene: &Scene) -> Plan {
     let (reuse, updates) = if auto_model { (reuse, updates) } else { (scene.hydrodynamics.reuse_distance, 1.0) };
     let cutoff = if auto_model { cutoff } else { model.near_field().then_some(scene.hydrodynamics.lubrication_cutoff) };
     let n = scene.particles.len();
-    let cost = flops(model, scheme, brownian, n) * updates / flops(reference, reference_scheme, s.kt > 0.0, n);
+    // the blocks' factorisations scale as sum n_k^3; their coupling is a far-field pass per sub-step
+    let coupling = if blocks.count > 1 { 300.0 * (n * n) as f64 } else { 0.0 };
+    let cost = (flops(model, scheme, brownian, n) * blocks.cubes * updates + coupling)
+        / flops(reference, reference_scheme, s.kt > 0.0, n);
 
     let mut sets = Vec::new();
     if auto_model {
@@ -241,6 +274,9 @@ pub fn plan(scene: &Scene) -> Plan {
             sets.push(format!("hydrodynamics.lubrication_cutoff={c:e}"));
         }
         sets.push(format!("hydrodynamics.reuse_distance={reuse:e}"));
+        if blocks.count > 1 {
+            sets.push(format!("hydrodynamics.block_gap={:e}", blocks.gap));
+        }
         if !brownian && s.kt > 0.0 {
             sets.push("fluid.temperature=0.0".into());
             if scene.double_layer.is_some() {
@@ -259,7 +295,8 @@ pub fn plan(scene: &Scene) -> Plan {
         model,
         scheme,
         brownian,
-        blocks: 1,
+        blocks: blocks.count,
+        block_gap: if blocks.count > 1 { blocks.gap } else { 0.0 },
         near_field_pairs: cutoff.map_or(0, |c| near.within(c)),
         lubrication_cutoff: cutoff,
         reuse_distance: reuse,
@@ -290,6 +327,41 @@ fn flops(model: Model, scheme: Scheme, brownian: bool, particles: usize) -> f64 
     };
     let eigen = if scheme == Scheme::Exponential { 6.0 * cube } else { 0.0 };
     base * drift + eigen
+}
+
+/// A grouping into hydrodynamic blocks (`Setting::blocks`).
+struct Blocks {
+    count: usize,
+    gap: f64,
+    largest: usize,
+    /// `sum (n_k / N)^3`: the factorisations' cost against one dense block.
+    cubes: f64,
+    error: f64,
+}
+
+impl Blocks {
+    fn one() -> Blocks {
+        Blocks { count: 1, gap: 0.0, largest: 0, cubes: 1.0, error: 0.0 }
+    }
+}
+
+/// Why a scene cannot be split into blocks (the scene's own refusals, `hydrodynamics.block_gap`), if it cannot.
+fn blocks_refused(scene: &Scene, model: Model, scheme: Scheme, brownian: bool) -> Option<&'static str> {
+    let near = model.near_field() || scene.walls.iter().any(|w| w.hydrodynamic);
+    if !matches!(model, Model::Rpy | Model::RpyLubrication) {
+        Some("blocks need a far-field mobility (rpy, rpy+lubrication)")
+    } else if !scene.bodies.is_empty()
+        || scene.particles.iter().any(|p| p.fixed)
+        || scene.materials.values().any(|m| m.sticky)
+    {
+        Some("bodies, fixed spheres or sticky materials: one dense block")
+    } else if scheme == Scheme::Exponential {
+        Some("the exponential scheme's modes are not formed per block")
+    } else if brownian && near && scheme == Scheme::DragImplicit {
+        Some("a Brownian near field with drag-implicit: its midpoint drift does not see the other blocks")
+    } else {
+        None
+    }
 }
 
 /// The near field's pairs and surfaces within reach during the run (`Setting::near_field`).
@@ -351,6 +423,18 @@ impl NearField {
         hi.exp().min(XI_MAX)
     }
 
+    /// The near field's share of the motion at the start: the largest summed error, over the particles, of
+    /// dropping every pair's correction at its present gap.
+    fn share(&self) -> f64 {
+        let mut e = vec![0.0; self.particles];
+        for p in self.pairs.iter().filter(|p| p.xi < XI_MAX) {
+            let v = self.tables[&p.lambda.to_bits()].at(p.xi.max(self.roughness));
+            e[p.i] += v;
+            e[p.j] += v;
+        }
+        e.into_iter().fold(0.0, f64::max)
+    }
+
     /// Pairs within the cutoff `c` at the start.
     fn within(&self, c: f64) -> usize {
         self.pairs.iter().filter(|p| p.xi < c).count()
@@ -384,6 +468,8 @@ struct Setting {
     flow_speed: Vec<f64>,
     gradient: Vec<f64>,
     far: FarField,
+    /// The loads on the particles (gravity less buoyancy and applied forces), N.
+    loads: Vec<Vector3<f64>>,
     roughness: f64,
     dt_over_collision: Option<f64>,
 }
@@ -429,6 +515,7 @@ impl Setting {
             flow_speed,
             gradient,
             far,
+            loads: f,
             roughness: scene.hydrodynamics.roughness,
             dt_over_collision,
             system,
@@ -550,6 +637,79 @@ impl Setting {
             }
         }
         worst
+    }
+
+    /// The cheapest grouping into hydrodynamic blocks whose estimated error is within `budget`, and the estimate
+    /// it rests on (docs/planner.md §3). Candidate gaps double from the smallest that keeps every near-field pair
+    /// inside a group (`XI_MAX` with a near field) until one group is left. The blocks carry the other groups'
+    /// far field as a flow, exact for `rpy` without inertia (`U = M Q` either way); what they leave out is, with
+    /// `c` the coherent far-field sum between groups: `c` times the near field's share of the motion inside the
+    /// groups and out of them (`2 s`, `s` the largest summed pair error at the start, at most 1), `c` times the
+    /// lag of the force the groups exert on the fluid (one step, or the collective relaxation time if shorter,
+    /// over the run; none overdamped), and for Brownian scenes the incoherent sum between groups (their noise is
+    /// uncorrelated).
+    fn blocks(&self, model: Model, scheme: Scheme, brownian: bool, near: &NearField, budget: f64) -> (Blocks, String) {
+        let (x, n) = (&self.system.state.positions, self.system.len());
+        let radii = self.system.radii();
+        let share = if model.near_field() { near.share().min(1.0) } else { 0.0 };
+        let mu = self.system.fluid.viscosity.max(f64::MIN_POSITIVE);
+        let collective = 1.0 + self.far.coherent;
+        let tau = (0..n)
+            .map(|i| collective * 2.0 * self.system.particles[i].density * self.radius(i).powi(2) / (9.0 * mu))
+            .fold(0.0, f64::max);
+        let lag = match scheme {
+            Scheme::Overdamped => 0.0,
+            _ if brownian => tau / self.run_time,
+            _ => self.dt.min(tau) / self.run_time,
+        }
+        .min(1.0);
+        let mut cells = dhd_core::geometry::CellList::new();
+        let mut best = Blocks::one();
+        let mut tried = Vec::new();
+        let mut gap = if model.near_field() { XI_MAX } else { 0.5 };
+        for _ in 0..16 {
+            let of = dhd_core::hydro::blocks::partition(x, &radii, gap, &mut cells);
+            let count = of.iter().max().map_or(1, |m| m + 1);
+            if count < 2 {
+                break;
+            }
+            let between = super::estimates::far_field_between(&self.system, &self.loads, |i, j| of[i] != of[j]);
+            // the coupling against each particle's velocity with every pair (a group moves faster than a sphere)
+            let coupling = (0..n)
+                .map(|i| {
+                    let own = self.loads[i] / (6.0 * PI * mu * radii[i]);
+                    let full = self.far.velocities[i].norm();
+                    if full > 0.0 {
+                        (between.velocities[i] - own).norm() / full
+                    } else {
+                        0.0
+                    }
+                })
+                .fold(0.0, f64::max);
+            let error = coupling * (2.0 * share + lag) + if brownian { between.incoherent } else { 0.0 };
+            let mut sizes = vec![0usize; count];
+            of.iter().for_each(|&g| sizes[g] += 1);
+            let cubes = sizes.iter().map(|&k| (k as f64 / n as f64).powi(3)).sum::<f64>();
+            let largest = sizes.iter().copied().max().unwrap_or(0);
+            if tried.last().map(|t: &(usize, String)| t.0) != Some(count) {
+                tried
+                    .push((count, format!("gap {gap:.3}: {count} groups, coupling {coupling:.2e}, error {error:.2e}")));
+            }
+            if error <= budget && cubes < best.cubes {
+                best = Blocks { count, gap, largest, cubes, error };
+            }
+            gap *= 2.0;
+        }
+        let why = if tried.is_empty() {
+            "one group at every gap from the near field's reach".into()
+        } else {
+            format!(
+                "the groups' coupling is carried as a flow; left out: coupling x (2 x near-field share {share:.2e} + lag {lag:.2e}){}; {}",
+                if brownian { " + the groups' uncorrelated noise" } else { "" },
+                tried.into_iter().map(|t| t.1).collect::<Vec<_>>().join("; ")
+            )
+        };
+        (best, why)
     }
 
     /// The scheme: the reference's where it is overdamped (no simplification is cheaper); overdamped where

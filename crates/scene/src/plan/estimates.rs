@@ -50,6 +50,13 @@ pub fn loads(system: &System, applied: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
 /// The far-field pass: the RPY translational velocities of the loads summed over every pair (`O(N^2)`, no
 /// matrix stored), against each particle's own.
 pub fn far_field(system: &System, loads: &[Vector3<f64>]) -> FarField {
+    far_field_between(system, loads, |_, _| true)
+}
+
+/// The far-field pass over the pairs `(i, j)` for which `counts(i, j)` (e.g. spheres of different groups, the
+/// coupling that hydrodynamic blocks carry as a flow); `velocities` then hold each particle's own plus those
+/// pairs' share.
+pub fn far_field_between(system: &System, loads: &[Vector3<f64>], counts: impl Fn(usize, usize) -> bool) -> FarField {
     let (x, n) = (&system.state.positions, system.len());
     let mu = system.fluid.viscosity.max(f64::MIN_POSITIVE);
     let a = |i: usize| system.particles[i].radius;
@@ -60,7 +67,7 @@ pub fn far_field(system: &System, loads: &[Vector3<f64>]) -> FarField {
     for i in 0..n {
         let self_norm = 3f64.sqrt() / (6.0 * PI * mu * a(i));
         let (mut u, mut sq, mut near) = (Vector3::zeros(), 0.0, 0.0f64);
-        for j in (0..n).filter(|&j| j != i) {
+        for j in (0..n).filter(|&j| j != i && counts(i, j)) {
             let tt: Matrix3<f64> = pair_blocks(a(i), a(j), &(x[i] - x[j]), mu).tt;
             u += tt * loads[j];
             let f2 = tt.norm_squared();

@@ -42,8 +42,10 @@ pub struct Plan {
     pub model: Model,
     pub scheme: Scheme,
     pub brownian: bool,
-    /// Dense blocks the mobility is split into (1: one block; grouping is not built yet).
+    /// Dense blocks the mobility is split into at the start (1: one block).
     pub blocks: usize,
+    /// The relative gap that groups the spheres into blocks (`hydrodynamics.block_gap`; 0: one block).
+    pub block_gap: f64,
     /// Pairs within the near-field cutoff at the start.
     pub near_field_pairs: usize,
     /// The near-field cutoff, relative gap `2h / (a_i + a_j)` (`None` without a near field).

@@ -61,16 +61,30 @@ pub fn matrix_bytes(scene: &Scene) -> u64 {
             count += m.copies as u64 * Hydrodynamics::dense_matrices(model, m.copies_factor_r, fixed);
         }
     }
-    if Hydrodynamics::dense_matrices(model, false, false) > 0 {
-        count += scheme.own_matrices() as u64;
-    }
+    let own = if Hydrodynamics::dense_matrices(model, false, false) > 0 { scheme.own_matrices() as u64 } else { 0 };
     let mut far = Hydrodynamics::far_field_bytes(model, scene.particles.len());
     if brownian_stress(scene) {
         // the Brownian stress's random finite difference keeps a displaced copy
         count += Hydrodynamics::dense_matrices(model, true, fixed);
         far *= 2;
     }
-    count * 8 * n * n + far
+    // with blocks, each group's matrices at the start (groups that merge later grow them)
+    let squares = match scene.hydrodynamics.block_gap {
+        g if g > 0.0 => {
+            let system = scene.system();
+            let of = dhd_core::hydro::blocks::partition(
+                &system.state.positions,
+                &system.radii(),
+                g,
+                &mut dhd_core::geometry::CellList::new(),
+            );
+            let mut sizes = vec![0u64; of.iter().max().map_or(0, |m| m + 1)];
+            of.iter().for_each(|&g| sizes[g] += 6);
+            sizes.iter().map(|k| k * k).sum()
+        }
+        _ => n * n,
+    };
+    count * 8 * squares + own * 8 * n * n + far
 }
 
 /// Whether the run computes the Brownian stress at its frames: `stokesian` with `kT > 0`, writing

@@ -127,6 +127,10 @@ pub struct HydroSpec {
     /// fraction of its radius, default 0 (recompute every step). The error is first order in the
     /// distance (README, "Performance").
     pub reuse_distance: f64,
+    /// Spheres closer than this relative gap to another of a group are one group; far-apart groups get dense
+    /// hydrodynamics of their own, coupled through the far field ([`dhd_core::hydro::blocks`]). Default 0 (one
+    /// dense block).
+    pub block_gap: f64,
     /// Blobs per sphere of `model = "multiblob"` (42, 162 or 642; default 42); the model holds the shell,
     /// this keeps it in the resolved scene.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -499,15 +503,12 @@ impl Scene {
         }
         let mut scheme = self.integrator.scheme.build();
         scheme.set_drift_correction(self.integrator.drift_correction);
-        let mut sim = dhd_core::simulation::Simulation::new(
-            system,
-            self.model(),
-            self.lubrication(),
-            forces,
-            scheme,
-            self.integrator.dt,
-            self.integrator.seed,
-        );
+        use dhd_core::simulation::Simulation;
+        let factor_r = Simulation::factors_resistance(&system, &*scheme);
+        let gap = self.hydrodynamics.block_gap;
+        let hydro = dhd_core::hydro::Hydrodynamics::in_blocks(self.model(), &system, factor_r, self.lubrication(), gap);
+        let mut sim =
+            Simulation::with_hydrodynamics(system, hydro, forces, scheme, self.integrator.dt, self.integrator.seed);
         sim.refresh = self.integrator.hydro_refresh;
         sim.reuse = self.hydrodynamics.reuse_distance;
         let seed: Vec<Vec<usize>> =

@@ -165,6 +165,28 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
             "every sphere is fixed: nothing can move; set fixed = false on at least one",
         ));
     }
+    if hydrodynamics.block_gap > 0.0 {
+        let sticky = materials.values().any(|m| m.sticky);
+        let brownian_near =
+            fluid.temperature > 0.0 && (hydrodynamics.model.near_field() || walls.iter().any(|w| w.hydrodynamic));
+        let refusal = if !bodies.is_empty() || particles.iter().any(|p| p.fixed) || sticky {
+            Some("groups hold free spheres only: remove the bodies, fixed spheres and sticky materials, or set 0")
+        } else if integrator.scheme == Scheme::Exponential {
+            Some("the exponential scheme's modes are not formed per group: use \"overdamped\", \"drag-implicit\" or \"explicit\", or set 0")
+        } else if brownian_near && integrator.scheme == Scheme::DragImplicit {
+            Some("a Brownian near field with drag-implicit takes its drift at a midpoint that does not see the other groups: use \"overdamped\", or set 0")
+        } else {
+            None
+        };
+        if let Some(fix) = refusal {
+            return Err(SceneError::new(
+                &root.error("hydrodynamics", "").source,
+                "hydrodynamics.block_gap",
+                Some(hydrodynamics.block_gap.to_string()),
+                fix,
+            ));
+        }
+    }
     root.finish()?;
     Ok(Scene {
         budget,
@@ -257,14 +279,27 @@ fn read_hydro(root: &Tab, budget: &mut PlanSpec) -> Result<HydroSpec, SceneError
                     h.error("reuse_distance", "must lie in [0, 1] (fraction of a radius; 0 = update every step)")
                 );
             }
+            let block_gap = non_negative(
+                &h,
+                "block_gap",
+                h.f64_or("block_gap", 0.0)?,
+                "relative gap between groups that get dense hydrodynamics of their own; 0 = one block",
+            )?;
+            if block_gap > 0.0 && !matches!(model, Model::Rpy | Model::RpyLubrication) {
+                return Err(h.error(
+                    "block_gap",
+                    format!("groups need a far-field mobility to couple them: use model \"rpy\" or \"rpy+lubrication\", or remove it (model is \"{}\")", model.name()),
+                ));
+            }
             h.finish()?;
-            HydroSpec { model, roughness, lubrication_cutoff: cutoff, reuse_distance, blobs_per_sphere }
+            HydroSpec { model, roughness, lubrication_cutoff: cutoff, reuse_distance, block_gap, blobs_per_sphere }
         }
         None => HydroSpec {
             model: Model::Rpy,
             roughness: lub.roughness,
             lubrication_cutoff: lub.cutoff,
             reuse_distance: 0.0,
+            block_gap: 0.0,
             blobs_per_sphere: None,
         },
     };

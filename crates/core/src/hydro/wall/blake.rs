@@ -109,25 +109,25 @@ impl FarField for RpyWalls {
     }
     fn assemble_lower(&self, m: MatMut<'_, f64>, positions: &[Vector3<f64>], radii: &[f64], mu: f64) {
         let own = |j: usize| bulk_self(radii[j], mu) + self.self_correction(radii[j], &positions[j], mu);
-        let pair = |i: usize, j: usize| {
-            let free = pair_blocks(radii[i], radii[j], &(positions[i] - positions[j]), mu);
-            // the wall nearest the pair (the sum of the two heights)
-            let w = self
-                .walls
-                .iter()
-                .min_by(|v, w| {
-                    let h = |w: &WallFrame| w.plane.height(&positions[i]) + w.plane.height(&positions[j]);
-                    h(v).total_cmp(&h(w))
-                })
-                .expect("at least one wall");
-            let (xi, xj) = (w.local(&positions[i], radii[i]), w.local(&positions[j], radii[j]));
-            let b = w.global(image_blocks(radii[i], radii[j], &xi, &xj, mu));
-            PairBlocks { tt: free.tt + b.tt, tr: free.tr + b.tr, rt: free.rt + b.rt, rr: free.rr + b.rr }
-        };
+        let pair = |i: usize, j: usize| self.pair(radii[i], radii[j], &positions[i], &positions[j], mu);
         assemble_blocks_lower(m, positions.len(), own, pair);
     }
     fn divergence_free(&self) -> bool {
         false
+    }
+    fn pair(&self, ai: f64, aj: f64, xi: &Vector3<f64>, xj: &Vector3<f64>, mu: f64) -> PairBlocks {
+        let free = pair_blocks(ai, aj, &(xi - xj), mu);
+        // the wall nearest the pair (the sum of the two heights)
+        let w = self
+            .walls
+            .iter()
+            .min_by(|v, w| {
+                let h = |w: &WallFrame| w.plane.height(xi) + w.plane.height(xj);
+                h(v).total_cmp(&h(w))
+            })
+            .expect("at least one wall");
+        let b = w.global(image_blocks(ai, aj, &w.local(xi, ai), &w.local(xj, aj), mu));
+        PairBlocks { tt: free.tt + b.tt, tr: free.tr + b.tr, rt: free.rt + b.rt, rr: free.rr + b.rr }
     }
 }
 

@@ -1,0 +1,156 @@
+//! Hydrodynamic blocks (`hydrodynamics.block_gap`, docs/planner.md §3): far-apart groups as separate dense
+//! hydrodynamics, coupled through the far field they induce on each other.
+
+use dhd::scene::Scene;
+use nalgebra::Vector3;
+
+const A: f64 = 1e-5;
+
+/// Four compact groups of 27 glass spheres (3 x 3 x 3, `spacing` centre to centre), their centres 100 radii
+/// apart along a tilted line, settling in water.
+fn four_groups(head: &str, spacing: f64) -> String {
+    groups(head, spacing, 4)
+}
+
+/// The first `count` of those groups.
+fn groups(head: &str, spacing: f64, count: usize) -> String {
+    let mut t = format!(
+        "[fluid]\nviscosity = 1e-3\ndensity = 1000\n{head}\n[gravity]\nacceleration = [0, 0, -9.81]\n[output]\nevery = 100\n"
+    );
+    for g in 0..count {
+        let c = Vector3::new(100.0, 30.0, 20.0) * g as f64 * A;
+        for i in 0..27 {
+            let x = c + Vector3::new((i % 3) as f64, (i / 3 % 3) as f64, (i / 9) as f64) * spacing * A;
+            t.push_str(&format!(
+                "[[particles]]\nposition = [{:e}, {:e}, {:e}]\nradius = {A:e}\ndensity = 2500\n",
+                x.x, x.y, x.z
+            ));
+        }
+    }
+    t
+}
+
+fn parse(text: &str) -> Scene {
+    Scene::parse(text, "blocks.toml", &[]).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Translational and rotational velocities now (noise-free), 6N.
+fn velocities(scene: &Scene) -> Vec<f64> {
+    scene.simulation().velocities().expect("positive definite")
+}
+
+/// The largest difference of translational velocities over the largest translational velocity.
+fn relative(a: &[f64], b: &[f64]) -> f64 {
+    let u = |v: &[f64]| v.chunks(6).map(|c| Vector3::new(c[0], c[1], c[2])).collect::<Vec<_>>();
+    let (a, b) = (u(a), u(b));
+    let largest = b.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    a.iter().zip(&b).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max) / largest
+}
+
+const HEAD: &str = "temperature = 0\n[integrator]\nscheme = \"overdamped\"\ndt = 1e-3\nsteps = 10";
+
+/// With `rpy` alone the blocks and their coupling are the full mobility: `U = M Q` either way, so the
+/// velocities agree to round-off, while dropping the coupling changes them by the groups' far field.
+#[test]
+fn rpy_blocks_with_their_coupling_are_the_full_mobility() {
+    let text = four_groups(&format!("{HEAD}\n[hydrodynamics]\nmodel = \"rpy\""), 2.5);
+    let dense = velocities(&parse(&text));
+    let blocked_scene = parse(&text.replace("model = \"rpy\"", "model = \"rpy\"\nblock_gap = 4"));
+    let mut sim = blocked_scene.simulation();
+    let blocked = sim.velocities().expect("positive definite");
+    assert_eq!(sim.hydro.blocks().map(|b| b.sizes()), Some(vec![27; 4]));
+    // the memory stated before the run is what the groups hold: 4 x 27^2 against 108^2
+    assert_eq!(dhd::planner::needs::matrix_bytes(&blocked_scene), sim.hydro.dense_bytes());
+    let err = relative(&blocked, &dense);
+    assert!(err < 1e-10, "blocks differ from the dense mobility by {err:e}");
+    // without the coupling the first group would settle as if alone, which is far from the full answer
+    let alone = velocities(&parse(&groups(&format!("{HEAD}\n[hydrodynamics]\nmodel = \"rpy\""), 2.5, 1)));
+    let coupling = relative(&alone, &dense[..alone.len()]);
+    eprintln!("the other groups' far field: {coupling:e} of the velocities");
+    assert!(coupling > 1e-2, "{coupling:e}");
+}
+
+/// With the near field inside the groups the blocks differ from the dense model: the dense model's pairwise
+/// corrections act on the motion the other groups induce, the blocks' do not (they carry it as a flow). The
+/// planner's estimate of that difference (the coupling times twice the near field's share) bounds it.
+#[test]
+fn near_field_blocks_differ_within_the_planners_estimate() {
+    let text = four_groups(&format!("{HEAD}\n[hydrodynamics]\nmodel = \"rpy+lubrication\""), 2.2);
+    let dense = velocities(&parse(&text));
+    let blocked = velocities(&parse(&text.replace("rpy+lubrication\"", "rpy+lubrication\"\nblock_gap = 10")));
+    let err = relative(&blocked, &dense);
+    let auto = text.replace(
+        "model = \"rpy+lubrication\"",
+        "model = \"auto\"\n[plan]\ntolerance = 0.6\nreference = \"rpy+lubrication\"",
+    );
+    let scene = parse(&auto);
+    let plan = scene.plan.as_ref().expect("a plan");
+    assert_eq!((plan.blocks, plan.block_gap), (4, 10.0), "{plan:?}");
+    let estimate = plan.decisions.iter().find(|d| d.what == "blocks").expect("a blocks decision").error;
+    eprintln!("rpy+lubrication blocks: {err:e} against the estimate {estimate:e}");
+    assert!(err > 1e-6 && err <= estimate, "blocks differ from the dense model by {err:e}, estimated {estimate:e}");
+}
+
+/// A run with blocks follows the dense one: inertial (drag-implicit) settling over 40 steps.
+#[test]
+fn an_inertial_run_in_blocks_follows_the_dense_one() {
+    let head = "temperature = 0\n[integrator]\nscheme = \"drag-implicit\"\ndt = 2e-5\nsteps = 40\n[hydrodynamics]\nmodel = \"rpy\"";
+    let text = four_groups(head, 2.5);
+    let run = |text: &str| {
+        let mut sim = parse(text).simulation();
+        let start = sim.system.state.positions.clone();
+        for _ in 0..40 {
+            sim.step().expect("step");
+        }
+        (start, sim.system.state.positions.clone())
+    };
+    let (start, dense) = run(&text);
+    let (_, blocked) = run(&text.replace("model = \"rpy\"", "model = \"rpy\"\nblock_gap = 4"));
+    let travel = start.iter().zip(&dense).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
+    let err = dense.iter().zip(&blocked).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max) / travel;
+    eprintln!("drag-implicit blocks over 40 steps: {err:e} of the travel {travel:e} m");
+    // one sub-step of lag in the acceleration: the coupling (5.5e-2) times dt over the groups' relaxation time
+    // (27 m / (6 pi mu 3.5 a) = 4.3e-4 s): 2.6e-3
+    assert!(err < 2.6e-3, "{err:e}");
+}
+
+/// Groups regroup as spheres move: two spheres beyond the gap are two blocks, brought close they are one,
+/// and the velocities are the dense ones in both configurations.
+#[test]
+fn groups_follow_the_configuration() {
+    let pair = |d: f64| {
+        format!(
+            "[fluid]\nviscosity = 1e-3\ndensity = 1000\n{HEAD}\n[hydrodynamics]\nmodel = \"rpy+lubrication\"\nblock_gap = 2\n\
+             [gravity]\nacceleration = [0, 0, -9.81]\n[[particles]]\nposition = [0, 0, 0]\nradius = {A:e}\ndensity = 2500\n\
+             [[particles]]\nposition = [{:e}, 0, {:e}]\nradius = {A:e}\ndensity = 5000\n",
+            d * A,
+            0.5 * d * A
+        )
+    };
+    for (d, groups) in [(5.0, 2), (2.5, 1)] {
+        let text = pair(d);
+        let scene = parse(&text);
+        let mut sim = scene.simulation();
+        let blocked = sim.velocities().expect("positive definite");
+        assert_eq!(sim.hydro.blocks().map(|b| b.sizes().len()), Some(groups), "d = {d}");
+        let dense = velocities(&parse(&text.replace("block_gap = 2\n", "")));
+        let err = relative(&blocked, &dense);
+        assert!(err < if groups == 1 { 1e-12 } else { 5e-2 }, "d = {d}: {err:e}");
+    }
+}
+
+/// Blocks that cannot work are refused with the key, the value and the fix.
+#[test]
+fn blocks_the_scene_cannot_take_are_refused() {
+    for (model, scheme, said) in [
+        ("stokesian", "overdamped", "far-field mobility"),
+        ("rpy", "exponential", "exponential"),
+        ("free-draining", "overdamped", "far-field mobility"),
+    ] {
+        let head = format!(
+            "temperature = 300\n[integrator]\nscheme = \"{scheme}\"\ndt = 1e-3\nsteps = 10\n[hydrodynamics]\nmodel = \"{model}\"\nblock_gap = 4"
+        );
+        let e = Scene::parse(&four_groups(&head, 2.5), "blocks.toml", &[]).expect_err("refused").to_string();
+        assert!(e.contains("block_gap") && e.contains(said), "{model}/{scheme}: {e}");
+    }
+}
