@@ -78,7 +78,7 @@ enum Command {
         /// Folder for bench.md and scaling.png (with --plans: plans.md).
         #[arg(long, default_value = "bench-report")]
         out: PathBuf,
-        /// Instead of the kernels: every scene in `configs/` and the planner's showcase scenes run with
+        /// Instead of the kernels: every scene in `configs/` and `validation/` and the planner's showcase scenes run with
         /// `auto` and with its reference, observables compared and time per step measured (docs/planner.md).
         #[arg(long)]
         plans: bool,
@@ -372,10 +372,10 @@ fn cmd_bench_plans(out: &Path, steps: u64) -> Result<(), String> {
         return Err("bench --plans --steps: give at least 1".into());
     }
     dhd::io::prepare_dir(out).map_err(|e| e.to_string())?;
-    let rows = bench::measure_plans(configs, steps);
+    let rows = bench::measure_plans(&[configs, Path::new("validation")], steps);
     let table = bench::plans_table(&rows);
     let text = format!(
-        "`dhd bench --plans --steps {steps}`: each scene run with `hydrodynamics.model = \"auto\"` and \
+        "`dhd bench --plans --steps {steps}`: each scene of configs/ and validation/, and the showcases, run with `hydrodynamics.model = \"auto\"` and \
          `integrator.scheme = \"auto\"` and with the reference the plan simplifies (near-field cutoff 10), the same \
          steps and seed; {} threads.\n\n{table}",
         rayon::current_num_threads()

@@ -154,3 +154,33 @@ fn blocks_the_scene_cannot_take_are_refused() {
         assert!(e.contains("block_gap") && e.contains(said), "{model}/{scheme}: {e}");
     }
 }
+
+/// The planner splits four compact groups 100 radii apart (reference `rpy`, inertial) into four blocks, and
+/// the planned run ends where the reference's does within the plan's estimated error.
+#[test]
+fn the_planner_splits_far_apart_groups_within_its_estimate() {
+    let head = "temperature = 0\n[integrator]\nscheme = \"auto\"\ndt = 2e-5\nsteps = 40\n[hydrodynamics]\nmodel = \"auto\"\n[plan]\nreference = \"rpy\"";
+    let text = four_groups(head, 2.5);
+    let auto = parse(&text);
+    let plan = auto.plan.clone().expect("a plan");
+    assert_eq!(plan.blocks, 4, "{:?}", plan.decisions);
+    let reference = Scene::parse(
+        &text,
+        "blocks.toml",
+        &["hydrodynamics.model=\"rpy\"".into(), "integrator.scheme=\"drag-implicit\"".into()],
+    )
+    .expect("scene");
+    let run = |scene: &Scene| {
+        let mut sim = scene.simulation();
+        for _ in 0..40 {
+            sim.step().expect("step");
+        }
+        sim.system.state.positions.clone()
+    };
+    let start = reference.system().state.positions;
+    let (planned, full) = (run(&auto), run(&reference));
+    let travel = start.iter().zip(&full).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max);
+    let real = planned.iter().zip(&full).map(|(a, b)| (a - b).norm()).fold(0.0, f64::max) / travel;
+    eprintln!("planned {} blocks: real {real:e}, estimated {:e}", plan.blocks, plan.error());
+    assert!(real <= plan.error(), "real {real:e} against {:e}", plan.error());
+}

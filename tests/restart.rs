@@ -163,3 +163,12 @@ fn killed_and_resumed_sticky_run_is_bit_identical() {
     assert!(b[3].lines().count() > 5, "merges happened");
     same(&a, &b);
 }
+
+/// Hydrodynamic blocks stepped by an inertial scheme lag their coupling by the last sub-step's accelerations,
+/// which the checkpoint keeps: a killed and resumed run is bit for bit the uninterrupted one.
+#[test]
+fn killed_and_resumed_block_run_is_bit_identical() {
+    let sets = ["--set", "integrator.steps=1500", "--set", "output.every=50", "--set", "output.checkpoint_every=100"];
+    let Some((a, b)) = killed_and_resumed("configs/settling_groups.toml", &sets, "blocks") else { return };
+    same(&a, &b);
+}

@@ -1,4 +1,4 @@
-//! `dhd bench --plans` (docs/planner.md §4): every ready scene and five showcase scenes, run with `auto` and
+//! `dhd bench --plans` (docs/planner.md §4): every ready and validation scene and the showcase scenes, run with `auto` and
 //! with the reference it simplifies for the same steps; the observables compared against the budget, and the
 //! time per step of each.
 
@@ -62,6 +62,12 @@ pub fn showcases() -> Vec<(String, String)> {
         .iter()
         .flat_map(|&g| lattice(3, 3.0 * a, Vector3::new(g * 100.0 * a, 0.0, 0.0), 0.2 * a))
         .collect();
+    let loose: Vec<Vector3<f64>> = (0..8)
+        .flat_map(|g| {
+            let corner = Vector3::new((g % 2) as f64, (g / 2 % 2) as f64, (g / 4) as f64) * 60.0 * a;
+            lattice(3, 6.0 * a, corner, 0.2 * a)
+        })
+        .collect();
     vec![
         (
             "heavy grains (20 um glass) at 300 K".into(),
@@ -94,6 +100,24 @@ pub fn showcases() -> Vec<(String, String)> {
             "four compact groups 100 radii apart".into(),
             text("temperature = 0\n[integrator]\nscheme = \"auto\"\ndt = 2e-5\nsteps = 40", &groups, a, 2500.0),
         ),
+        (
+            "four compact groups 100 radii apart, reference rpy".into(),
+            text(
+                "temperature = 0\n[plan]\nreference = \"rpy\"\n[integrator]\nscheme = \"auto\"\ndt = 2e-5\nsteps = 40",
+                &groups,
+                a,
+                2500.0,
+            ),
+        ),
+        (
+            "eight loose groups 60 radii apart (spacing 6 radii), budget 5 %".into(),
+            text(
+                "temperature = 0\n[plan]\ntolerance = 0.05\n[integrator]\nscheme = \"auto\"\ndt = 2e-5\nsteps = 40",
+                &loose,
+                a,
+                2500.0,
+            ),
+        ),
     ]
 }
 
@@ -111,7 +135,9 @@ fn run(scene: &Scene) -> Result<(Vec<Vector3<f64>>, f64), String> {
 pub fn compare(name: &str, text: &str, file: &str, steps: u64) -> Result<PlanRow, String> {
     let read = |sets: &[String]| Scene::parse(text, file, sets).map_err(|e| e.to_string());
     let base = read(&[])?;
-    let steps = base.integrator.steps.min(steps);
+    // a dense reference of more than 500 spheres costs minutes per step here (the validation ensemble's 1000
+    // free Brownian spheres against rpy+lubrication with exponential modes): two steps
+    let steps = base.integrator.steps.min(if base.particles.len() > 500 { steps.min(2) } else { steps });
     let limit = format!("integrator.steps={steps}");
     let auto_sets = ["hydrodynamics.model=\"auto\"".to_string(), "integrator.scheme=\"auto\"".into(), limit.clone()];
     let planned = read(&auto_sets)?;
@@ -142,7 +168,7 @@ pub fn compare(name: &str, text: &str, file: &str, steps: u64) -> Result<PlanRow
         particles: base.particles.len(),
         reference: format!("{} {}", plan.reference, plan.reference_scheme),
         planned: format!(
-            "{} {}{}{}",
+            "{} {}{}{}{}",
             plan.model,
             plan.scheme,
             if plan.brownian {
@@ -152,7 +178,8 @@ pub fn compare(name: &str, text: &str, file: &str, steps: u64) -> Result<PlanRow
             } else {
                 ""
             },
-            if plan.reuse_distance > 0.0 { format!(", reuse {:.1e}", plan.reuse_distance) } else { String::new() }
+            if plan.reuse_distance > 0.0 { format!(", reuse {:.1e}", plan.reuse_distance) } else { String::new() },
+            if plan.blocks > 1 { format!(", {} blocks", plan.blocks) } else { String::new() }
         ),
         estimated: plan.error(),
         measured,
@@ -163,18 +190,23 @@ pub fn compare(name: &str, text: &str, file: &str, steps: u64) -> Result<PlanRow
     })
 }
 
-/// Every scene in `configs/` (study files are left to `dhd study`) and the showcases, at most `steps` steps each.
-pub fn measure_plans(configs: &Path, steps: u64) -> Vec<Result<PlanRow, String>> {
+/// Every scene in the folders `dirs` (`configs/`, `validation/`; study files are left to `dhd study`) and the
+/// showcases, at most `steps` steps each.
+pub fn measure_plans(dirs: &[&Path], steps: u64) -> Vec<Result<PlanRow, String>> {
     let mut cases: Vec<(String, String, String)> = Vec::new();
-    let mut files: Vec<_> =
-        std::fs::read_dir(configs).map(|d| d.flatten().map(|e| e.path()).collect()).unwrap_or_default();
-    files.sort();
+    let mut files: Vec<_> = Vec::new();
+    for dir in dirs {
+        let mut found: Vec<_> =
+            std::fs::read_dir(dir).map(|d| d.flatten().map(|e| e.path()).collect()).unwrap_or_default();
+        found.sort();
+        files.extend(found);
+    }
     for path in files.into_iter().filter(|p| p.extension().is_some_and(|e| e == "toml")) {
         let Ok(text) = std::fs::read_to_string(&path) else { continue };
         if text.lines().any(|l| l.trim() == "[study]") {
             continue;
         }
-        let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+        let name = path.display().to_string();
         cases.push((name, text, path.display().to_string()));
     }
     for (name, text) in showcases() {

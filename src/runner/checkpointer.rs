@@ -62,6 +62,7 @@ impl Checkpointer {
         sim.noise.seek(position);
         sim.substeps = ck.substeps;
         sim.refreshes = ck.refreshes;
+        sim.set_lagged_acceleration(ck.acceleration.clone());
         Ok(ck)
     }
 
@@ -81,6 +82,7 @@ impl Checkpointer {
             positions,
             orientations,
             velocity: sim.system.state.velocity.clone(),
+            acceleration: sim.lagged_acceleration().to_vec(),
             noise_position: sim.noise.position().to_string(),
             substeps: sim.substeps,
             refreshes: sim.refreshes,

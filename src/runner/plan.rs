@@ -3,7 +3,7 @@
 
 use crate::hydro::stokes;
 use crate::hydro::{Hydrodynamics, Model};
-use crate::planner::needs::{brownian_stress, drift_needed, largest_close_cluster, matrix_bytes, sticky};
+use crate::planner::needs::{block_sizes, brownian_stress, drift_needed, largest_close_cluster, matrix_bytes, sticky};
 use crate::scene::Scene;
 
 /// What the scene needs and what is skipped (printed before a run: "model no more than a scene needs").
@@ -123,6 +123,9 @@ pub fn plan(scene: &Scene) -> Vec<String> {
         }
     }
     let mb = matrix_bytes(scene) as f64 / 1e6;
+    let sizes = block_sizes(scene);
+    // with blocks, the largest group's matrices
+    let dim = 6 * sizes.iter().copied().max().unwrap_or(n);
     match model {
         Model::None => p.push("no fluid: dry granular matter, no drag".into()),
         Model::FreeDraining if !scene.bodies.is_empty() || sticky(scene) => p.push(format!(
@@ -134,11 +137,11 @@ pub fn plan(scene: &Scene) -> Vec<String> {
         }
         Model::Rpy => p.push(format!(
             "rpy: dense {0} x {0} mobility, Cholesky of M each step, no inverse and no factor of R ({mb:.1} MB of matrices)",
-            6 * n
+            dim
         )),
         Model::RpyLubrication => p.push(format!(
             "rpy+lubrication: dense {0} x {0} mobility, Cholesky + SPD inverse + near field each step ({mb:.1} MB of matrices)",
-            6 * n
+            dim
         )),
         Model::Stokesian => p.push(format!(
             "stokesian: RPY at the stresslet level, Cholesky of the {0} x {0} strain block and of the {1} x {1} Schur complement, SPD inverse + near field each step ({mb:.1} MB of matrices)",
@@ -150,6 +153,16 @@ pub fn plan(scene: &Scene) -> Vec<String> {
             shell.blobs(),
             3 * n * shell.blobs()
         )),
+    }
+    if !sizes.is_empty() {
+        p.push(format!(
+            "in blocks (block_gap {}): {} groups at the start, largest {} spheres; each group's matrices are its own \
+             ({mb:.1} MB in all), the other groups' far field reaches it as a flow, regrouped at every update \
+             (docs/planner.md §3)",
+            scene.hydrodynamics.block_gap,
+            sizes.len(),
+            sizes.iter().max().unwrap_or(&0)
+        ));
     }
     if model == Model::Stokesian {
         p.push(if brownian_stress(scene) {

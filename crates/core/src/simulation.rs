@@ -224,6 +224,8 @@ impl Simulation {
         let lagging = self.integrator.scheme() != crate::integrate::Scheme::Overdamped && self.system.fluid.kt() == 0.0;
         if lagging && self.accel.len() != self.qp.len() {
             self.accel = vec![0.0; self.qp.len()];
+        }
+        if lagging && self.fluid_force.len() != self.qp.len() {
             self.fluid_force = vec![0.0; self.qp.len()];
         }
         if !lagging {
@@ -423,6 +425,17 @@ impl Simulation {
             self.updates += 1;
         }
         Ok(())
+    }
+
+    /// The spheres' accelerations over the last sub-step that hydrodynamic blocks' coupling lags by (6N; empty
+    /// unless blocks are stepped by an inertial scheme without noise): part of the state a checkpoint keeps.
+    pub fn lagged_acceleration(&self) -> &[f64] {
+        &self.accel
+    }
+
+    /// Restores [`lagged_acceleration`](Self::lagged_acceleration) (on resume).
+    pub fn set_lagged_acceleration(&mut self, accel: Vec<f64>) {
+        self.accel = accel;
     }
 
     /// Forgets the held hydrodynamics (after the state was changed from outside, e.g. on resume).

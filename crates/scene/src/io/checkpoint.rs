@@ -18,6 +18,9 @@ pub struct Checkpoint {
     /// (x, y, z, w)
     pub orientations: Vec<[f64; 4]>,
     pub velocity: Vec<f64>,
+    /// The accelerations hydrodynamic blocks lag their coupling by ([`dhd_core::simulation::Simulation::lagged_acceleration`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub acceleration: Vec<f64>,
     /// Position of the ChaCha8 noise stream (as a decimal string: it is a u128).
     pub noise_position: String,
     pub substeps: u64,

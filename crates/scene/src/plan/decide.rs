@@ -21,6 +21,10 @@ use std::f64::consts::PI;
 /// (docs/performance.md, reuse across steps).
 const REUSE_MAX: f64 = 0.1;
 
+/// The largest coupling between hydrodynamic blocks that an inertial scheme carries a sub-step late
+/// (`Setting::blocks`).
+const COUPLING_MAX: f64 = 0.25;
+
 /// The plan for `scene`, taken as the reference (its model and scheme are the most accurate the plan may keep).
 /// Decisions on the physics (near field, stresslets, far field, noise, refresh) are taken when the scene has
 /// `hydrodynamics.model = "auto"`, the scheme when it has `integrator.scheme = "auto"`; otherwise they are
@@ -647,7 +651,7 @@ impl Setting {
     /// groups and out of them (`2 s`, `s` the largest summed pair error at the start, at most 1), `c` times the
     /// lag of the force the groups exert on the fluid (one step, or the collective relaxation time if shorter,
     /// over the run; none overdamped), and for Brownian scenes the incoherent sum between groups (their noise is
-    /// uncorrelated).
+    /// uncorrelated). An inertial scheme without noise takes no grouping whose coupling exceeds `COUPLING_MAX`.
     fn blocks(&self, model: Model, scheme: Scheme, brownian: bool, near: &NearField, budget: f64) -> (Blocks, String) {
         let (x, n) = (&self.system.state.positions, self.system.len());
         let radii = self.system.radii();
@@ -687,15 +691,21 @@ impl Setting {
                 })
                 .fold(0.0, f64::max);
             let error = coupling * (2.0 * share + lag) + if brownian { between.incoherent } else { 0.0 };
+            // an inertial scheme without noise carries the groups' drag a sub-step late: a feedback of gain
+            // ~coupling, which must stay well below 1 (a cluster of 27 split sphere by sphere, coupling 0.87,
+            // diverged)
+            let lagging = scheme != Scheme::Overdamped && !brownian;
+            let usable = !(lagging && coupling > COUPLING_MAX);
             let mut sizes = vec![0usize; count];
             of.iter().for_each(|&g| sizes[g] += 1);
             let cubes = sizes.iter().map(|&k| (k as f64 / n as f64).powi(3)).sum::<f64>();
             let largest = sizes.iter().copied().max().unwrap_or(0);
             if tried.last().map(|t: &(usize, String)| t.0) != Some(count) {
-                tried
-                    .push((count, format!("gap {gap:.3}: {count} groups, coupling {coupling:.2e}, error {error:.2e}")));
+                let note = if usable { "" } else { " (coupling too strong to lag)" };
+                let text = format!("gap {gap:.3}: {count} groups, coupling {coupling:.2e}, error {error:.2e}{note}");
+                tried.push((count, text));
             }
-            if error <= budget && cubes < best.cubes {
+            if usable && error <= budget && cubes < best.cubes {
                 best = Blocks { count, gap, largest, cubes, error };
             }
             gap *= 2.0;

@@ -69,22 +69,23 @@ pub fn matrix_bytes(scene: &Scene) -> u64 {
         far *= 2;
     }
     // with blocks, each group's matrices at the start (groups that merge later grow them)
-    let squares = match scene.hydrodynamics.block_gap {
-        g if g > 0.0 => {
-            let system = scene.system();
-            let of = dhd_core::hydro::blocks::partition(
-                &system.state.positions,
-                &system.radii(),
-                g,
-                &mut dhd_core::geometry::CellList::new(),
-            );
-            let mut sizes = vec![0u64; of.iter().max().map_or(0, |m| m + 1)];
-            of.iter().for_each(|&g| sizes[g] += 6);
-            sizes.iter().map(|k| k * k).sum()
-        }
-        _ => n * n,
-    };
+    let sizes = block_sizes(scene);
+    let squares = if sizes.is_empty() { n * n } else { sizes.iter().map(|&k| (6 * k as u64).pow(2)).sum() };
     count * 8 * squares + own * 8 * n * n + far
+}
+
+/// The sizes of the groups `hydrodynamics.block_gap` makes at the start (docs/planner.md §3); empty without blocks.
+pub fn block_sizes(scene: &Scene) -> Vec<usize> {
+    let gap = scene.hydrodynamics.block_gap;
+    if gap <= 0.0 {
+        return Vec::new();
+    }
+    let system = scene.system();
+    let mut cells = dhd_core::geometry::CellList::new();
+    let of = dhd_core::hydro::blocks::partition(&system.state.positions, &system.radii(), gap, &mut cells);
+    let mut sizes = vec![0; of.iter().max().map_or(0, |m| m + 1)];
+    of.iter().for_each(|&g| sizes[g] += 1);
+    sizes
 }
 
 /// Whether the run computes the Brownian stress at its frames: `stokesian` with `kT > 0`, writing
