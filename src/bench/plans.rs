@@ -142,9 +142,11 @@ pub fn compare(name: &str, text: &str, file: &str, steps: u64) -> Result<PlanRow
     let auto_sets = ["hydrodynamics.model=\"auto\"".to_string(), "integrator.scheme=\"auto\"".into(), limit.clone()];
     let planned = read(&auto_sets)?;
     let plan = planned.plan.clone().ok_or("no plan")?;
+    // the reference is one dense block, whatever grouping the scene names
     let mut reference_sets = vec![
         format!("hydrodynamics.model=\"{}\"", plan.reference),
         format!("integrator.scheme=\"{}\"", plan.reference_scheme),
+        "hydrodynamics.block_gap=0".into(),
         limit,
     ];
     if plan.reference.near_field() {

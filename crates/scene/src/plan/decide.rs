@@ -278,9 +278,8 @@ pub fn plan(scene: &Scene) -> Plan {
             sets.push(format!("hydrodynamics.lubrication_cutoff={c:e}"));
         }
         sets.push(format!("hydrodynamics.reuse_distance={reuse:e}"));
-        if blocks.count > 1 {
-            sets.push(format!("hydrodynamics.block_gap={:e}", blocks.gap));
-        }
+        // the plan owns the grouping as it owns the reuse distance: 0 where one block is kept
+        sets.push(format!("hydrodynamics.block_gap={:e}", if blocks.count > 1 { blocks.gap } else { 0.0 }));
         if !brownian && s.kt > 0.0 {
             sets.push("fluid.temperature=0.0".into());
             if scene.double_layer.is_some() {
