@@ -184,3 +184,50 @@ fn the_planner_splits_far_apart_groups_within_its_estimate() {
     eprintln!("planned {} blocks: real {real:e}, estimated {:e}", plan.blocks, plan.error());
     assert!(real <= plan.error(), "real {real:e} against {:e}", plan.error());
 }
+
+/// Brownian blocks: each group's displacements have the covariance `2 kT dt M` of its own spheres (the
+/// self term and the pair term inside a group are the dense model's), and different groups' are uncorrelated
+/// (what the planner counts as the incoherent sum between groups). Two pairs of spheres 3 radii apart, the
+/// pairs 100 radii apart, overdamped, 4000 one-step samples from the same start.
+#[test]
+fn brownian_blocks_have_their_groups_covariance() {
+    let (a, kt_temp, dt, mu) = (1e-6, 300.0, 1e-3, 1e-3);
+    let x = [[0.0, 0.0, 0.0], [3e-6, 0.0, 0.0], [1e-4, 0.0, 0.0], [1.03e-4, 0.0, 0.0]];
+    let mut text = format!(
+        "[fluid]\nviscosity = {mu:e}\ndensity = 1000\ntemperature = {kt_temp}\n[hydrodynamics]\nmodel = \"rpy\"\nblock_gap = 4\n\
+         [integrator]\nscheme = \"overdamped\"\ndt = {dt:e}\nsteps = 1\nseed = 11\n"
+    );
+    for p in x {
+        text.push_str(&format!(
+            "[[particles]]\nposition = [{:e}, {:e}, {:e}]\nradius = {a:e}\ndensity = 1000\n",
+            p[0], p[1], p[2]
+        ));
+    }
+    let mut sim = parse(&text).simulation();
+    let start = sim.system.state.clone();
+    let n = 4000;
+    let (mut s00, mut s01, mut s02) = (0.0, 0.0, 0.0);
+    for _ in 0..n {
+        sim.system.state.clone_from(&start);
+        sim.invalidate_hydrodynamics();
+        sim.step().expect("step");
+        let d = |i: usize| sim.system.state.positions[i].x - start.positions[i].x;
+        s00 += d(0) * d(0);
+        s01 += d(0) * d(1);
+        s02 += d(0) * d(2);
+    }
+    assert_eq!(sim.hydro.blocks().map(|b| b.sizes()), Some(vec![2, 2]));
+    let (m, v) = (n as f64, 2.0 * 1.380649e-23 * kt_temp * dt);
+    let m00 = 1.0 / (6.0 * std::f64::consts::PI * mu * a);
+    let m01 = dhd::hydro::rpy::pair_blocks(a, a, &Vector3::new(-3e-6, 0.0, 0.0), mu).tt[(0, 0)];
+    let (var, cov, cross) = (s00 / m, s01 / m, s02 / m);
+    let (e00, e01) = (v * m00, v * m01);
+    // standard errors of a variance and of a covariance of normal variables
+    let se00 = e00 * (2.0 / m).sqrt();
+    let se01 = ((e00 * e00 + e01 * e01) / m).sqrt();
+    eprintln!("var {var:e} ({e00:e}), cov {cov:e} ({e01:e}), cross-group {cross:e}");
+    assert!((var - e00).abs() < 4.0 * se00, "self: {var:e} against {e00:e} +- {se00:e}");
+    assert!((cov - e01).abs() < 4.0 * se01, "in a group: {cov:e} against {e01:e} +- {se01:e}");
+    assert!(e01 > 8.0 * se01, "the pair correlation is resolved");
+    assert!(cross.abs() < 4.0 * e00 / m.sqrt(), "across groups: {cross:e}");
+}
