@@ -26,10 +26,25 @@ use std::sync::Mutex;
 /// The groups of spheres of a configuration: `of[i]` is the group of sphere `i`; groups are numbered in the
 /// order of their first sphere. `gap` is relative, as `lubrication_cutoff`.
 pub fn partition(positions: &[Vector3<f64>], radii: &[f64], gap: f64, cells: &mut CellList) -> Vec<usize> {
+    let mut of = Vec::new();
+    partition_into(positions, radii, gap, cells, &mut Vec::new(), &mut of);
+    of
+}
+
+/// [`partition`] into `of`, with `root` as scratch (both caller-owned, resized here).
+fn partition_into(
+    positions: &[Vector3<f64>],
+    radii: &[f64],
+    gap: f64,
+    cells: &mut CellList,
+    root: &mut Vec<usize>,
+    of: &mut Vec<usize>,
+) {
     let n = positions.len();
     let reach = |i: usize, j: usize| 0.5 * (radii[i] + radii[j]) * (2.0 + gap);
     let largest = radii.iter().cloned().fold(0.0, f64::max);
-    let mut root: Vec<usize> = (0..n).collect();
+    root.clear();
+    root.extend(0..n);
     fn find(root: &mut [usize], mut i: usize) -> usize {
         while root[i] != i {
             root[i] = root[root[i]];
@@ -38,21 +53,21 @@ pub fn partition(positions: &[Vector3<f64>], radii: &[f64], gap: f64, cells: &mu
         i
     }
     for &(i, j) in cells.pairs_within(positions, largest * (2.0 + gap), reach) {
-        let (ri, rj) = (find(&mut root, i), find(&mut root, j));
+        let (ri, rj) = (find(root, i), find(root, j));
         // the smaller index is the root, so a group's root is its first sphere
         root[ri.max(rj)] = ri.min(rj);
     }
-    let mut of = vec![usize::MAX; n];
+    of.clear();
+    of.resize(n, usize::MAX);
     let mut count = 0;
     for i in 0..n {
-        let r = find(&mut root, i);
+        let r = find(root, i);
         if of[r] == usize::MAX {
             of[r] = count;
             count += 1;
         }
         of[i] = of[r];
     }
-    of
 }
 
 /// One group: its spheres, a system of them alone, and its hydrodynamics.
@@ -86,11 +101,23 @@ pub struct Blocks {
     of: Vec<usize>,
     groups: Vec<Group>,
     cells: CellList,
+    /// Scratch for the regrouping at each update: the radii, the union-find roots, the new grouping.
+    radii: Vec<f64>,
+    root: Vec<usize>,
+    next: Vec<usize>,
 }
 
 impl Blocks {
     pub fn new(gap: f64) -> Blocks {
-        Blocks { gap, of: Vec::new(), groups: Vec::new(), cells: CellList::new() }
+        Blocks {
+            gap,
+            of: Vec::new(),
+            groups: Vec::new(),
+            cells: CellList::new(),
+            radii: Vec::new(),
+            root: Vec::new(),
+            next: Vec::new(),
+        }
     }
 
     pub fn gap(&self) -> f64 {
@@ -120,9 +147,13 @@ impl Blocks {
         system: &System,
         make: impl Fn(&System) -> Hydrodynamics,
     ) -> Result<(), NotPositiveDefinite> {
-        let radii = system.radii();
-        let of = partition(&system.state.positions, &radii, self.gap, &mut self.cells);
-        if of != self.of {
+        self.radii.clear();
+        self.radii.extend(system.particles.iter().map(|p| p.radius));
+        let x = &system.state.positions;
+        partition_into(x, &self.radii, self.gap, &mut self.cells, &mut self.root, &mut self.next);
+        if self.next != self.of {
+            std::mem::swap(&mut self.next, &mut self.of);
+            let of = &self.of;
             let count = of.iter().max().map_or(0, |m| m + 1);
             let mut members = vec![Vec::new(); count];
             for (i, &g) in of.iter().enumerate() {
@@ -137,7 +168,6 @@ impl Blocks {
                     Group { spheres, system: sub, hydro, mass: None, scratch: Mutex::new([vec![0.0; n], vec![0.0; n]]) }
                 })
                 .collect();
-            self.of = of;
         }
         for g in &mut self.groups {
             for (k, &i) in g.spheres.iter().enumerate() {
