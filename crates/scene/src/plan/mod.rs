@@ -104,7 +104,7 @@ pub fn resolve(scene: Scene, read: &dyn Fn(&[String]) -> Result<Scene, SceneErro
     let mut reference = scene;
     if reference.budget.auto_model && reference.budget.reference.is_none() {
         if needs::largest_close_cluster(&reference) >= 3 {
-            if let Ok(s) = read(&[set_model(Model::Stokesian)]) {
+            if let Ok(s) = read(&reference_sets(Model::Stokesian)) {
                 reference = keep_auto(s, &reference);
             }
         }
@@ -113,7 +113,7 @@ pub fn resolve(scene: Scene, read: &dyn Fn(&[String]) -> Result<Scene, SceneErro
             if fits {
                 break;
             }
-            if let Ok(s) = read(&[set_model(fallback)]) {
+            if let Ok(s) = read(&reference_sets(fallback)) {
                 reference = keep_auto(s, &reference);
             }
         }
@@ -132,9 +132,9 @@ pub fn resolve(scene: Scene, read: &dyn Fn(&[String]) -> Result<Scene, SceneErro
     Ok(resolved)
 }
 
-/// The override naming a model.
-fn set_model(model: Model) -> String {
-    format!("hydrodynamics.model=\"{model}\"")
+/// The overrides naming a reference model: one dense block (a scene's `block_gap` is the plan's to choose).
+fn reference_sets(model: Model) -> [String; 2] {
+    [format!("hydrodynamics.model=\"{model}\""), "hydrodynamics.block_gap=0".into()]
 }
 
 /// `scene`, read again with its reference model named, still planned as `auto` like `was`.
