@@ -115,27 +115,28 @@ fn an_inertial_run_in_blocks_follows_the_dense_one() {
 }
 
 /// Groups regroup as spheres move: two spheres beyond the gap are two blocks, brought close they are one,
-/// and the velocities are the dense ones in both configurations.
+/// and the velocities are the dense ones in both configurations (each block a single sphere, so no near field is
+/// split: the far field carried as a flow is exact).
 #[test]
 fn groups_follow_the_configuration() {
     let pair = |d: f64| {
         format!(
-            "[fluid]\nviscosity = 1e-3\ndensity = 1000\n{HEAD}\n[hydrodynamics]\nmodel = \"rpy+lubrication\"\nblock_gap = 2\n\
+            "[fluid]\nviscosity = 1e-3\ndensity = 1000\n{HEAD}\n[hydrodynamics]\nmodel = \"rpy+lubrication\"\nblock_gap = 4\n\
              [gravity]\nacceleration = [0, 0, -9.81]\n[[particles]]\nposition = [0, 0, 0]\nradius = {A:e}\ndensity = 2500\n\
              [[particles]]\nposition = [{:e}, 0, {:e}]\nradius = {A:e}\ndensity = 5000\n",
             d * A,
             0.5 * d * A
         )
     };
-    for (d, groups) in [(5.0, 2), (2.5, 1)] {
+    for (d, groups) in [(12.0, 2), (2.5, 1)] {
         let text = pair(d);
         let scene = parse(&text);
         let mut sim = scene.simulation();
         let blocked = sim.velocities().expect("positive definite");
         assert_eq!(sim.hydro.blocks().map(|b| b.sizes().len()), Some(groups), "d = {d}");
-        let dense = velocities(&parse(&text.replace("block_gap = 2\n", "")));
+        let dense = velocities(&parse(&text.replace("block_gap = 4\n", "")));
         let err = relative(&blocked, &dense);
-        assert!(err < if groups == 1 { 1e-12 } else { 5e-2 }, "d = {d}: {err:e}");
+        assert!(err < 1e-12, "d = {d}: {err:e}");
     }
 }
 
@@ -153,6 +154,11 @@ fn blocks_the_scene_cannot_take_are_refused() {
         let e = Scene::parse(&four_groups(&head, 2.5), "blocks.toml", &[]).expect_err("refused").to_string();
         assert!(e.contains("block_gap") && e.contains(said), "{model}/{scheme}: {e}");
     }
+    // a gap below the lubrication cutoff would split near-field pairs between groups
+    let head = "temperature = 0\n[integrator]\nscheme = \"overdamped\"\ndt = 1e-3\nsteps = 10\n[hydrodynamics]\n\
+                model = \"rpy+lubrication\"\nlubrication_cutoff = 6\nblock_gap = 5";
+    let e = Scene::parse(&four_groups(head, 2.5), "blocks.toml", &[]).expect_err("refused").to_string();
+    assert!(e.contains("block_gap") && e.contains("lubrication_cutoff (6)"), "{e}");
 }
 
 /// The planner splits four compact groups 100 radii apart (reference `rpy`, inertial) into four blocks, and

@@ -291,6 +291,12 @@ fn read_hydro(root: &Tab, budget: &mut PlanSpec) -> Result<HydroSpec, SceneError
                     format!("groups need a far-field mobility to couple them: use model \"rpy\" or \"rpy+lubrication\", or remove it (model is \"{}\")", model.name()),
                 ));
             }
+            if block_gap > 0.0 && model.near_field() && block_gap < cutoff {
+                return Err(h.error(
+                    "block_gap",
+                    format!("pairs in different groups get no near field: give at least lubrication_cutoff ({cutoff})"),
+                ));
+            }
             h.finish()?;
             HydroSpec { model, roughness, lubrication_cutoff: cutoff, reuse_distance, block_gap, blobs_per_sphere }
         }
