@@ -87,6 +87,10 @@ impl Group {
             v[6 * k..6 * k + 6].copy_from_slice(&x[6 * i..6 * i + 6]);
         }
     }
+    /// A failure of the group's matrices, its pivot named as a row of the whole system.
+    fn in_system(spheres: &[usize], e: NotPositiveDefinite) -> NotPositiveDefinite {
+        NotPositiveDefinite { matrix: e.matrix, pivot: 6 * spheres[e.pivot / 6] + e.pivot % 6 }
+    }
     fn scatter(spheres: &[usize], v: &[f64], x: &mut [f64]) {
         for (k, &i) in spheres.iter().enumerate() {
             x[6 * i..6 * i + 6].copy_from_slice(&v[6 * k..6 * k + 6]);
@@ -173,10 +177,7 @@ impl Blocks {
             for (k, &i) in g.spheres.iter().enumerate() {
                 g.system.state.positions[k] = system.state.positions[i];
             }
-            g.hydro.update(&g.system).map_err(|e| NotPositiveDefinite {
-                matrix: e.matrix,
-                pivot: 6 * g.spheres[e.pivot / 6] + e.pivot % 6,
-            })?;
+            g.hydro.update(&g.system).map_err(|e| Group::in_system(&g.spheres, e))?;
         }
         Ok(())
     }
@@ -211,10 +212,7 @@ impl Blocks {
             });
             let a = &mut g.scratch.get_mut().unwrap_or_else(|e| e.into_inner())[0];
             Group::gather(&g.spheres, rhs, a);
-            g.hydro.solve_shifted(mass, dt, a).map_err(|e| NotPositiveDefinite {
-                matrix: e.matrix,
-                pivot: 6 * g.spheres[e.pivot / 6] + e.pivot % 6,
-            })?;
+            g.hydro.solve_shifted(mass, dt, a).map_err(|e| Group::in_system(&g.spheres, e))?;
             Group::scatter(&g.spheres, a, rhs);
         }
         Ok(())

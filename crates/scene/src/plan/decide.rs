@@ -529,6 +529,13 @@ impl Setting {
         self.system.particles[i].radius
     }
 
+    /// The collective relaxation time of particle `i`, `tau (1 + c)` with `c` the coherent far-field sum: a
+    /// cluster's mass adds while its drag is shared.
+    fn collective_tau(&self, i: usize) -> f64 {
+        let mu = self.system.fluid.viscosity.max(f64::MIN_POSITIVE);
+        (1.0 + self.far.coherent) * 2.0 * self.system.particles[i].density * self.radius(i).powi(2) / (9.0 * mu)
+    }
+
     /// Brownian rms displacement of particle `i` over the run, `sqrt(6 D T)`.
     fn diffusion(&self, i: usize) -> f64 {
         let mu = self.system.fluid.viscosity.max(f64::MIN_POSITIVE);
@@ -656,10 +663,7 @@ impl Setting {
         let radii = self.system.radii();
         let share = if model.near_field() { near.share().min(1.0) } else { 0.0 };
         let mu = self.system.fluid.viscosity.max(f64::MIN_POSITIVE);
-        let collective = 1.0 + self.far.coherent;
-        let tau = (0..n)
-            .map(|i| collective * 2.0 * self.system.particles[i].density * self.radius(i).powi(2) / (9.0 * mu))
-            .fold(0.0, f64::max);
+        let tau = (0..n).map(|i| self.collective_tau(i)).fold(0.0, f64::max);
         let lag = match scheme {
             Scheme::Overdamped => 0.0,
             _ if brownian => tau / self.run_time,
@@ -730,10 +734,8 @@ impl Setting {
     /// is `tau (1 + c)`, `c` the coherent far-field sum: a cluster's mass adds while its drag is shared (a
     /// settling aggregate of 150 relaxes 14 times slower than one primary).
     fn scheme(&self, scene: &Scene, model: Model, brownian: bool, tol: f64) -> (Scheme, f64, String) {
-        let mu = self.system.fluid.viscosity.max(f64::MIN_POSITIVE);
         let dt = scene.integrator.dt;
-        let collective = 1.0 + self.far.coherent;
-        let tau = |i: usize| collective * 2.0 * self.system.particles[i].density * self.radius(i).powi(2) / (9.0 * mu);
+        let tau = |i: usize| self.collective_tau(i);
         let n = self.system.len();
         let stokes = (0..n).map(|i| tau(i) * self.moving(i) / self.radius(i)).fold(0.0, f64::max);
         let tau_max = (0..n).map(tau).fold(0.0, f64::max);
