@@ -50,6 +50,14 @@ enum Command {
         #[command(subcommand)]
         kind: StudyKind,
     },
+    /// Combine the shards of a study (`dhd study ... --shard K/N`) into the result one process writes.
+    Merge {
+        /// Shard files, or the folders holding them (all their shard-*.json).
+        #[arg(required = true)]
+        shards: Vec<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Run validation cases (all if none named) and write a Markdown report with plots.
     Validate {
         cases: Vec<String>,
@@ -102,6 +110,10 @@ enum StudyKind {
         /// point's outputs in OUT/K/, e.g. --sweep particles.1.radius=0.3e-6,0.5e-6,0.7e-6
         #[arg(long, value_name = "KEY=V1,V2,...")]
         sweep: Option<String>,
+        /// Run only every N-th unit of work from the K-th (K from 0) and write OUT/shard-K-of-N.json;
+        /// `dhd merge` combines the shards into the result one process writes.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
     },
     /// Single-collector contact efficiency of a filter grain: efficiency.json, captures.csv,
     /// deposition.png.
@@ -115,6 +127,10 @@ enum StudyKind {
         /// correlations), each point's outputs in OUT/K/, e.g. --sweep particles.0.radius=0.1e-6,0.5e-6,2e-6
         #[arg(long, value_name = "KEY=V1,V2,...")]
         sweep: Option<String>,
+        /// Run only every N-th colloid (or sweep unit) from the K-th (K from 0) and write
+        /// OUT/shard-K-of-N.json; `dhd merge` combines the shards into the result one process writes.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
     },
 }
 
@@ -134,12 +150,13 @@ fn main() -> ExitCode {
         Command::Run { scene, out, sets, resume } => cmd_run(&scene, &out, &sets, resume),
         Command::Check { scene, sets } => cmd_check(&scene, &sets),
         Command::Plan { scene, sets } => cmd_plan(&scene, &sets),
-        Command::Study { kind: StudyKind::Collision { study, out, sets, sweep } } => {
-            cmd_collision(&study, &out, &sets, sweep.as_deref())
+        Command::Study { kind: StudyKind::Collision { study, out, sets, sweep, shard } } => {
+            cmd_study::<dhd::study::collision::Prepared>(&study, &out, &sets, sweep.as_deref(), shard.as_deref())
         }
-        Command::Study { kind: StudyKind::Filtration { study, out, sets, sweep } } => {
-            cmd_filtration(&study, &out, &sets, sweep.as_deref())
+        Command::Study { kind: StudyKind::Filtration { study, out, sets, sweep, shard } } => {
+            cmd_study::<dhd::study::filtration::Prepared>(&study, &out, &sets, sweep.as_deref(), shard.as_deref())
         }
+        Command::Merge { shards, out } => dhd::study::merge(&shards, &out).map(|text| println!("{text}")),
         Command::Validate { cases, out, quick } => cmd_validate(&cases, &out, quick),
         Command::Bench { out, plans: true, steps, .. } => cmd_bench_plans(&out, steps),
         Command::Bench { sizes, out, .. } => cmd_bench(&sizes, &out),
@@ -219,90 +236,23 @@ fn cmd_plan(path: &Path, sets: &[String]) -> Result<(), String> {
     Ok(())
 }
 
-fn cmd_collision(path: &Path, out: &Path, sets: &[String], sweep: Option<&str>) -> Result<(), String> {
-    let study = dhd::study::StudyFile::load(path, sets)?;
-    if let Some(arg) = sweep {
-        let (key, values) = dhd::study::parse_sweep(arg)?;
-        let results = dhd::study::collision::sweep(path, sets, &key, &values, out)?;
-        for (v, r) in values.iter().zip(&results) {
-            println!("{key} = {v}: collision efficiency {:.5} +- {:.1e}", r.efficiency, r.extrapolation_error);
+fn cmd_study<W: dhd::study::work::Work>(
+    path: &Path,
+    out: &Path,
+    sets: &[String],
+    sweep: Option<&str>,
+    shard: Option<&str>,
+) -> Result<(), String> {
+    use dhd::study::work::{self, Split};
+    let job = work::Job::load(W::KIND, path, sets, sweep)?;
+    let split = shard.map(Split::parse).transpose()?.unwrap_or(Split::All);
+    if sweep.is_none() {
+        let study = dhd::study::StudyFile::load(path, sets)?;
+        for line in runner::plan(&study.scene) {
+            eprintln!("dhd: {line}");
         }
-        println!("-> {} (sweep.csv, sweep.png)", out.display());
-        return Ok(());
     }
-    for line in runner::plan(&study.scene) {
-        eprintln!("dhd: {line}");
-    }
-    let result = dhd::study::collision::run(&study, std::io::stderr().is_terminal())?;
-    dhd::study::collision::write(&result, out)?;
-    for a in &result.at_start {
-        eprintln!("dhd: from {} contact distances upstream: efficiency {:.6}", a.start_distance, a.efficiency);
-    }
-    println!(
-        "collision efficiency {:.5} +- {:.1e} (extrapolated from three start distances; limiting offset {:.5e} m, {} trajectories) -> {}",
-        result.efficiency,
-        result.extrapolation_error.max(result.tolerance * result.efficiency),
-        result.offset,
-        result.trajectories.len(),
-        out.display()
-    );
-    Ok(())
-}
-
-fn cmd_filtration(path: &Path, out: &Path, sets: &[String], sweep: Option<&str>) -> Result<(), String> {
-    let study = dhd::study::StudyFile::load(path, sets)?;
-    if let Some(arg) = sweep {
-        let (key, values) = dhd::study::parse_sweep(arg)?;
-        let results = dhd::study::filtration::sweep(path, sets, &key, &values, out)?;
-        for (v, r) in values.iter().zip(&results) {
-            println!(
-                "{key} = {v}: eta_0 = {:.4e} ({:.4e} .. {:.4e}; {} of {} captured){}",
-                r.efficiency,
-                r.ci_low,
-                r.ci_high,
-                r.captured,
-                r.released,
-                r.correlations.iter().map(|c| format!("; {} {:.3e}", c.0, c.1)).collect::<String>()
-            );
-        }
-        println!("-> {} (sweep.csv, sweep.png)", out.display());
-        return Ok(());
-    }
-    for line in runner::plan(&study.scene) {
-        eprintln!("dhd: {line}");
-    }
-    let r = dhd::study::filtration::run(&study, std::io::stderr().is_terminal())?;
-    dhd::study::filtration::write(&r, out)?;
-    println!(
-        "single-collector efficiency eta_0 = {:.5e} (95 % interval {:.5e} .. {:.5e}; {}; {} released, {} captured, {} escaped, {} timed out) -> {}",
-        r.efficiency,
-        r.ci_low,
-        r.ci_high,
-        r.method,
-        r.released,
-        r.captured,
-        r.escaped,
-        r.timed_out,
-        out.display()
-    );
-    if let Some(a) = &r.attachment {
-        println!(
-            "  attachment efficiency alpha = {:.4} (95 % {:.4} .. {:.4}): {} captured, {} in the favourable twin (eta_0 {:.4e})",
-            a.alpha, a.ci_low, a.ci_high, r.captured, a.favourable_captured, a.favourable_efficiency
-        );
-    }
-    if r.retained > 0 {
-        println!("  held in the secondary minimum at the end: {} (flux {:.4e})", r.retained, r.efficiency_secondary);
-    }
-    if let Some(l) = r.levich {
-        println!("  Levich limit (point colloids, diffusion alone): {l:.4e}");
-    }
-    for (name, eta) in &r.correlations {
-        println!("  {name}: {eta:.4e}");
-    }
-    if let Some(why) = &r.correlations_skipped {
-        println!("  correlations not drawn: {why}");
-    }
+    println!("{}", work::run::<W>(&job, split, out, std::io::stderr().is_terminal())?);
     Ok(())
 }
 

@@ -62,8 +62,10 @@ fn a_sweep_tabulates_each_point() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("study.toml");
     std::fs::write(&path, study("free-draining", 1e-3, "")).unwrap();
-    let values = vec!["0.3e-6".to_string(), "0.7e-6".to_string()];
-    let results = dhd::study::collision::sweep(&path, &[], "particles.1.radius", &values, &dir.join("out")).unwrap();
+    use dhd::study::{collision::Prepared, work};
+    let job = work::Job::load("collision", &path, &[], Some("particles.1.radius=0.3e-6,0.7e-6")).unwrap();
+    let results = work::outputs::<Prepared>(&job, false).unwrap();
+    work::write::<Prepared>(&job, &results, &dir.join("out")).unwrap();
     for (r, a2) in results.iter().zip([0.3e-6, 0.7e-6]) {
         let want = ((1e-6 + a2 + r.floor) / (1e-6 + a2)).powi(2);
         assert!((r.efficiency / want - 1.0).abs() < r.tolerance, "{a2:e}: {}", r.efficiency);

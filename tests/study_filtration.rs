@@ -107,8 +107,10 @@ fn sets_and_sweeps_of_a_study() {
     let path = dir.join("study.toml");
     std::fs::write(&path, &text).unwrap();
     let sets = ["study.trajectories=20".to_string()];
-    let values = ["1.5e-6".to_string(), "2e-6".to_string()];
-    let results = dhd::study::filtration::sweep(&path, &sets, "particles.0.radius", &values, &dir).unwrap();
+    use dhd::study::{filtration::Prepared, work};
+    let job = work::Job::load("filtration", &path, &sets, Some("particles.0.radius=1.5e-6,2e-6")).unwrap();
+    let results = work::outputs::<Prepared>(&job, false).unwrap();
+    work::write::<Prepared>(&job, &results, &dir).unwrap();
     assert_eq!(results.iter().map(|r| r.released).collect::<Vec<_>>(), [20, 20]);
     assert!(results[0].correlations.is_empty() && results[0].correlations_skipped.is_some(), "no Hamaker constant");
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();

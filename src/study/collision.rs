@@ -15,12 +15,12 @@
 use super::StudyFile;
 use crate::forces::van_der_waals::Partner;
 use nalgebra::Vector3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use std::path::Path;
 
 /// How a trajectory ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Outcome {
     Collided,
@@ -30,7 +30,7 @@ pub enum Outcome {
 
 /// One trajectory: its start offset (m), outcome, duration (s), smallest gap (m) and path in the larger
 /// sphere's frame (along `w` and off its axis, in `a1 + a2`).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Trajectory {
     /// Start distance, in `a1 + a2`.
     pub start_distance: f64,
@@ -41,12 +41,13 @@ pub struct Trajectory {
     /// Steps and sub-steps taken.
     pub steps: u64,
     pub substeps: u64,
-    #[serde(skip)]
+    /// Not in `efficiency.json` (`limiting.csv` and the figure have it), but in a unit's.
+    #[serde(skip_serializing, default)]
     pub path: Vec<(f64, f64)>,
 }
 
 /// The limiting offset found from one start distance.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct AtStart {
     /// In `a1 + a2`.
     pub start_distance: f64,
@@ -91,8 +92,28 @@ struct Setup {
     floor: f64,
 }
 
-/// Runs the study of `study`'s scene.
+/// Runs the study of `study`'s scene (a line per trajectory on stderr if `progress`).
 pub fn run(study: &StudyFile, progress: bool) -> Result<Efficiency, String> {
+    super::work::alone::<Prepared>(study, progress)
+}
+
+/// A study ready to run: three units, the bisections from half, once and twice the start distance.
+pub struct Prepared {
+    study: StudyFile,
+    setup: Setup,
+    tolerance: f64,
+    progress: bool,
+}
+
+/// One start distance: its limiting offset and the trajectories that found it (with their paths).
+#[derive(Serialize, Deserialize)]
+pub struct Unit {
+    at_start: AtStart,
+    trajectories: Vec<Trajectory>,
+    paths: Vec<Vec<(f64, f64)>>,
+}
+
+fn prepare(study: &StudyFile, progress: bool) -> Result<Prepared, String> {
     study.known(&["start_distance", "tolerance", "max_time"])?;
     let s = &study.scene;
     let file = &study.file;
@@ -147,39 +168,97 @@ pub fn run(study: &StudyFile, progress: bool) -> Result<Efficiency, String> {
         None => s.hydrodynamics.roughness * 0.5 * contact,
     };
     let setup = Setup { a, along, across, speed: w.norm(), start, max_time, floor };
-    // the offset far upstream from three start distances: E(d) = E_inf + c / d + ..., so
-    // E_inf = 2 E(2d) - E(d), with the same extrapolation from (d/2, d) as its error
-    let mut trajectories = Vec::new();
-    let mut at_start = Vec::new();
-    for d in [0.5 * start, start, 2.0 * start] {
-        let setup = Setup { start: d, max_time: max_time * (d + 2.0) / (start + 2.0), ..setup.clone() };
-        let (lo, hi) = limiting(study, &setup, tolerance / 3.0, progress, &mut trajectories)?;
-        at_start.push(AtStart {
-            start_distance: d,
-            efficiency: (0.5 * (lo + hi) / contact).powi(2),
-            bracket: [lo, hi],
-        });
+    Ok(Prepared { study: study.clone(), setup, tolerance, progress })
+}
+
+impl super::work::Work for Prepared {
+    type Unit = Unit;
+    type Output = Efficiency;
+    const KIND: &'static str = "collision";
+    const BAR: bool = false;
+
+    fn prepare(study: &StudyFile, progress: bool) -> Result<Prepared, String> {
+        prepare(study, progress)
     }
-    let e: Vec<f64> = at_start.iter().map(|a| a.efficiency).collect();
-    let (near, far) = (2.0 * e[1] - e[0], 2.0 * e[2] - e[1]);
-    let attraction_number = s
-        .van_der_waals
-        .as_ref()
-        .filter(|_| g.norm() > 0.0)
-        .map(|v| v.hamaker / (4.0 / 3.0 * PI * (p1.density - s.fluid.density) * g.norm() * a[0].powi(4)));
-    Ok(Efficiency {
-        efficiency: far,
-        extrapolation_error: (far - near).abs(),
-        offset: contact * far.max(0.0).sqrt(),
-        at_start,
-        radii: a,
-        relative_speed: setup.speed,
-        attraction_number,
-        tolerance,
-        floor,
-        model: s.hydrodynamics.model.to_string(),
-        trajectories,
-    })
+
+    fn units(&self) -> usize {
+        3
+    }
+
+    /// The limiting offset from `d/2`, `d` or `2d` (`k` = 0, 1, 2), each bisection to a third of the tolerance.
+    fn unit(&self, k: usize) -> Result<Unit, String> {
+        let s = &self.setup;
+        let d = s.start * [0.5, 1.0, 2.0][k];
+        let setup = Setup { start: d, max_time: s.max_time * (d + 2.0) / (s.start + 2.0), ..s.clone() };
+        let mut trajectories = Vec::new();
+        let (lo, hi) = limiting(&self.study, &setup, self.tolerance / 3.0, self.progress, &mut trajectories)?;
+        let contact = s.a[0] + s.a[1];
+        let at_start =
+            AtStart { start_distance: d, efficiency: (0.5 * (lo + hi) / contact).powi(2), bracket: [lo, hi] };
+        let paths = trajectories.iter_mut().map(|t| std::mem::take(&mut t.path)).collect();
+        Ok(Unit { at_start, trajectories, paths })
+    }
+
+    /// The offset far upstream from the three start distances: `E(d) = E_inf + c / d + ...`, so
+    /// `E_inf = 2 E(2d) - E(d)`, with the same extrapolation from `(d/2, d)` as its error.
+    fn finish(&self, units: Vec<Unit>) -> Result<Efficiency, String> {
+        let (s, a) = (&self.study.scene, self.setup.a);
+        let mut trajectories = Vec::new();
+        let mut at_start = Vec::new();
+        for u in units {
+            at_start.push(u.at_start);
+            trajectories.extend(u.trajectories.into_iter().zip(u.paths).map(|(t, path)| Trajectory { path, ..t }));
+        }
+        let e: Vec<f64> = at_start.iter().map(|a| a.efficiency).collect();
+        let (near, far) = (2.0 * e[1] - e[0], 2.0 * e[2] - e[1]);
+        let g = Vector3::from(s.gravity.acceleration);
+        let attraction_number = s.van_der_waals.as_ref().filter(|_| g.norm() > 0.0).map(|v| {
+            v.hamaker / (4.0 / 3.0 * PI * (s.particles[0].density - s.fluid.density) * g.norm() * a[0].powi(4))
+        });
+        Ok(Efficiency {
+            efficiency: far,
+            extrapolation_error: (far - near).abs(),
+            offset: (a[0] + a[1]) * far.max(0.0).sqrt(),
+            at_start,
+            radii: a,
+            relative_speed: self.setup.speed,
+            attraction_number,
+            tolerance: self.tolerance,
+            floor: self.setup.floor,
+            model: s.hydrodynamics.model.to_string(),
+            trajectories,
+        })
+    }
+
+    fn write(output: &Efficiency, out: &Path) -> Result<(), String> {
+        write(output, out)
+    }
+
+    fn write_sweep(key: &str, values: &[f64], outputs: &[Efficiency], out: &Path) -> Result<(), String> {
+        sweep(key, values, outputs, out)
+    }
+
+    fn report(r: &Efficiency) -> String {
+        let mut text = String::new();
+        for a in &r.at_start {
+            text.push_str(&format!(
+                "from {} contact distances upstream: efficiency {:.6}\n",
+                a.start_distance, a.efficiency
+            ));
+        }
+        text.push_str(&format!(
+            "collision efficiency {:.5} +- {:.1e} (extrapolated from three start distances; limiting offset {:.5e} m, {} trajectories)",
+            r.efficiency,
+            r.extrapolation_error.max(r.tolerance * r.efficiency),
+            r.offset,
+            r.trajectories.len()
+        ));
+        text
+    }
+
+    fn line(r: &Efficiency) -> String {
+        format!("collision efficiency {:.5} +- {:.1e}", r.efficiency, r.extrapolation_error)
+    }
 }
 
 /// The bracket `[lo, hi]` of the limiting offset from one start distance, to `tolerance` (relative on the
@@ -312,18 +391,11 @@ pub fn write(result: &Efficiency, out: &Path) -> Result<(), String> {
     crate::plot::xy_chart(&out.join("trajectories.png"), &axes, &series)
 }
 
-/// Runs the study at each value of the swept key (in parallel, each point as it would run alone), writing
-/// each point's outputs to `out/K/`, and `out/sweep.csv` and `out/sweep.png` (efficiency against the value).
-pub fn sweep(
-    path: &Path,
-    sets: &[String],
-    key: &str,
-    values: &[String],
-    out: &Path,
-) -> Result<Vec<Efficiency>, String> {
-    let (numbers, results) = super::sweep_points(path, sets, key, values, out, |s| run(s, false), write)?;
+/// A sweep's table and figure (each point's outputs are in `out/K/`): `out/sweep.csv` and `out/sweep.png`
+/// (efficiency against the swept value).
+pub fn sweep(key: &str, numbers: &[f64], results: &[Efficiency], out: &Path) -> Result<(), String> {
     let mut csv = format!("{key},efficiency,extrapolation_error,offset,attraction_number,trajectories\n");
-    for (x, r) in numbers.iter().zip(&results) {
+    for (x, r) in numbers.iter().zip(results) {
         let q = r.attraction_number.map_or(String::new(), |q| format!("{q:e}"));
         csv.push_str(&format!(
             "{x:e},{:e},{:e},{:e},{q},{}\n",
@@ -335,16 +407,15 @@ pub fn sweep(
     }
     crate::io::write_text(&out.join("sweep.csv"), &csv).map_err(|e| e.to_string())?;
     use crate::plot::{Axes, Series, Style};
-    let points: Vec<(f64, f64)> = numbers.iter().zip(&results).map(|(&x, r)| (x, r.efficiency)).collect();
+    let points: Vec<(f64, f64)> = numbers.iter().zip(results).map(|(&x, r)| (x, r.efficiency)).collect();
     let errors = results.iter().map(|r| r.extrapolation_error.max(r.tolerance * r.efficiency)).collect();
     let axes = Axes {
         title: "Collision efficiency".into(),
         x_label: key.to_string(),
         y_label: "collision efficiency".into(),
-        log_x: super::log_axis(&numbers),
+        log_x: super::log_axis(numbers),
         log_y: false,
     };
     let series = [Series::new("dhd study collision", points, Style::Line).with_y_errors(errors)];
-    crate::plot::xy_chart(&out.join("sweep.png"), &axes, &series)?;
-    Ok(results)
+    crate::plot::xy_chart(&out.join("sweep.png"), &axes, &series)
 }

@@ -4,6 +4,7 @@
 pub mod collision;
 pub mod correlations;
 pub mod filtration;
+pub mod work;
 
 use crate::scene::Scene;
 use std::path::Path;
@@ -81,34 +82,15 @@ pub fn parse_sweep(arg: &str) -> Result<(String, Vec<String>), String> {
     Ok((key.to_string(), values))
 }
 
-/// Runs the study at each value of the swept key (in parallel, each point as it would run alone) and writes
-/// the `k`-th point's outputs into `out/k/`, returning the values as numbers and the results in order.
-pub fn sweep_points<T: Send>(
-    path: &Path,
-    sets: &[String],
-    key: &str,
-    values: &[String],
-    out: &Path,
-    run: impl Fn(&StudyFile) -> Result<T, String> + Sync,
-    write: impl Fn(&T, &Path) -> Result<(), String> + Sync,
-) -> Result<(Vec<f64>, Vec<T>), String> {
-    use rayon::prelude::*;
-    let numbers: Vec<f64> = values
-        .iter()
-        .map(|v| v.parse::<f64>().map_err(|_| format!("--sweep {key}={v}: the swept values must be numbers")))
-        .collect::<Result<_, _>>()?;
-    let results = values
-        .par_iter()
-        .enumerate()
-        .map(|(k, v)| {
-            let mut point_sets = sets.to_vec();
-            point_sets.push(format!("{key}={v}"));
-            let result = run(&StudyFile::load(path, &point_sets)?)?;
-            write(&result, &out.join(k.to_string()))?;
-            Ok(result)
-        })
-        .collect::<Result<_, String>>()?;
-    Ok((numbers, results))
+/// Merges the shard files among `inputs` (`dhd merge`) into the study's result in `out`, the same as one
+/// process would have written; returns what the command prints.
+pub fn merge(inputs: &[std::path::PathBuf], out: &Path) -> Result<String, String> {
+    let (job, units) = work::read_shards(inputs)?;
+    match job.kind.as_str() {
+        "collision" => work::merge::<collision::Prepared>(&job, units, out),
+        "filtration" => work::merge::<filtration::Prepared>(&job, units, out),
+        other => Err(format!("merge: shards of an unknown study kind {other:?}")),
+    }
 }
 
 /// The bracket `(lo, hi)` of the largest `x` at which `hit(x)` holds, bisected to a relative width

@@ -1,8 +1,7 @@
 //! Unfavourable deposition (docs/studies.md): the attachment efficiency of a study whose double layer puts a
 //! barrier before the collector, against its favourable twin (the double layer removed, every seed the same).
 
-use super::{run, wilson, Fate, Release};
-use crate::study::StudyFile;
+use super::{wilson, Fate, Release};
 use serde::Serialize;
 
 /// The attachment efficiency of an unfavourable study against its favourable twin (the double layer
@@ -21,21 +20,20 @@ pub struct Attachment {
     pub not_favourable: usize,
 }
 
-/// The favourable twin of an unfavourable study (module docs) and `alpha`, from the same seeds.
-pub(super) fn attachment(study: &StudyFile, releases: &[Release], progress: bool) -> Result<Attachment, String> {
-    let mut twin = study.clone();
-    twin.scene.double_layer = None;
-    let fav = run(&twin, progress)?;
+/// `alpha` from the releases of an unfavourable study and of its favourable twin (same seeds, in order), whose
+/// tube holds `scale = (R_rel / a_c)^2` times the collector's area.
+pub(super) fn attachment(releases: &[Release], favourable: &[Release], scale: f64) -> Attachment {
     let hit = |r: &Release| r.fate == Fate::Captured;
     let captured = releases.iter().filter(|r| hit(r)).count();
-    let both = releases.iter().zip(&fav.releases).filter(|(u, f)| hit(u) && hit(f)).count();
-    let (lo, hi) = wilson(both, fav.captured.max(1));
-    Ok(Attachment {
-        favourable_efficiency: fav.efficiency,
-        favourable_captured: fav.captured,
-        alpha: captured as f64 / fav.captured.max(1) as f64,
+    let favourable_captured = favourable.iter().filter(|r| hit(r)).count();
+    let both = releases.iter().zip(favourable).filter(|(u, f)| hit(u) && hit(f)).count();
+    let (lo, hi) = wilson(both, favourable_captured.max(1));
+    Attachment {
+        favourable_efficiency: scale * favourable_captured as f64 / favourable.len() as f64,
+        favourable_captured,
+        alpha: captured as f64 / favourable_captured.max(1) as f64,
         ci_low: lo,
         ci_high: hi,
         not_favourable: captured - both,
-    })
+    }
 }

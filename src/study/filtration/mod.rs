@@ -32,10 +32,10 @@ use crate::forces::van_der_waals::Partner;
 use crate::scene::FlowSpec;
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// How a trajectory ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Fate {
     Captured,
@@ -48,7 +48,7 @@ pub enum Fate {
 
 /// One colloid: where it was released (far-upstream radius of its stream tube, m), how it ended, when, and
 /// for a capture the polar angle on the collector from the front stagnation point (degrees).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Release {
     pub tube_radius: f64,
     pub fate: Fate,
@@ -130,6 +130,33 @@ impl Setup {
 
 /// Runs the study of `study`'s scene (with a progress bar of the released colloids on stderr if `progress`).
 pub fn run(study: &StudyFile, progress: bool) -> Result<Filtration, String> {
+    super::work::alone::<Prepared>(study, progress)
+}
+
+/// A study ready to run: its geometry, what its result holds before any release, and how it releases.
+pub struct Prepared {
+    study: StudyFile,
+    setup: Setup,
+    base: Filtration,
+    release: Method,
+}
+
+enum Method {
+    /// Without Brownian motion: one unit, the bisection.
+    Bisection,
+    /// `trajectories` colloids from seeds drawn from `seed`; with a barrier, each also without the double
+    /// layer (the favourable twin, `attachment.rs`).
+    MonteCarlo { trajectories: usize, seed: u64, twin: Option<Box<Prepared>> },
+}
+
+/// One unit of the study: a Brownian colloid (and its favourable twin's), or the whole bisection.
+#[derive(Serialize, Deserialize)]
+pub enum Unit {
+    Colloid { release: Release, favourable: Option<Release> },
+    Bisection { bracket: (f64, f64), releases: Vec<Release> },
+}
+
+fn prepare(study: &StudyFile) -> Result<Prepared, String> {
     study.known(&["trajectories", "seed", "max_time", "release_radius", "release_distance"])?;
     let (s, file) = (&study.scene, &study.file);
     let collector = match &s.flow {
@@ -217,10 +244,111 @@ pub fn run(study: &StudyFile, progress: bool) -> Result<Filtration, String> {
         releases: Vec::new(),
     };
     let setup = Setup { collector, reach, f_release, floor, max_time, well };
-    if s.fluid.temperature == 0.0 {
-        bisection(study, &setup, base)
+    let release = if s.fluid.temperature == 0.0 {
+        let g = Vector3::from(s.gravity.acceleration);
+        if g.norm() > 0.0 && g.normalize().cross(&setup.collector.velocity.normalize()).norm() > 1e-9 {
+            return Err(format!(
+                "{file}: gravity.acceleration: without Brownian motion the study bisects on an axisymmetric capture \
+                 tube; give gravity along the flow, or a temperature"
+            ));
+        }
+        Method::Bisection
     } else {
-        monte_carlo(study, &setup, base, progress)
+        let trajectories = study.positive("trajectories", 200.0, "a count")?.round() as usize;
+        if trajectories == 0 {
+            return Err(format!("{file}: study.trajectories: release at least one colloid, e.g. trajectories = 200"));
+        }
+        let seed = study.positive("seed", s.integrator.seed.max(1) as f64, "an integer")? as u64;
+        let twin = match base.profile.and_then(|p| p.barrier) {
+            Some(_) if s.double_layer.is_some() => {
+                let mut twin = study.clone();
+                twin.scene.double_layer = None;
+                Some(Box::new(prepare(&twin)?))
+            }
+            _ => None,
+        };
+        Method::MonteCarlo { trajectories, seed, twin }
+    };
+    Ok(Prepared { study: study.clone(), setup, base, release })
+}
+
+impl super::work::Work for Prepared {
+    type Unit = Unit;
+    type Output = Filtration;
+    const KIND: &'static str = "filtration";
+
+    fn prepare(study: &StudyFile, _progress: bool) -> Result<Prepared, String> {
+        prepare(study)
+    }
+
+    fn units(&self) -> usize {
+        match self.release {
+            Method::Bisection => 1,
+            Method::MonteCarlo { trajectories, .. } => trajectories,
+        }
+    }
+
+    fn unit(&self, k: usize) -> Result<Unit, String> {
+        match &self.release {
+            Method::Bisection => {
+                let (bracket, releases) = bisection(&self.study, &self.setup, self.base.release_radius)?;
+                Ok(Unit::Bisection { bracket, releases })
+            }
+            Method::MonteCarlo { twin, .. } => Ok(Unit::Colloid {
+                release: self.colloid(k)?,
+                favourable: twin.as_ref().map(|t| t.colloid(k)).transpose()?,
+            }),
+        }
+    }
+
+    fn finish(&self, units: Vec<Unit>) -> Result<Filtration, String> {
+        let base = self.base.clone();
+        let ac = base.collector_radius;
+        let (mut releases, mut favourable) = (Vec::new(), Vec::new());
+        for unit in units {
+            match unit {
+                Unit::Bisection { bracket: (lo, hi), releases } => {
+                    let bracket = ((lo / ac).powi(2), (hi / ac).powi(2));
+                    let eta = (0.5 * (lo + hi) / ac).powi(2);
+                    return Ok(base.with(eta, bracket, "bisection on the release radius (deterministic)", releases));
+                }
+                Unit::Colloid { release, favourable: f } => {
+                    releases.push(release);
+                    favourable.extend(f);
+                }
+            }
+        }
+        self.outer_tenth(&releases)?;
+        let n = releases.len();
+        let captured = releases.iter().filter(|r| r.fate == Fate::Captured).count();
+        let scale = (base.release_radius / ac).powi(2);
+        let (lo, hi) = wilson(captured, n);
+        let attachment = match &self.release {
+            Method::MonteCarlo { twin: Some(twin), .. } => {
+                twin.outer_tenth(&favourable)?;
+                Some(attachment::attachment(&releases, &favourable, scale))
+            }
+            _ => None,
+        };
+        let eta = scale * captured as f64 / n as f64;
+        let method = "Monte Carlo over the release tube (Brownian)";
+        Ok(Filtration { attachment, ..base.with(eta, (lo * scale, hi * scale), method, releases) })
+    }
+
+    fn write(output: &Filtration, out: &std::path::Path) -> Result<(), String> {
+        output::write(output, out)
+    }
+
+    fn write_sweep(key: &str, values: &[f64], outputs: &[Filtration], out: &std::path::Path) -> Result<(), String> {
+        output::sweep(key, values, outputs, out)
+    }
+
+    fn report(r: &Filtration) -> String {
+        output::report(r)
+    }
+
+    fn line(r: &Filtration) -> String {
+        output::line(r)
     }
 }
 
@@ -248,83 +376,49 @@ impl Filtration {
     }
 }
 
-/// Without Brownian motion: bisection on the release radius for the limiting stream tube (module docs).
-fn bisection(study: &StudyFile, setup: &Setup, base: Filtration) -> Result<Filtration, String> {
-    let (s, file) = (&study.scene, &study.file);
-    let g = Vector3::from(s.gravity.acceleration);
-    if g.norm() > 0.0 && g.normalize().cross(&setup.collector.velocity.normalize()).norm() > 1e-9 {
-        return Err(format!(
-            "{file}: gravity.acceleration: without Brownian motion the study bisects on an axisymmetric capture \
-             tube; give gravity along the flow, or a temperature"
-        ));
+impl Prepared {
+    /// Brownian colloid `k`: its release point and noise from its own seed.
+    fn colloid(&self, k: usize) -> Result<Release, String> {
+        let Method::MonteCarlo { seed, .. } = self.release else { unreachable!("colloids are Monte Carlo units") };
+        let mut rng =
+            rand_chacha::ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(k as u64));
+        let (u, phi) = (rng.random::<f64>(), rng.random::<f64>() * std::f64::consts::TAU);
+        trajectory(&self.study, &self.setup, self.base.release_radius * u.sqrt(), phi, rng.random::<u64>())
     }
+
+    /// A capture from the outer tenth of the release tube means the tube is too narrow to hold the captures.
+    fn outer_tenth(&self, releases: &[Release]) -> Result<(), String> {
+        let rim = self.base.release_radius;
+        let captured = releases.iter().filter(|r| r.fate == Fate::Captured).map(|r| r.tube_radius);
+        match captured.reduce(f64::max) {
+            Some(r) if r > 0.9 * rim => Err(format!(
+                "{}: study.release_radius: a colloid from the outer tenth of the release tube ({r:e} of {rim:e} m) \
+                 was captured; release over a wider tube",
+                self.study.file
+            )),
+            _ => Ok(()),
+        }
+    }
+}
+
+/// Without Brownian motion: bisection on the release radius for the limiting stream tube (module docs); the
+/// bracket of the limiting radius (m) and the releases followed.
+fn bisection(study: &StudyFile, setup: &Setup, rim: f64) -> Result<((f64, f64), Vec<Release>), String> {
     let mut releases = Vec::new();
     let mut follow = |rho: f64| -> Result<bool, String> {
-        let r = trajectory(study, setup, rho, 0.0, s.integrator.seed)?;
+        let r = trajectory(study, setup, rho, 0.0, study.scene.integrator.seed)?;
         let captured = r.fate == Fate::Captured;
         releases.push(r);
         Ok(captured)
     };
-    let rim = base.release_radius;
     if follow(rim)? {
         return Err(format!(
-            "{file}: study.release_radius: a colloid released at its rim ({rim:e} m) is captured; release over a wider tube"
+            "{}: study.release_radius: a colloid released at its rim ({rim:e} m) is captured; release over a wider tube",
+            study.file
         ));
     }
-    let (lo, hi) = super::bisect(0.0, rim, 1e-4, follow)?;
-    let ac = base.collector_radius;
-    let bracket = ((lo / ac).powi(2), (hi / ac).powi(2));
-    let eta = (0.5 * (lo + hi) / ac).powi(2);
-    Ok(base.with(eta, bracket, "bisection on the release radius (deterministic)", releases))
-}
-
-/// With Brownian motion: `trajectories` colloids over the release tube, each from its own seed, in parallel.
-fn monte_carlo(study: &StudyFile, setup: &Setup, base: Filtration, progress: bool) -> Result<Filtration, String> {
-    let (s, file) = (&study.scene, &study.file);
-    let n = study.positive("trajectories", 200.0, "a count")?.round() as usize;
-    if n == 0 {
-        return Err(format!("{file}: study.trajectories: release at least one colloid, e.g. trajectories = 200"));
-    }
-    let seed = study.positive("seed", s.integrator.seed.max(1) as f64, "an integer")? as u64;
-    let rim = base.release_radius;
-    use rayon::prelude::*;
-    let bar = if progress { indicatif::ProgressBar::new(n as u64) } else { indicatif::ProgressBar::hidden() };
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} colloids  {per_sec}  ETA {eta}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    let releases: Vec<Release> = (0..n)
-        .into_par_iter()
-        .map(|k| {
-            // the release point and the run's noise from the trajectory's own seed
-            let mut rng =
-                rand_chacha::ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(k as u64));
-            let (u, phi) = (rng.random::<f64>(), rng.random::<f64>() * std::f64::consts::TAU);
-            let r = trajectory(study, setup, rim * u.sqrt(), phi, rng.random::<u64>());
-            bar.inc(1);
-            r
-        })
-        .collect::<Result<_, String>>()?;
-    bar.finish_and_clear();
-    let captured = releases.iter().filter(|r| r.fate == Fate::Captured);
-    if let Some(r) = captured.clone().map(|r| r.tube_radius).reduce(f64::max) {
-        if r > 0.9 * rim {
-            return Err(format!(
-                "{file}: study.release_radius: a colloid from the outer tenth of the release tube ({r:e} of {rim:e} m) \
-                 was captured; release over a wider tube"
-            ));
-        }
-    }
-    let captured = captured.count();
-    let scale = (rim / base.collector_radius).powi(2);
-    let (lo, hi) = wilson(captured, n);
-    let attachment = match base.profile.and_then(|p| p.barrier) {
-        Some(_) if s.double_layer.is_some() => Some(attachment::attachment(study, &releases, progress)?),
-        _ => None,
-    };
-    let eta = scale * captured as f64 / n as f64;
-    let method = "Monte Carlo over the release tube (Brownian)";
-    Ok(Filtration { attachment, ..base.with(eta, (lo * scale, hi * scale), method, releases) })
+    let bracket = super::bisect(0.0, rim, 1e-4, follow)?;
+    Ok((bracket, releases))
 }
 
 /// The numbers the correlations are made of, from the study's scene and collector.

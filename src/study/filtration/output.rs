@@ -1,7 +1,7 @@
 //! What the filtration study writes: `efficiency.json`, `captures.csv`, the deposition map, and the sweep's
 //! table and figure beside the published correlations (docs/studies.md).
 
-use super::{levich, run, wilson, Fate, Filtration};
+use super::{levich, wilson, Fate, Filtration};
 use std::path::Path;
 
 /// Writes `efficiency.json`, `captures.csv` (polar angle from the front stagnation point, time) and, for a
@@ -61,25 +61,17 @@ fn deposition_map(r: &Filtration, path: &Path) -> Result<(), String> {
     crate::plot::xy_chart(path, &axes, &series)
 }
 
-/// Runs the study at each value of the swept key (`--sweep`, in parallel, each point as it would run alone),
-/// writing each point's outputs to `out/K/`, `out/sweep.csv` (the swept value, the colloid's diameter, `eta_0`
-/// with its interval, the cell basis, the counts, the Levich limit and the correlations) and `out/sweep.png`:
-/// `eta_0` against the swept value with the correlations beside it.
-pub fn sweep(
-    path: &Path,
-    sets: &[String],
-    key: &str,
-    values: &[String],
-    out: &Path,
-) -> Result<Vec<Filtration>, String> {
-    let (numbers, results) = crate::study::sweep_points(path, sets, key, values, out, |s| run(s, false), write)?;
+/// A sweep's table and figure (`--sweep`; each point's outputs are in `out/K/`): `out/sweep.csv` (the swept
+/// value, the colloid's diameter, `eta_0` with its interval, the cell basis, the counts, the Levich limit and the
+/// correlations) and `out/sweep.png`: `eta_0` against the swept value with the correlations beside it.
+pub fn sweep(key: &str, numbers: &[f64], results: &[Filtration], out: &Path) -> Result<(), String> {
     let names: Vec<String> = results[0].correlations.iter().map(|c| c.0.clone()).collect();
     let mut csv = format!(
         "{key},particle_diameter,efficiency,ci_low,ci_high,efficiency_cell,released,captured,levich{}\n",
         names.iter().map(|n| format!(",{n}")).collect::<String>()
     );
     let optional = |x: Option<f64>| x.map_or(String::new(), |x| format!("{x:e}"));
-    for (x, r) in numbers.iter().zip(&results) {
+    for (x, r) in numbers.iter().zip(results) {
         csv.push_str(&format!(
             "{x:e},{:e},{:e},{:e},{:e},{},{},{},{}{}\n",
             2.0 * r.particle_radius,
@@ -95,12 +87,12 @@ pub fn sweep(
     }
     crate::io::write_text(&out.join("sweep.csv"), &csv).map_err(|e| e.to_string())?;
     use crate::plot::{Axes, Series, Style};
-    let measured: Vec<(f64, f64)> = numbers.iter().zip(&results).map(|(&x, r)| (x, r.efficiency)).collect();
+    let measured: Vec<(f64, f64)> = numbers.iter().zip(results).map(|(&x, r)| (x, r.efficiency)).collect();
     let bars = results.iter().map(|r| (r.ci_low, r.ci_high)).collect();
     let mut series =
         vec![Series::new("dhd study filtration (95 % interval)", measured, Style::Points).with_y_intervals(bars)];
     for (k, name) in names.iter().enumerate() {
-        let curve = numbers.iter().zip(&results).filter_map(|(&x, r)| r.correlations.get(k).map(|c| (x, c.1)));
+        let curve = numbers.iter().zip(results).filter_map(|(&x, r)| r.correlations.get(k).map(|c| (x, c.1)));
         series.push(Series::new(name.clone(), curve.collect(), Style::Line));
     }
     let all_positive = results.iter().all(|r| r.ci_low > 0.0 && r.correlations.iter().all(|c| c.1 > 0.0));
@@ -108,9 +100,51 @@ pub fn sweep(
         title: "Single-collector contact efficiency (collector-area basis)".into(),
         x_label: key.to_string(),
         y_label: "eta_0".into(),
-        log_x: crate::study::log_axis(&numbers),
+        log_x: crate::study::log_axis(numbers),
         log_y: all_positive,
     };
-    crate::plot::xy_chart(&out.join("sweep.png"), &axes, &series)?;
-    Ok(results)
+    crate::plot::xy_chart(&out.join("sweep.png"), &axes, &series)
+}
+
+/// What `dhd study filtration` prints: `eta_0` with its interval and counts, and the limits beside it.
+pub fn report(r: &Filtration) -> String {
+    let mut text = format!(
+        "single-collector efficiency eta_0 = {:.5e} (95 % interval {:.5e} .. {:.5e}; {}; {} released, {} captured, {} escaped, {} timed out)",
+        r.efficiency, r.ci_low, r.ci_high, r.method, r.released, r.captured, r.escaped, r.timed_out
+    );
+    if let Some(a) = &r.attachment {
+        text.push_str(&format!(
+            "\n  attachment efficiency alpha = {:.4} (95 % {:.4} .. {:.4}): {} captured, {} in the favourable twin (eta_0 {:.4e})",
+            a.alpha, a.ci_low, a.ci_high, r.captured, a.favourable_captured, a.favourable_efficiency
+        ));
+    }
+    if r.retained > 0 {
+        text.push_str(&format!(
+            "\n  held in the secondary minimum at the end: {} (flux {:.4e})",
+            r.retained, r.efficiency_secondary
+        ));
+    }
+    if let Some(l) = r.levich {
+        text.push_str(&format!("\n  Levich limit (point colloids, diffusion alone): {l:.4e}"));
+    }
+    for (name, eta) in &r.correlations {
+        text.push_str(&format!("\n  {name}: {eta:.4e}"));
+    }
+    if let Some(why) = &r.correlations_skipped {
+        text.push_str(&format!("\n  correlations not drawn: {why}"));
+    }
+    text
+}
+
+/// One point of a sweep: `eta_0`, its interval and counts, and the correlations.
+pub fn line(r: &Filtration) -> String {
+    format!(
+        "eta_0 = {:.4e} ({:.4e} .. {:.4e}; {} of {} captured){}",
+        r.efficiency,
+        r.ci_low,
+        r.ci_high,
+        r.captured,
+        r.released,
+        r.correlations.iter().map(|c| format!("; {} {:.3e}", c.0, c.1)).collect::<String>()
+    )
 }
