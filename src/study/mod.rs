@@ -4,6 +4,8 @@
 pub mod collision;
 pub mod correlations;
 pub mod filtration;
+#[cfg(feature = "mpi")]
+pub mod ranks;
 pub mod work;
 
 use crate::scene::Scene;

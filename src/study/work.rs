@@ -207,6 +207,31 @@ pub fn run<W: Work>(job: &Job, split: Split, out: &Path, progress: bool) -> Resu
     }
 }
 
+/// Runs `job` over MPI ranks: each computes its shard (rank `r` of `P`: `r/P`), rank 0 gathers all units (or
+/// the first rank's error) and writes the result; returns what rank 0 prints (`None` on the others).
+#[cfg(feature = "mpi")]
+pub fn run_ranks<W: Work>(
+    job: &Job,
+    ranks: &super::ranks::Ranks,
+    out: &Path,
+    progress: bool,
+) -> Result<Option<String>, String> {
+    let root = ranks.rank() == 0;
+    // an error here is the same on every rank (the same file, the same checks): all stop before gathering
+    let points = prepare::<W>(job, progress && root)?;
+    let split = Split::Shard { index: ranks.rank(), count: ranks.size() };
+    let mine = compute(&points, split, progress && root);
+    let bytes = serde_json::to_vec(&mine).map_err(|e| format!("rank {}: {e}", ranks.rank()))?;
+    let Some(all) = ranks.gather(&bytes) else { return Ok(None) };
+    let mut units = Vec::new();
+    for (rank, bytes) in all.iter().enumerate() {
+        let theirs: Result<Vec<(usize, W::Unit)>, String> =
+            serde_json::from_slice(bytes).map_err(|e| format!("rank {rank}: its units did not arrive whole ({e})"))?;
+        units.extend(theirs.map_err(|e| format!("rank {rank}: {e}"))?);
+    }
+    write::<W>(job, &assemble(&points, units)?, out).map(Some)
+}
+
 /// A shard's partial result (`shard-K-of-N.json`): the job, which shard, and its units with their numbers.
 #[derive(Serialize, Deserialize)]
 pub struct Shard<U> {
