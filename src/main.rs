@@ -1,4 +1,4 @@
-//! The `dhd` command line: `run`, `check`, `study`, `validate`, `bench`.
+//! The `dhd` command line: `run`, `check`, `plan`, `study`, `sweep`, `merge`, `validate`, `bench`, `chart`.
 
 use clap::{Parser, Subcommand};
 use dhd::{bench, runner, scene::Scene, validation};
@@ -49,6 +49,19 @@ enum Command {
     Study {
         #[command(subcommand)]
         kind: StudyKind,
+    },
+    /// Run a scene at every point of the file's `[[sweep]]` axes (and over a seed ensemble): sweep.csv with
+    /// each point's summary observables, runs.csv, a figure per column, each run's files in OUT/P/.
+    Sweep {
+        sweep: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Run only every N-th run from the K-th (K from 0) and write OUT/shard-K-of-N.json; `dhd merge`
+        /// combines the shards into the result one process writes.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
     },
     /// Combine the shards of a study (`dhd study ... --shard K/N`) into the result one process writes.
     Merge {
@@ -156,6 +169,11 @@ fn main() -> ExitCode {
         Command::Study { kind: StudyKind::Filtration { study, out, sets, sweep, shard } } => {
             cmd_study::<dhd::study::filtration::Prepared>(&study, &out, &sets, sweep.as_deref(), shard.as_deref())
         }
+        Command::Sweep { sweep, out, sets, shard } => {
+            // the runs stop cleanly at Ctrl-C (their files flushed, checkpoints written)
+            let _ = ctrlc::set_handler(|| runner::INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst));
+            cmd_study::<dhd::study::sweep::Prepared>(&sweep, &out, &sets, None, shard.as_deref())
+        }
         Command::Merge { shards, out } => dhd::study::merge(&shards, &out).map(|text| println!("{text}")),
         Command::Validate { cases, out, quick } => cmd_validate(&cases, &out, quick),
         Command::Bench { out, plans: true, steps, .. } => cmd_bench_plans(&out, steps),
@@ -195,8 +213,18 @@ fn cmd_run(path: &Path, out: &Path, sets: &[String], resume: bool) -> Result<(),
     Ok(())
 }
 
+/// The scene of a scene file, or of a study or sweep file (a scene with a `[study]` table or `[[sweep]]` axes).
+fn scene_of(path: &Path, sets: &[String]) -> Result<Scene, String> {
+    let study = std::fs::read_to_string(path)
+        .is_ok_and(|t| t.lines().any(|l| l.trim() == "[study]" || l.trim() == "[[sweep]]"));
+    match study {
+        true => Ok(dhd::study::StudyFile::load(path, sets)?.scene),
+        false => load(path, sets),
+    }
+}
+
 fn cmd_check(path: &Path, sets: &[String]) -> Result<(), String> {
-    let scene = load(path, sets)?;
+    let scene = scene_of(path, sets)?;
     runner::check_memory(&scene)?;
     for w in scene.warnings() {
         println!("warning: {w}");
@@ -209,15 +237,7 @@ fn cmd_check(path: &Path, sets: &[String]) -> Result<(), String> {
 }
 
 fn cmd_plan(path: &Path, sets: &[String]) -> Result<(), String> {
-    // a study file is a scene with a [study] table
-    let study = std::fs::read_to_string(path).is_ok_and(|t| t.lines().any(|l| l.trim() == "[study]"));
-    let read = |sets: &[String]| -> Result<dhd::scene::Scene, String> {
-        if study {
-            Ok(dhd::study::StudyFile::load(path, sets)?.scene)
-        } else {
-            load(path, sets)
-        }
-    };
+    let read = |sets: &[String]| scene_of(path, sets);
     let scene = read(sets)?;
     // `auto`: the numbers are the reference's (the plan may have dropped the noise); otherwise the plan is advice
     let (reference, plan) = match &scene.plan {

@@ -64,7 +64,7 @@ fn a_sweep_tabulates_each_point() {
     std::fs::write(&path, study("free-draining", 1e-3, "")).unwrap();
     use dhd::study::{collision::Prepared, work};
     let job = work::Job::load("collision", &path, &[], Some("particles.1.radius=0.3e-6,0.7e-6")).unwrap();
-    let results = work::outputs::<Prepared>(&job, false).unwrap();
+    let results = work::outputs::<Prepared>(&job, std::path::Path::new(""), false).unwrap();
     work::write::<Prepared>(&job, &results, &dir.join("out")).unwrap();
     for (r, a2) in results.iter().zip([0.3e-6, 0.7e-6]) {
         let want = ((1e-6 + a2 + r.floor) / (1e-6 + a2)).powi(2);

@@ -109,7 +109,7 @@ fn sets_and_sweeps_of_a_study() {
     let sets = ["study.trajectories=20".to_string()];
     use dhd::study::{filtration::Prepared, work};
     let job = work::Job::load("filtration", &path, &sets, Some("particles.0.radius=1.5e-6,2e-6")).unwrap();
-    let results = work::outputs::<Prepared>(&job, false).unwrap();
+    let results = work::outputs::<Prepared>(&job, std::path::Path::new(""), false).unwrap();
     work::write::<Prepared>(&job, &results, &dir).unwrap();
     assert_eq!(results.iter().map(|r| r.released).collect::<Vec<_>>(), [20, 20]);
     assert!(results[0].correlations.is_empty() && results[0].correlations_skipped.is_some(), "no Hamaker constant");

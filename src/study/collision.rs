@@ -177,7 +177,7 @@ impl super::work::Work for Prepared {
     const KIND: &'static str = "collision";
     const BAR: bool = false;
 
-    fn prepare(study: &StudyFile, progress: bool) -> Result<Prepared, String> {
+    fn prepare(study: &StudyFile, _out: &Path, progress: bool) -> Result<Prepared, String> {
         prepare(study, progress)
     }
 

@@ -6,17 +6,22 @@ pub mod correlations;
 pub mod filtration;
 #[cfg(feature = "mpi")]
 pub mod ranks;
+pub mod sweep;
 pub mod work;
 
 use crate::scene::Scene;
 use std::path::Path;
 
-/// A study file's scene and its `[study]` table.
+/// A study file's scene, its `[study]` table and its `[[sweep]]` axes (read by `dhd sweep`).
 #[derive(Clone)]
 pub struct StudyFile {
     pub scene: Scene,
     pub study: toml::Table,
+    pub axes: Vec<toml::Table>,
     pub file: String,
+    /// The scene's text (the file without its study tables) and its `--set`s, to read it again with more.
+    rest: String,
+    scene_sets: Vec<String>,
 }
 
 impl StudyFile {
@@ -34,6 +39,17 @@ impl StudyFile {
             Some(toml::Value::Table(t)) => t,
             Some(_) => return Err(format!("{file}: study: must be a table, e.g. [study] tolerance = 1e-3")),
         };
+        let axes = match table.remove("sweep") {
+            None => Vec::new(),
+            Some(toml::Value::Array(a)) if a.iter().all(|v| v.is_table()) => {
+                a.into_iter().filter_map(|v| v.as_table().cloned()).collect()
+            }
+            Some(_) => {
+                return Err(format!(
+                    "{file}: sweep: must be [[sweep]] tables, e.g. [[sweep]] key = \"fluid.temperature\" values = [280, 300]"
+                ))
+            }
+        };
         let mut study = study;
         // `--set study.KEY=VALUE` sets the study table; the other sets go to the scene
         let (ours, scene_sets): (Vec<&String>, Vec<&String>) = sets.iter().partition(|s| s.starts_with("study."));
@@ -47,7 +63,13 @@ impl StudyFile {
         let rest = toml::to_string(&table).map_err(|e| format!("{file}: {e}"))?;
         let scene_sets: Vec<String> = scene_sets.into_iter().cloned().collect();
         let scene = Scene::parse(&rest, file, &scene_sets).map_err(|e| e.to_string())?;
-        Ok(StudyFile { scene, study, file: file.to_string() })
+        Ok(StudyFile { scene, study, axes, file: file.to_string(), rest, scene_sets })
+    }
+
+    /// The scene read again with `more` sets after the file's (a sweep's point, a replica's seed).
+    pub fn scene_with(&self, more: &[String]) -> Result<Scene, String> {
+        let sets = [self.scene_sets.clone(), more.to_vec()].concat();
+        Scene::parse(&self.rest, &self.file, &sets).map_err(|e| e.to_string())
     }
 
     /// `study.KEY` as a positive number, or `default`.
@@ -91,6 +113,7 @@ pub fn merge(inputs: &[std::path::PathBuf], out: &Path) -> Result<String, String
     match job.kind.as_str() {
         "collision" => work::merge::<collision::Prepared>(&job, units, out),
         "filtration" => work::merge::<filtration::Prepared>(&job, units, out),
+        "sweep" => work::merge::<sweep::Prepared>(&job, units, out),
         other => Err(format!("merge: shards of an unknown study kind {other:?}")),
     }
 }

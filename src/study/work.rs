@@ -18,9 +18,11 @@ pub trait Work: Sized + Sync {
     const KIND: &'static str;
     /// Whether a progress bar of the units helps (not where the units print their own lines).
     const BAR: bool = true;
+    /// Whether it reads the file's `[[sweep]]` axes (`dhd sweep`); the others refuse them.
+    const AXES: bool = false;
     /// Reads the study's settings and everything its units share (per-trajectory progress on stderr if
-    /// `progress`).
-    fn prepare(study: &StudyFile, progress: bool) -> Result<Self, String>;
+    /// `progress`); `out` is the folder of this process's result, where units that write files put them.
+    fn prepare(study: &StudyFile, out: &Path, progress: bool) -> Result<Self, String>;
     fn units(&self) -> usize;
     /// Unit `k`: deterministic, a function of the study and `k` alone.
     fn unit(&self, k: usize) -> Result<Self::Unit, String>;
@@ -106,14 +108,22 @@ impl Split {
     }
 }
 
-/// The points of `job`, prepared.
-pub fn prepare<W: Work>(job: &Job, progress: bool) -> Result<Vec<W>, String> {
-    job.points()?.iter().map(|p| W::prepare(p, progress)).collect()
+/// The points of `job`, prepared, their files in `out`.
+pub fn prepare<W: Work>(job: &Job, out: &Path, progress: bool) -> Result<Vec<W>, String> {
+    let prepare = |p: &StudyFile| match p.axes.is_empty() || W::AXES {
+        true => W::prepare(p, out, progress),
+        false => Err(format!(
+            "{}: [[sweep]] axes are read by `dhd sweep`; `dhd study {}` sweeps one key with --sweep KEY=V1,V2,...",
+            p.file,
+            W::KIND
+        )),
+    };
+    job.points()?.iter().map(prepare).collect()
 }
 
-/// One study run whole in this process, its result not written.
+/// One study run whole in this process, its result not written (for studies whose units write no files).
 pub fn alone<W: Work>(study: &StudyFile, progress: bool) -> Result<W::Output, String> {
-    let work = W::prepare(study, progress)?;
+    let work = W::prepare(study, Path::new(""), progress)?;
     let units = compute(std::slice::from_ref(&work), Split::All, progress)?;
     work.finish(units.into_iter().map(|u| u.1).collect())
 }
@@ -164,8 +174,8 @@ pub fn assemble<W: Work>(points: &[W], mut units: Vec<(usize, W::Unit)>) -> Resu
 }
 
 /// Each point's result of `job`, run whole in this process.
-pub fn outputs<W: Work>(job: &Job, progress: bool) -> Result<Vec<W::Output>, String> {
-    let points = prepare::<W>(job, progress)?;
+pub fn outputs<W: Work>(job: &Job, out: &Path, progress: bool) -> Result<Vec<W::Output>, String> {
+    let points = prepare::<W>(job, out, progress)?;
     let units = compute(&points, Split::All, progress)?;
     assemble(&points, units)
 }
@@ -193,7 +203,7 @@ pub fn write<W: Work>(job: &Job, outputs: &[W::Output], out: &Path) -> Result<St
 /// Runs `job` (all of it, or the shard `split` names) and writes its result, or the shard's partial result
 /// `out/shard-K-of-N.json`, in `out`; returns what the command prints.
 pub fn run<W: Work>(job: &Job, split: Split, out: &Path, progress: bool) -> Result<String, String> {
-    let points = prepare::<W>(job, progress)?;
+    let points = prepare::<W>(job, out, progress)?;
     let units = compute(&points, split, progress)?;
     match split {
         Split::All => write::<W>(job, &assemble(&points, units)?, out),
@@ -218,7 +228,7 @@ pub fn run_ranks<W: Work>(
 ) -> Result<Option<String>, String> {
     let root = ranks.rank() == 0;
     // an error here is the same on every rank (the same file, the same checks): all stop before gathering
-    let points = prepare::<W>(job, progress && root)?;
+    let points = prepare::<W>(job, out, progress && root)?;
     let split = Split::Shard { index: ranks.rank(), count: ranks.size() };
     let mine = compute(&points, split, progress && root);
     let bytes = serde_json::to_vec(&mine).map_err(|e| format!("rank {}: {e}", ranks.rank()))?;
@@ -332,7 +342,7 @@ pub fn read_shards(inputs: &[PathBuf]) -> Result<(Job, Vec<(usize, serde_json::V
 
 /// Finishes and writes a merged job of kind `W` from its shards' units; returns what the command prints.
 pub fn merge<W: Work>(job: &Job, units: Vec<(usize, serde_json::Value)>, out: &Path) -> Result<String, String> {
-    let points = prepare::<W>(job, false)?;
+    let points = prepare::<W>(job, out, false)?;
     let units = units
         .into_iter()
         .map(|(g, v)| serde_json::from_value(v).map(|u| (g, u)).map_err(|e| format!("merge: unit {g}: {e}")))

@@ -277,7 +277,7 @@ impl super::work::Work for Prepared {
     type Output = Filtration;
     const KIND: &'static str = "filtration";
 
-    fn prepare(study: &StudyFile, _progress: bool) -> Result<Prepared, String> {
+    fn prepare(study: &StudyFile, _out: &std::path::Path, _progress: bool) -> Result<Prepared, String> {
         prepare(study)
     }
 
