@@ -6,13 +6,14 @@
 use std::path::Path;
 use std::process::Command;
 
+/// Every file of `a` is in `b` with the same bytes, but `run.json` (how a run ran: threads, command, time).
 fn same_files(a: &Path, b: &Path) {
     for e in std::fs::read_dir(a).expect("dir") {
         let p = e.expect("entry").path();
         let name = p.file_name().expect("name").to_owned();
         if p.is_dir() {
             same_files(&p, &b.join(&name));
-        } else {
+        } else if name != "run.json" {
             let (x, y) = (std::fs::read(&p).expect("file"), std::fs::read(b.join(&name)).expect("rank 0's file"));
             assert!(x == y, "{} differs from the one-process result", b.join(&name).display());
         }
@@ -68,5 +69,21 @@ fn a_collision_sweep_over_three_ranks_is_the_one_process_result() {
     let study = concat!(env!("CARGO_MANIFEST_DIR"), "/configs/collision_pair.toml");
     let sweep = "particles.1.radius=0.3e-6,0.5e-6";
     alone_and_over_ranks(&dir, 3, &["study", "collision", study, "--sweep", sweep]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A sweep of two temperatures over an ensemble of two seeds (four runs) over two ranks: the table, the
+/// figures and every run's files (each rank writes its runs into the same --out).
+#[test]
+fn a_sweep_over_two_ranks_is_the_one_process_result() {
+    let dir = folder("sweep");
+    let file = dir.join("s.toml");
+    let text = "[[sweep]]\nkey = \"fluid.temperature\"\nvalues = [200.0, 400.0]\n[[sweep]]\nseeds = 2\n\
+        [fluid]\nviscosity = 1e-3\ndensity = 1000\ntemperature = 300\n[hydrodynamics]\nmodel = \"rpy\"\n\
+        [integrator]\nscheme = \"exponential\"\ndt = 2e-8\nsteps = 400\n[output]\nevery = 20\n\
+        [[particles]]\nposition = [0, 0, 0]\nradius = 1e-6\ndensity = 1050\n\
+        [[particles]]\nposition = [3e-6, 0, 0]\nradius = 0.5e-6\ndensity = 1050\n";
+    std::fs::write(&file, text).expect("write");
+    alone_and_over_ranks(&dir, 2, &["sweep", file.to_str().unwrap()]);
     std::fs::remove_dir_all(&dir).unwrap();
 }

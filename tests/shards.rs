@@ -1,4 +1,4 @@
-//! Studies split over processes (docs/studies.md, "Many processes"): `dhd study ... --shard K/N` and
+//! Studies and sweeps split over processes (docs/studies.md, "Many processes"): `--shard K/N` and
 //! `dhd merge` write byte for byte what one process writes, on any number of threads; merging the wrong
 //! shards is a one-line error.
 
@@ -17,41 +17,39 @@ fn folder(name: &str) -> PathBuf {
     d
 }
 
-/// Every file of `a` is in `b` with the same bytes (shard files aside).
-fn same_files(a: &Path, b: &Path) {
+/// Every file of `a` is in `b` with the same bytes (shard files aside; and `run.json`, which records how a
+/// run ran: threads, command, wall time); with `folders`, in `a`'s folders too.
+fn same_files(a: &Path, b: &Path, folders: bool) {
     for e in std::fs::read_dir(a).expect("dir") {
         let p = e.expect("entry").path();
         let name = p.file_name().expect("name").to_owned();
         if p.is_dir() {
-            same_files(&p, &b.join(&name));
-        } else {
+            if folders {
+                same_files(&p, &b.join(&name), true);
+            }
+        } else if name != "run.json" {
             let (x, y) = (std::fs::read(&p).expect("file"), std::fs::read(b.join(&name)).expect("merged file"));
             assert!(x == y, "{} differs from the one-process result", b.join(&name).display());
         }
     }
 }
 
-/// Runs `study` of `kind` whole (2 threads), and in `n` shards (threads alternating 1 and 2) merged, and
-/// checks that both wrote the same files.
-fn split_and_merge(dir: &Path, kind: &str, study: &Path, extra: &[&str], n: usize) {
+/// Runs `command` (`study KIND FILE ...` or `sweep FILE`) whole (2 threads) into `dir/one`, and in `n`
+/// shards (threads alternating 1 and 2) into `dir/parts` merged into `dir/merged`.
+fn split_and_merge(dir: &Path, command: &[&str], n: usize) {
     let one = dir.join("one");
-    let mut args = vec!["--threads", "2", "study", kind, study.to_str().unwrap(), "--out", one.to_str().unwrap()];
-    args.extend(extra);
-    let (ok, text) = dhd(&args);
+    let (ok, text) = dhd(&[&["--threads", "2"], command, &["--out", one.to_str().unwrap()]].concat());
     assert!(ok, "{text}");
     let parts = dir.join("parts");
     for k in 0..n {
         let (shard, threads) = (format!("{k}/{n}"), format!("{}", 1 + k % 2));
-        let mut args = vec!["--threads", &threads, "study", kind, study.to_str().unwrap()];
-        args.extend(["--out", parts.to_str().unwrap(), "--shard", &shard]);
-        args.extend(extra);
-        let (ok, text) = dhd(&args);
+        let (ok, text) =
+            dhd(&[&["--threads", &threads], command, &["--out", parts.to_str().unwrap(), "--shard", &shard]].concat());
         assert!(ok && text.contains(&format!("shard {shard}")), "{text}");
     }
     let merged = dir.join("merged");
     let (ok, text) = dhd(&["merge", parts.to_str().unwrap(), "--out", merged.to_str().unwrap()]);
     assert!(ok, "{text}");
-    same_files(&one, &merged);
 }
 
 /// A Brownian filtration study with an unfavourable double layer (each colloid also runs its favourable
@@ -68,7 +66,8 @@ fn a_filtration_study_in_shards_merges_to_the_one_process_result() {
         [[particles]]\nposition = [0, 0, 1.1e-4]\nradius = 2e-6\ndensity = 1000\nmaterial = \"glass\"\n\
         [study]\ntrajectories = 12\nrelease_radius = 2.95e-5\nseed = 3\n";
     std::fs::write(&study, text).expect("write");
-    split_and_merge(&dir, "filtration", &study, &[], 3);
+    split_and_merge(&dir, &["study", "filtration", study.to_str().unwrap()], 3);
+    same_files(&dir.join("one"), &dir.join("merged"), true);
     let json = std::fs::read_to_string(dir.join("merged/efficiency.json")).expect("merged");
     assert!(json.contains("\"released\": 12") && json.contains("\"favourable_captured\""), "{json}");
     std::fs::remove_dir_all(&dir).unwrap();
@@ -87,7 +86,9 @@ fn a_collision_sweep_in_shards_merges_to_the_one_process_result() {
         [[particles]]\nposition = [0, 0, 0]\nradius = 1e-6\ndensity = 2500\n\
         [[particles]]\nposition = [0, 0, -1e-5]\nradius = 0.5e-6\ndensity = 2500\n";
     std::fs::write(&study, text).expect("write");
-    split_and_merge(&dir, "collision", &study, &["--sweep", "particles.1.radius=0.3e-6,0.7e-6"], 4);
+    let sweep = ["study", "collision", study.to_str().unwrap(), "--sweep", "particles.1.radius=0.3e-6,0.7e-6"];
+    split_and_merge(&dir, &sweep, 4);
+    same_files(&dir.join("one"), &dir.join("merged"), true);
     let parts = dir.join("parts");
     let shard = |k: usize| parts.join(format!("shard-{k}-of-4.json")).to_str().unwrap().to_string();
     let out = dir.join("x");
@@ -104,5 +105,28 @@ fn a_collision_sweep_in_shards_merges_to_the_one_process_result() {
     assert!(!ok && e.contains("a shard of another study"), "{e}");
     let (ok, e) = dhd(&["study", "collision", s, "--out", out, "--shard", "4/4"]);
     assert!(!ok && e.contains("--shard 4/4: give K/N with 0 <= K < N"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A sweep of two points over an ensemble of three seeds (six runs) in four shards: the merged sweep.csv,
+/// runs.csv and figures are those of one process, and each shard's runs wrote the files one process's did.
+#[test]
+fn a_sweep_in_shards_merges_to_the_one_process_result() {
+    let dir = folder("sweep");
+    let file = dir.join("s.toml");
+    let text = "[[sweep]]\nkey = \"fluid.temperature\"\nvalues = [200.0, 400.0]\n[[sweep]]\nseeds = 3\n\
+        [fluid]\nviscosity = 1e-3\ndensity = 1000\ntemperature = 300\n[hydrodynamics]\nmodel = \"rpy\"\n\
+        [integrator]\nscheme = \"exponential\"\ndt = 2e-8\nsteps = 400\n[output]\nevery = 20\n\
+        [[particles]]\nposition = [0, 0, 0]\nradius = 1e-6\ndensity = 1050\n\
+        [[particles]]\nposition = [3e-6, 0, 0]\nradius = 0.5e-6\ndensity = 1050\n";
+    std::fs::write(&file, text).expect("write");
+    split_and_merge(&dir, &["sweep", file.to_str().unwrap()], 4);
+    let (one, parts, merged) = (dir.join("one"), dir.join("parts"), dir.join("merged"));
+    same_files(&one, &merged, false);
+    for p in 0..2 {
+        same_files(&one.join(p.to_string()), &parts.join(p.to_string()), true);
+    }
+    let csv = std::fs::read_to_string(merged.join("runs.csv")).expect("runs.csv");
+    assert_eq!(csv.lines().count(), 7, "six runs: {csv}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -69,7 +69,10 @@ impl Prepared {
 }
 
 /// The axes of `[[sweep]]`: value axes, and the ensemble's size (1 without a `seeds` axis).
-fn axes(study: &StudyFile) -> Result<(Vec<(String, Vec<toml::Value>)>, usize), String> {
+/// A value axis: the key and its values.
+type Axis = (String, Vec<toml::Value>);
+
+fn axes(study: &StudyFile) -> Result<(Vec<Axis>, usize), String> {
     let file = &study.file;
     if study.axes.is_empty() {
         return Err(format!(
@@ -100,7 +103,7 @@ fn axes(study: &StudyFile) -> Result<(Vec<(String, Vec<toml::Value>)>, usize), S
 }
 
 /// Every combination of the axes' values, the first axis slowest.
-fn grid(axes: &[(String, Vec<toml::Value>)]) -> Vec<Vec<toml::Value>> {
+fn grid(axes: &[Axis]) -> Vec<Vec<toml::Value>> {
     axes.iter().fold(vec![Vec::new()], |points, (_, values)| {
         points.iter().flat_map(|p| values.iter().map(move |v| [p.clone(), vec![v.clone()]].concat())).collect()
     })
@@ -154,7 +157,9 @@ impl super::work::Work for Prepared {
         };
         // every point's scene is read now, so that a bad value stops the sweep before any run
         for p in 0..prepared.points.len() {
-            let scene = study.scene_with(&prepared.sets(p))?;
+            let sets = prepared.sets(p);
+            let scene =
+                study.scene_with(&sets).map_err(|e| format!("{file}: sweep point {p} ({}): {e}", sets.join(", ")))?;
             let seed = scene.integrator.seed;
             if seed.checked_add(replicas as u64).is_none_or(|s| s > i64::MAX as u64) {
                 return Err(format!("{file}: integrator.seed = {seed}: its ensemble of {replicas} passes 2^63"));
@@ -182,9 +187,9 @@ impl super::work::Work for Prepared {
             Err(RunError::Step { failure, .. }) => format!("failed: {failure}"),
             Err(e) => return Err(format!("{named}, seed {seed}: {e}")),
         };
-        let (columns, times, rows) = table::read_frames(&dir)?;
-        let (frames, averaged, means) = table::averages(&times, &rows, self.from);
-        let run = Run { seed, status, frames, averaged, columns, means };
+        let read = table::Frames::read(&dir)?;
+        let (frames, averaged, means) = read.averages(self.from);
+        let run = Run { seed, status, frames, averaged, columns: read.columns, means };
         match &self.columns {
             None => Ok(run),
             Some(chosen) => table::select(run, chosen, &self.study.file),

@@ -66,6 +66,7 @@ impl Sweep {
     /// `sweep.csv` (a row per point), `runs.csv` (a row per run) and a figure per shown column against the
     /// first axis where it is numeric (`sweep-COLUMN.png`).
     pub fn write(&self, out: &Path) -> Result<(), String> {
+        crate::io::prepare_dir(out).map_err(|e| e.to_string())?;
         let keys: String = self.keys.iter().map(|k| format!("{},", quote(k))).collect();
         let mut csv = format!("point,{keys}runs,failed");
         for c in &self.columns {
@@ -200,53 +201,61 @@ fn quote(s: &str) -> String {
     }
 }
 
-/// The frames a run wrote in `dir`: the columns of `observables.csv` after step and time, and those of
-/// `clusters.csv` where it has a row per frame; each frame's time and values.
-pub fn read_frames(dir: &Path) -> Result<(Vec<String>, Vec<f64>, Vec<Vec<f64>>), String> {
-    let (mut columns, times, mut rows) = read_csv(&dir.join("observables.csv"))?;
-    let clusters = dir.join("clusters.csv");
-    if clusters.exists() {
-        let (c, t, r) = read_csv(&clusters)?;
-        if t == times {
-            columns.extend(c);
-            rows.iter_mut().zip(r).for_each(|(row, more)| row.extend(more));
-        }
-    }
-    Ok((columns, times, rows))
+/// The frames a run wrote: the columns of `observables.csv` after step and time, and those of `clusters.csv`
+/// where it has a row per frame; each frame's time and values.
+pub struct Frames {
+    pub columns: Vec<String>,
+    pub times: Vec<f64>,
+    pub rows: Vec<Vec<f64>>,
 }
 
-/// A per-frame CSV of `dhd run` (`step,time,...`): its other columns, times and values.
-fn read_csv(path: &Path) -> Result<(Vec<String>, Vec<f64>, Vec<Vec<f64>>), String> {
-    let name = path.display();
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{name}: cannot read: {e}"))?;
-    let mut lines = text.lines();
-    let header: Vec<String> = lines.next().unwrap_or("").split(',').map(String::from).collect();
-    if header.len() < 2 || header[0] != "step" || header[1] != "time" {
-        return Err(format!("{name}: not a per-frame table of dhd run (its header starts step,time)"));
-    }
-    let (mut times, mut rows) = (Vec::new(), Vec::new());
-    for (k, line) in lines.enumerate() {
-        let values: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
-        match values {
-            Ok(v) if v.len() == header.len() => {
-                times.push(v[1]);
-                rows.push(v[2..].to_vec());
+impl Frames {
+    /// The frames of the run in `dir`.
+    pub fn read(dir: &Path) -> Result<Frames, String> {
+        let mut frames = Frames::csv(&dir.join("observables.csv"))?;
+        let clusters = dir.join("clusters.csv");
+        if clusters.exists() {
+            let more = Frames::csv(&clusters)?;
+            if more.times == frames.times {
+                frames.columns.extend(more.columns);
+                frames.rows.iter_mut().zip(more.rows).for_each(|(row, more)| row.extend(more));
             }
-            _ => return Err(format!("{name}: line {}: not {} numbers", k + 2, header.len())),
         }
+        Ok(frames)
     }
-    Ok((header[2..].to_vec(), times, rows))
-}
 
-/// The frames' count, how many are averaged (those from `from` of the run's span on), and each column's mean
-/// over them.
-pub fn averages(times: &[f64], rows: &[Vec<f64>], from: f64) -> (usize, usize, Vec<f64>) {
-    let (Some(&first), Some(&last)) = (times.first(), times.last()) else { return (0, 0, Vec::new()) };
-    let cut = first + from * (last - first);
-    let kept: Vec<&Vec<f64>> = times.iter().zip(rows).filter(|(t, _)| **t >= cut).map(|(_, r)| r).collect();
-    let width = rows[0].len();
-    let means = (0..width).map(|j| kept.iter().map(|r| r[j]).sum::<f64>() / kept.len() as f64).collect();
-    (times.len(), kept.len(), means)
+    /// A per-frame CSV of `dhd run` (`step,time,...`).
+    fn csv(path: &Path) -> Result<Frames, String> {
+        let name = path.display();
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{name}: cannot read: {e}"))?;
+        let mut lines = text.lines();
+        let header: Vec<String> = lines.next().unwrap_or("").split(',').map(String::from).collect();
+        if header.len() < 2 || header[0] != "step" || header[1] != "time" {
+            return Err(format!("{name}: not a per-frame table of dhd run (its header starts step,time)"));
+        }
+        let (mut times, mut rows) = (Vec::new(), Vec::new());
+        for (k, line) in lines.enumerate() {
+            let values: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
+            match values {
+                Ok(v) if v.len() == header.len() => {
+                    times.push(v[1]);
+                    rows.push(v[2..].to_vec());
+                }
+                _ => return Err(format!("{name}: line {}: not {} numbers", k + 2, header.len())),
+            }
+        }
+        Ok(Frames { columns: header[2..].to_vec(), times, rows })
+    }
+
+    /// The frames' count, how many are averaged (those from `from` of the run's span on), and each column's
+    /// mean over them.
+    pub fn averages(&self, from: f64) -> (usize, usize, Vec<f64>) {
+        let (Some(&first), Some(&last)) = (self.times.first(), self.times.last()) else { return (0, 0, Vec::new()) };
+        let cut = first + from * (last - first);
+        let kept: Vec<&Vec<f64>> = self.times.iter().zip(&self.rows).filter(|(t, _)| **t >= cut).map(|r| r.1).collect();
+        let means = (0..self.columns.len()).map(|j| kept.iter().map(|r| r[j]).sum::<f64>() / kept.len() as f64);
+        (self.times.len(), kept.len(), means.collect())
+    }
 }
 
 /// `run` with only the `chosen` columns; one it does not have is an error naming those it has.
