@@ -192,7 +192,7 @@ pub fn compare(name: &str, text: &str, file: &str, steps: u64) -> Result<PlanRow
     })
 }
 
-/// Every scene in the folders `dirs` (`configs/`, `validation/`; study files are left to `dhd study`) and the
+/// Every scene in the folders `dirs` (`configs/`, `validation/`; study and sweep files are left to their commands) and the
 /// showcases, at most `steps` steps each.
 pub fn measure_plans(dirs: &[&Path], steps: u64) -> Vec<Result<PlanRow, String>> {
     let mut cases: Vec<(String, String, String)> = Vec::new();
@@ -205,7 +205,7 @@ pub fn measure_plans(dirs: &[&Path], steps: u64) -> Vec<Result<PlanRow, String>>
     }
     for path in files.into_iter().filter(|p| p.extension().is_some_and(|e| e == "toml")) {
         let Ok(text) = std::fs::read_to_string(&path) else { continue };
-        if text.lines().any(|l| l.trim() == "[study]") {
+        if text.lines().any(|l| l.trim() == "[study]" || l.trim() == "[[sweep]]") {
             continue;
         }
         let name = path.display().to_string();
