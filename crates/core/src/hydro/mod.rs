@@ -9,6 +9,7 @@ pub mod corrections;
 pub mod displaced;
 pub mod far_field;
 pub mod lubrication;
+pub mod matrix_free;
 pub mod mobility;
 pub mod multiblob;
 pub mod overlap;
@@ -148,6 +149,8 @@ enum Storage {
     Dense(Box<DenseBuffers>),
     /// Far-apart groups, each with dense hydrodynamics of its own ([`blocks`]).
     Blocks(Box<blocks::Blocks>),
+    /// `rpy` without a matrix: products by summation, Krylov square roots and solves ([`matrix_free`]).
+    MatrixFree(Box<matrix_free::MatrixFree>),
 }
 
 struct DenseBuffers {
@@ -347,8 +350,39 @@ impl Hydrodynamics {
     /// configurations); `factor_r` as in [`new`](Self::new)'s `brownian`.
     /// It keeps the far field and every registered correction and exclusion.
     pub fn fresh(&self, system: &System, factor_r: bool) -> Hydrodynamics {
+        if let Storage::MatrixFree(mf) = &self.storage {
+            return Hydrodynamics::matrix_free(system, factor_r, mf.tolerance());
+        }
         let (far_field, corrections) = (self.far_field.clone(), self.corrections.clone());
         Hydrodynamics::build(self.model, system, factor_r, self.lub, far_field, corrections, self.block_gap())
+    }
+
+    /// `rpy` of free spheres in free space without any `6N x 6N` matrix ([`matrix_free`]): its Krylov methods
+    /// stop at relative `tolerance`. `brownian` as in [`new`](Self::new).
+    pub fn matrix_free(system: &System, brownian: bool, tolerance: f64) -> Self {
+        assert!(
+            system.walls.is_empty() && system.collector.is_none() && system.kinematics.is_identity(),
+            "the matrix-free far field is free-space rpy of free spheres (the scene checks this)"
+        );
+        let mut h = Hydrodynamics::build(
+            Model::Rpy,
+            system,
+            brownian,
+            lubrication::LubricationParams::default(),
+            Some(Far::Mobility(Arc::new(far_field::Rpy))),
+            Corrections::default(),
+            0.0,
+        );
+        h.storage = Storage::MatrixFree(Box::new(matrix_free::MatrixFree::new(system.len(), tolerance)));
+        h
+    }
+
+    /// The matrix-free far field, if this is one (its iteration counts).
+    pub fn matrix_free_state(&self) -> Option<&matrix_free::MatrixFree> {
+        match &self.storage {
+            Storage::MatrixFree(mf) => Some(mf),
+            _ => None,
+        }
     }
 
     /// The relative gap that groups spheres into blocks (0: one dense block, or no dense matrix at all).
@@ -422,7 +456,7 @@ impl Hydrodynamics {
     /// Bytes of the dense matrices this instance holds.
     pub fn dense_bytes(&self) -> u64 {
         match &self.storage {
-            Storage::Diagonal { .. } => 0,
+            Storage::Diagonal { .. } | Storage::MatrixFree(_) => 0,
             Storage::Blocks(b) => b.dense_bytes(),
             Storage::Dense(b) => [&b.mobility, &b.resistance, &b.noise, &b.shifted]
                 .into_iter()
@@ -443,6 +477,7 @@ impl Hydrodynamics {
         match &mut self.storage {
             Storage::Diagonal { r } => rhs.iter_mut().zip(r.iter()).for_each(|(x, r)| *x /= r),
             Storage::Blocks(b) => b.in_place(rhs, |h, x| h.solve_resistance(x)),
+            Storage::MatrixFree(mf) => mf.mul_in_place(rhs),
             // M rhs = L_M (L_M^T rhs)
             Storage::Dense(b) if b.factor_only => {
                 dense::lower_t_mul(b.mobility.as_ref(), rhs, &mut b.vec);
@@ -459,6 +494,7 @@ impl Hydrodynamics {
         match &mut self.storage {
             Storage::Diagonal { r } => xi.iter_mut().zip(r.iter()).for_each(|(x, r)| *x /= r.sqrt()),
             Storage::Blocks(b) => b.in_place(xi, |h, x| h.noise_displacement(x)),
+            Storage::MatrixFree(mf) => mf.sqrt_mul(xi),
             Storage::Dense(b) if b.factor_only => {
                 b.vec.copy_from_slice(xi);
                 dense::lower_mul(b.mobility.as_ref(), &b.vec, xi);
@@ -481,6 +517,9 @@ impl Hydrodynamics {
         let m = m.diagonal();
         if let Storage::Diagonal { r } = &self.storage {
             return r.iter().zip(m).map(|(r, m)| r / m).fold(0.0, f64::max);
+        }
+        if let Storage::MatrixFree(mf) = &self.storage {
+            return mf.max_rate(m);
         }
         let n = m.len();
         let mut work = std::mem::take(&mut self.work);
@@ -530,6 +569,9 @@ impl Hydrodynamics {
         if let Storage::Blocks(_) = self.storage {
             return Err("the modes of hydrodynamic blocks are not formed: use a scheme other than exponential".into());
         }
+        if let Storage::MatrixFree(_) = self.storage {
+            return Err("the iterative solver forms no modes: use hydrodynamics.solver = \"dense\" or a scheme other than exponential".into());
+        }
         self.ensure_resistance();
         let n = m.len();
         let md = self.modes.get_or_insert_with(|| {
@@ -558,7 +600,7 @@ impl Hydrodynamics {
                 md.lambda.iter_mut().zip(e.values.iter()).for_each(|(l, v)| *l = v.max(0.0));
             }
             (Storage::Dense(_), None) => unreachable!("dense modes own an eigensolver"),
-            (Storage::Blocks(_), _) => unreachable!("refused above"),
+            (Storage::Blocks(_) | Storage::MatrixFree(_), _) => unreachable!("refused above"),
         }
         md.valid = true;
         Ok(())
@@ -633,6 +675,7 @@ impl Hydrodynamics {
         self.kinematics = system.kinematics.clone();
         let mu = system.fluid.viscosity;
         match &mut self.storage {
+            Storage::MatrixFree(mf) => mf.update(system),
             Storage::Diagonal { r } if self.model == Model::None => r.fill(0.0),
             Storage::Blocks(b) => {
                 let (far_field, corrections) = (&self.far_field, &self.corrections);
@@ -792,6 +835,7 @@ impl Hydrodynamics {
                 }
             }
             Storage::Blocks(b) => b.map(x, out, |h, x, o| h.resistance_mul(x, o)),
+            Storage::MatrixFree(mf) => mf.solve(x, out),
             // R x = L_M^-T (L_M^-1 x)
             Storage::Dense(b) if b.factor_only && !b.resistance_formed => {
                 out.copy_from_slice(x);
@@ -814,6 +858,7 @@ impl Hydrodynamics {
                 }
             }
             Storage::Blocks(b) => b.map(xi, out, |h, x, o| h.noise_mul(x, o)),
+            Storage::MatrixFree(mf) => mf.inv_sqrt_mul(xi, out),
             Storage::Dense(b) if b.factor_only => {
                 out.copy_from_slice(xi);
                 dense::lower_t_solve(b.mobility.as_ref(), out);
@@ -840,6 +885,7 @@ impl Hydrodynamics {
                 }
             }
             Storage::Blocks(_) => unreachable!("solved above"),
+            Storage::MatrixFree(mf) => mf.solve_shifted(m, dt, rhs),
             Storage::Dense(b) if b.factor_only => {
                 let n = m.len();
                 if b.shifted_dt != Some(dt) {
@@ -886,7 +932,7 @@ impl Hydrodynamics {
         self.ensure_resistance();
         match &self.storage {
             Storage::Dense(b) => Some(b.resistance.as_ref()),
-            Storage::Diagonal { .. } | Storage::Blocks(_) => None,
+            Storage::Diagonal { .. } | Storage::Blocks(_) | Storage::MatrixFree(_) => None,
         }
     }
 }

@@ -1,0 +1,485 @@
+//! The far field without a matrix (`hydrodynamics.solver = "iterative"`, docs/methods.md, "Large N"): RPY
+//! mobility products by direct summation over the pairs, the Brownian displacement `M^1/2 xi` by a Lanczos
+//! (Krylov) approximation (Ando, Chow, Saad & Skolnick, J. Chem. Phys. 137, 064106, 2012), and the solves with
+//! `M` by conjugate gradients preconditioned by the self mobilities. Nothing of size `6N x 6N` is stored: the
+//! memory is the positions and a Krylov basis of a few tens of `6N` vectors.
+//!
+//! Every product sums each sphere's row in the same order on any number of threads, so a step is bit for bit
+//! the same on 1 or 2 threads. Each Krylov method stops when its relative change (Lanczos) or residual (CG)
+//! falls below `tolerance`, and counts its iterations ([`Iterations`]).
+
+use super::rpy;
+use crate::system::System;
+use nalgebra::{DMatrix, Vector3};
+use rayon::prelude::*;
+use std::sync::Mutex;
+
+/// The most iterations of one Krylov solve before it gives up (and is counted as unconverged).
+const MAX_ITERATIONS: usize = 400;
+
+/// Iterations of the Krylov methods since the counts were last taken.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Iterations {
+    /// Mobility products.
+    pub products: u64,
+    /// Krylov solves and square roots, and how many reached `MAX_ITERATIONS` unconverged.
+    pub solves: u64,
+    pub unconverged: u64,
+    /// The most iterations one of them took.
+    pub most: u64,
+}
+
+/// The spheres of the last update and the Krylov buffers.
+pub struct MatrixFree {
+    tolerance: f64,
+    positions: Vec<Vector3<f64>>,
+    radii: Vec<f64>,
+    viscosity: f64,
+    /// Krylov basis and scratch (behind a lock: the products are asked for through `&self`).
+    krylov: Mutex<Krylov>,
+    /// A copy of the vector of an in-place product.
+    copy: Mutex<Vec<f64>>,
+    counts: Mutex<Iterations>,
+}
+
+#[derive(Default)]
+struct Krylov {
+    basis: Vec<Vec<f64>>,
+    w: Vec<f64>,
+    y: Vec<f64>,
+    last: Vec<f64>,
+    r: Vec<f64>,
+    p: Vec<f64>,
+    z: Vec<f64>,
+    ap: Vec<f64>,
+}
+
+impl MatrixFree {
+    /// Buffers for `n` spheres; Krylov methods stop at relative `tolerance`.
+    pub fn new(n: usize, tolerance: f64) -> MatrixFree {
+        MatrixFree {
+            tolerance,
+            positions: Vec::with_capacity(n),
+            radii: Vec::with_capacity(n),
+            viscosity: 0.0,
+            krylov: Mutex::new(Krylov::default()),
+            copy: Mutex::new(Vec::new()),
+            counts: Mutex::new(Iterations::default()),
+        }
+    }
+
+    /// Takes the configuration of `system` (every sphere a degree of freedom).
+    pub fn update(&mut self, system: &System) {
+        let radii = system.particles.iter().map(|p| p.radius);
+        self.set(&system.state.positions, radii, system.fluid.viscosity);
+    }
+
+    /// Takes spheres of `radii` at `positions` in a fluid of `viscosity`.
+    pub fn set(&mut self, positions: &[Vector3<f64>], radii: impl IntoIterator<Item = f64>, viscosity: f64) {
+        self.positions.clear();
+        self.positions.extend_from_slice(positions);
+        self.radii.clear();
+        self.radii.extend(radii);
+        self.viscosity = viscosity;
+    }
+
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance
+    }
+
+    /// `x <- M x`.
+    pub fn mul_in_place(&self, x: &mut [f64]) {
+        let mut copy = lock(&self.copy);
+        copy.clear();
+        copy.extend_from_slice(x);
+        self.mul(&copy, x);
+    }
+
+    /// The iteration counts since the last call, reset.
+    pub fn take_iterations(&self) -> Iterations {
+        std::mem::take(&mut *lock(&self.counts))
+    }
+
+    /// Bytes held: the configuration and the Krylov basis at its largest so far.
+    pub fn bytes(&self) -> u64 {
+        let k = lock(&self.krylov);
+        let vectors = k.basis.len() + 7;
+        (8 * (4 * self.positions.len() + vectors * 6 * self.positions.len())) as u64
+    }
+
+    /// `out = M x`: the RPY grand mobility (docs/physics.md §2, §2.1; [`rpy`]) applied by summing over every
+    /// pair, in parallel over the spheres (each sphere's row in a fixed order).
+    pub fn mul(&self, x: &[f64], out: &mut [f64]) {
+        lock(&self.counts).products += 1;
+        let (pos, radii, mu) = (&self.positions, &self.radii, self.viscosity);
+        out.par_chunks_mut(6).enumerate().for_each(|(i, o)| {
+            let (xi, ai) = (pos[i], radii[i]);
+            let (st, sr) = rpy::self_mobility(ai, mu);
+            let mut u = Vector3::new(x[6 * i], x[6 * i + 1], x[6 * i + 2]) * st;
+            let mut w = Vector3::new(x[6 * i + 3], x[6 * i + 4], x[6 * i + 5]) * sr;
+            for (j, (xj, &aj)) in pos.iter().zip(radii).enumerate() {
+                if j == i {
+                    continue;
+                }
+                let d = xi - xj;
+                let r = d.norm();
+                let e = if r > 0.0 { d / r } else { Vector3::zeros() };
+                let f = Vector3::new(x[6 * j], x[6 * j + 1], x[6 * j + 2]);
+                let t = Vector3::new(x[6 * j + 3], x[6 * j + 4], x[6 * j + 5]);
+                let (ft, gt) = rpy::translational_scalars(ai, aj, r, mu);
+                let (fr, gr) = rpy::rotational_scalars(ai, aj, r, mu);
+                // U_i = c_ij (T_j x e), W_i = c_ji (F_j x e) (§2.1)
+                u += f * ft + e * (gt * e.dot(&f)) + t.cross(&e) * rpy::coupling(ai, aj, r, mu);
+                w += t * fr + e * (gr * e.dot(&t)) + f.cross(&e) * rpy::coupling(aj, ai, r, mu);
+            }
+            o[..3].copy_from_slice(u.as_slice());
+            o[3..].copy_from_slice(w.as_slice());
+        });
+    }
+
+    /// The self mobilities (the diagonal of `M`), 6N.
+    fn diagonal(&self, out: &mut Vec<f64>) {
+        out.clear();
+        for &a in &self.radii {
+            let (t, r) = rpy::self_mobility(a, self.viscosity);
+            out.extend([t, t, t, r, r, r]);
+        }
+    }
+
+    /// `xi <- B xi` with `B B^T = M` (for `xi ~ N(0, I)`, covariance `M`): `B = D^-1 (D M D)^1/2`, `D` the
+    /// inverse square roots of the self mobilities, so that Lanczos works on the unit-diagonal `D M D` (in SI
+    /// units `M`'s rotational entries are `1 / a^2` times its translational ones: a condition number of
+    /// 1e13 for micron spheres, against 10 to 100 for `D M D`), to the tolerance.
+    pub fn sqrt_mul(&self, xi: &mut [f64]) {
+        let d = self.scaling();
+        self.lanczos(xi, f64::sqrt, |x, out| self.scaled_mul(&d, x, out));
+        xi.iter_mut().zip(&d).for_each(|(x, d)| *x /= d);
+    }
+
+    /// `out = C xi` with `C C^T = M^-1 = R` (covariance `R`): `C = D (D M D)^-1/2`, as
+    /// [`sqrt_mul`](Self::sqrt_mul).
+    pub fn inv_sqrt_mul(&self, xi: &[f64], out: &mut [f64]) {
+        let d = self.scaling();
+        out.copy_from_slice(xi);
+        self.lanczos(out, |l| 1.0 / l.sqrt(), |x, o| self.scaled_mul(&d, x, o));
+        out.iter_mut().zip(&d).for_each(|(x, d)| *x *= d);
+    }
+
+    /// `D`: the inverse square roots of the self mobilities (6N).
+    fn scaling(&self) -> Vec<f64> {
+        let mut d = Vec::new();
+        self.diagonal(&mut d);
+        d.iter_mut().for_each(|x| *x = 1.0 / x.sqrt());
+        d
+    }
+
+    /// `out = D M D x`.
+    fn scaled_mul(&self, d: &[f64], x: &[f64], out: &mut [f64]) {
+        let dx: Vec<f64> = x.iter().zip(d).map(|(x, d)| x * d).collect();
+        self.mul(&dx, out);
+        out.iter_mut().zip(d).for_each(|(o, d)| *o *= d);
+    }
+
+    /// `out = M^-1 x = R x`, by conjugate gradients.
+    pub fn solve(&self, x: &[f64], out: &mut [f64]) {
+        let mut diag = Vec::new();
+        self.diagonal(&mut diag);
+        self.cg(x, out, &diag, |v, o| self.mul(v, o));
+    }
+
+    /// `rhs <- (M_m + dt R)^-1 rhs` with `R = M^-1` and `M_m = diag(m)` (§5.2): as
+    /// `M S G^-1 S^-1 rhs`, `S = M_m^1/2`, `G = S M S + dt I` (symmetric positive definite, conditioned as
+    /// `(tau_max + dt) / (tau_min + dt)`), so each CG iteration is one mobility product.
+    pub fn solve_shifted(&self, m: &[f64], dt: f64, rhs: &mut [f64]) {
+        let n = rhs.len();
+        let s: Vec<f64> = m.iter().map(|m| m.sqrt()).collect();
+        let b: Vec<f64> = rhs.iter().zip(&s).map(|(r, s)| r / s).collect();
+        let mut diag = Vec::new();
+        self.diagonal(&mut diag);
+        diag.iter_mut().zip(m).for_each(|(d, m)| *d = m * *d + dt);
+        let mut g = vec![0.0; n];
+        let mut scratch = vec![0.0; n];
+        self.cg(&b, &mut g, &diag, |v, o| {
+            scratch.iter_mut().zip(v.iter().zip(&s)).for_each(|(t, (v, s))| *t = v * s);
+            self.mul(&scratch, o);
+            o.iter_mut().zip(v.iter().zip(&s)).for_each(|(o, (v, s))| *o = *o * s + dt * v);
+        });
+        g.iter_mut().zip(&s).for_each(|(g, s)| *g *= s);
+        self.mul(&g, rhs);
+    }
+
+    /// The largest rate of `M_m^-1 R` (1/s), `1 / lambda_min(S M S)`, from 30 Lanczos steps on `S M S`
+    /// (the smallest Ritz value, a slight over-estimate of `lambda_min`).
+    pub fn max_rate(&self, m: &[f64]) -> f64 {
+        let n = m.len();
+        let s: Vec<f64> = m.iter().map(|m| m.sqrt()).collect();
+        let mut v: Vec<f64> = (0..n).map(|k| 1.0 + (k % 7) as f64 * 0.1).collect();
+        let mut scratch = vec![0.0; n];
+        let (alpha, beta) = self.tridiagonal(&mut v, 30, &mut |x: &[f64], o: &mut [f64]| {
+            scratch.iter_mut().zip(x.iter().zip(&s)).for_each(|(t, (x, s))| *t = x * s);
+            self.mul(&scratch, o);
+            o.iter_mut().zip(&s).for_each(|(o, s)| *o *= s);
+        });
+        let t = tridiagonal_matrix(&alpha, &beta);
+        let lowest = t.symmetric_eigenvalues().iter().cloned().fold(f64::INFINITY, f64::min);
+        1.0 / lowest
+    }
+
+    /// Lanczos steps on `op` from `v` (overwritten), at most `steps`: the tridiagonal's `alpha`, `beta`, with
+    /// the basis kept in the Krylov buffers.
+    fn tridiagonal(&self, v: &mut [f64], steps: usize, op: &mut dyn FnMut(&[f64], &mut [f64])) -> (Vec<f64>, Vec<f64>) {
+        let mut k = lock(&self.krylov);
+        let n = v.len();
+        let norm = dot(v, v).sqrt();
+        v.iter_mut().for_each(|x| *x /= norm);
+        let (mut alpha, mut beta) = (Vec::new(), Vec::new());
+        ensure(&mut k.basis, 1, n);
+        k.basis[0].copy_from_slice(v);
+        k.w.resize(n, 0.0);
+        for j in 0..steps {
+            let Krylov { basis, w, .. } = &mut *k;
+            op(&basis[j], w);
+            let a = dot(&basis[j], w);
+            for (i, wi) in w.iter_mut().enumerate() {
+                *wi -= a * basis[j][i] + if j > 0 { beta[j - 1] * basis[j - 1][i] } else { 0.0 };
+            }
+            alpha.push(a);
+            let b = dot(w, w).sqrt();
+            if b <= 1e-14 * a.abs() {
+                break;
+            }
+            beta.push(b);
+            ensure(basis, j + 2, n);
+            let (_, next) = basis.split_at_mut(j + 1);
+            next[0].iter_mut().zip(w.iter()).for_each(|(x, w)| *x = w / b);
+        }
+        beta.truncate(alpha.len().saturating_sub(1));
+        (alpha, beta)
+    }
+
+    /// `xi <- f(A) xi` for the symmetric positive definite `op` (Ando et al. 2012): `|xi| V_m f(T_m) e_1`
+    /// after `m` Lanczos steps, `m` the first at which the result changes by less than the tolerance.
+    fn lanczos(&self, xi: &mut [f64], f: fn(f64) -> f64, mut op: impl FnMut(&[f64], &mut [f64])) {
+        let n = xi.len();
+        let norm = dot(xi, xi).sqrt();
+        if norm == 0.0 {
+            return;
+        }
+        let mut k = lock(&self.krylov);
+        ensure(&mut k.basis, 1, n);
+        let Krylov { basis, w, y, last, .. } = &mut *k;
+        basis[0].iter_mut().zip(xi.iter()).for_each(|(b, x)| *b = x / norm);
+        for v in [&mut *w, &mut *y, &mut *last] {
+            v.clear();
+            v.resize(n, 0.0);
+        }
+        let (mut alpha, mut beta) = (Vec::new(), Vec::<f64>::new());
+        let mut converged = false;
+        let mut steps = 0;
+        for j in 0..MAX_ITERATIONS.min(n) {
+            steps = j + 1;
+            op(&basis[j], w);
+            let a = dot(&basis[j], w);
+            for (i, wi) in w.iter_mut().enumerate() {
+                *wi -= a * basis[j][i] + if j > 0 { beta[j - 1] * basis[j - 1][i] } else { 0.0 };
+            }
+            alpha.push(a);
+            // y_m = |xi| V_m f(T_m) e_1
+            let c = function_first_column(&alpha, &beta, f);
+            y.iter_mut().for_each(|v| *v = 0.0);
+            for (col, &cj) in basis.iter().zip(&c) {
+                y.iter_mut().zip(col).for_each(|(y, v)| *y += norm * cj * v);
+            }
+            let change = y.iter().zip(last.iter()).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
+            let size = dot(y, y).sqrt();
+            if j > 0 && change <= self.tolerance * size {
+                converged = true;
+                break;
+            }
+            std::mem::swap(y, last);
+            let b = dot(w, w).sqrt();
+            if b <= 1e-14 * a.abs() {
+                // an invariant subspace: the result is exact
+                std::mem::swap(y, last);
+                converged = true;
+                break;
+            }
+            beta.push(b);
+            ensure(basis, j + 2, n);
+            let (_, next) = basis.split_at_mut(j + 1);
+            next[0].iter_mut().zip(w.iter()).for_each(|(x, w)| *x = w / b);
+        }
+        if !converged {
+            std::mem::swap(y, last);
+        }
+        xi.copy_from_slice(y);
+        drop(k);
+        self.count(steps, converged);
+    }
+
+    /// `out = A^-1 b` for the symmetric positive definite `op`, by conjugate gradients preconditioned by
+    /// `diag` (Jacobi), from `out = 0`, to a relative residual of the tolerance.
+    fn cg(&self, b: &[f64], out: &mut [f64], diag: &[f64], mut op: impl FnMut(&[f64], &mut [f64])) {
+        let n = b.len();
+        let mut k = lock(&self.krylov);
+        let Krylov { r, p, z, ap, .. } = &mut *k;
+        for v in [&mut *r, &mut *p, &mut *z, &mut *ap] {
+            v.clear();
+            v.resize(n, 0.0);
+        }
+        out.iter_mut().for_each(|x| *x = 0.0);
+        r.copy_from_slice(b);
+        let target = self.tolerance * dot(b, b).sqrt();
+        z.iter_mut().zip(r.iter().zip(diag)).for_each(|(z, (r, d))| *z = r / d);
+        p.copy_from_slice(z);
+        let mut rz = dot(r, z);
+        let (mut steps, mut converged) = (0, dot(r, r).sqrt() <= target);
+        while !converged && steps < MAX_ITERATIONS {
+            steps += 1;
+            op(p, ap);
+            let step = rz / dot(p, ap);
+            for i in 0..n {
+                out[i] += step * p[i];
+                r[i] -= step * ap[i];
+            }
+            converged = dot(r, r).sqrt() <= target;
+            z.iter_mut().zip(r.iter().zip(diag)).for_each(|(z, (r, d))| *z = r / d);
+            let rz_next = dot(r, z);
+            let ratio = rz_next / rz;
+            rz = rz_next;
+            p.iter_mut().zip(z.iter()).for_each(|(p, z)| *p = z + ratio * *p);
+        }
+        drop(k);
+        self.count(steps, converged);
+    }
+
+    fn count(&self, steps: usize, converged: bool) {
+        let mut c = lock(&self.counts);
+        c.solves += 1;
+        c.unconverged += u64::from(!converged);
+        c.most = c.most.max(steps as u64);
+    }
+}
+
+/// The lock's data even if a panicking thread held it (the buffers are scratch).
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(a, b)| a * b).sum()
+}
+
+/// At least `count` vectors of length `n` in `basis`.
+fn ensure(basis: &mut Vec<Vec<f64>>, count: usize, n: usize) {
+    while basis.len() < count {
+        basis.push(vec![0.0; n]);
+    }
+    basis.iter_mut().take(count).for_each(|v| v.resize(n, 0.0));
+}
+
+fn tridiagonal_matrix(alpha: &[f64], beta: &[f64]) -> DMatrix<f64> {
+    let m = alpha.len();
+    let mut t = DMatrix::zeros(m, m);
+    for j in 0..m {
+        t[(j, j)] = alpha[j];
+        if j + 1 < m {
+            t[(j, j + 1)] = beta[j];
+            t[(j + 1, j)] = beta[j];
+        }
+    }
+    t
+}
+
+/// `f(T) e_1` for the symmetric tridiagonal `T` of `alpha` (diagonal) and `beta` (off-diagonal), through its
+/// eigen-decomposition (eigenvalues clamped at 0 from below: `T` is positive definite up to round-off).
+fn function_first_column(alpha: &[f64], beta: &[f64], f: fn(f64) -> f64) -> Vec<f64> {
+    let m = alpha.len();
+    let t = tridiagonal_matrix(alpha, &beta[..m - 1]);
+    let eig = t.symmetric_eigen();
+    let q = &eig.eigenvectors;
+    (0..m).map(|i| (0..m).map(|k| q[(i, k)] * f(eig.eigenvalues[k].max(f64::MIN_POSITIVE)) * q[(0, k)]).sum()).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// `n` spheres of radii 0.5 .. 1.5 um at random in a box with some pairs overlapping, the matrix-free
+    /// operator, and the dense `M` of the same spheres (`mobility::assemble_rpy_lower`, symmetrised).
+    fn spheres(n: usize, seed: u64) -> (MatrixFree, DMatrix<f64>) {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let side = 2.2e-6 * (n as f64).cbrt() * 1.6;
+        let x: Vec<Vector3<f64>> = (0..n).map(|_| Vector3::from_fn(|_, _| rng.gen::<f64>() * side)).collect();
+        let a: Vec<f64> = (0..n).map(|_| 0.5e-6 + 1e-6 * rng.gen::<f64>()).collect();
+        let mu = 1e-3;
+        let mut mf = MatrixFree::new(n, 1e-10);
+        mf.set(&x, a.iter().copied(), mu);
+        let mut m = faer::Mat::<f64>::zeros(6 * n, 6 * n);
+        super::super::mobility::assemble_rpy_lower(m.as_mut(), &x, &a, mu);
+        let dense = DMatrix::from_fn(6 * n, 6 * n, |i, j| if i >= j { m[(i, j)] } else { m[(j, i)] });
+        (mf, dense)
+    }
+
+    fn relative(a: &[f64], b: &nalgebra::DVector<f64>) -> f64 {
+        let d: f64 = a.iter().zip(b.iter()).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt();
+        d / b.norm()
+    }
+
+    fn noise(n: usize) -> Vec<f64> {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        (0..n).map(|_| rng.sample(rand_distr::StandardNormal)).collect()
+    }
+
+    /// The product is the dense RPY mobility's, overlapping and unequal spheres included, to round-off.
+    #[test]
+    fn the_product_is_the_dense_mobility() {
+        let (mf, m) = spheres(40, 1);
+        let x = noise(240);
+        let mut y = vec![0.0; 240];
+        mf.mul(&x, &mut y);
+        let exact = &m * nalgebra::DVector::from_column_slice(&x);
+        assert!(relative(&y, &exact) < 1e-13, "{}", relative(&y, &exact));
+    }
+
+    /// `M^1/2 xi`, `M^-1/2 xi`, `M^-1 x` and `(M_m + dt R)^-1 b` against the dense symmetric square root,
+    /// inverse and solve: the Krylov methods at tolerance 1e-10 agree to 1e-8.
+    #[test]
+    fn the_krylov_functions_are_the_dense_ones() {
+        let (mf, m) = spheres(40, 2);
+        let n = 240;
+        let xi = noise(n);
+        let v = nalgebra::DVector::from_column_slice(&xi);
+        // D M D and its functions, D = diag(M)^-1/2
+        let d = nalgebra::DVector::from_fn(n, |k, _| 1.0 / m[(k, k)].sqrt());
+        let dmd = DMatrix::from_fn(n, n, |i, j| d[i] * m[(i, j)] * d[j]);
+        let eig = dmd.symmetric_eigen();
+        assert!(eig.eigenvalues.min() > 0.0, "RPY is positive definite");
+        let f = |g: fn(f64) -> f64| {
+            let gd = DMatrix::from_diagonal(&eig.eigenvalues.map(g));
+            &eig.eigenvectors * gd * eig.eigenvectors.transpose() * &v
+        };
+        let mut y = xi.clone();
+        mf.sqrt_mul(&mut y);
+        let exact = f(f64::sqrt).component_div(&d);
+        assert!(relative(&y, &exact) < 1e-8, "sqrt: {}", relative(&y, &exact));
+        mf.inv_sqrt_mul(&xi, &mut y);
+        let exact = f(|l| 1.0 / l.sqrt()).component_mul(&d);
+        assert!(relative(&y, &exact) < 1e-8, "inverse sqrt: {}", relative(&y, &exact));
+        mf.solve(&xi, &mut y);
+        let exact = m.clone().lu().solve(&v).expect("M is invertible");
+        assert!(relative(&y, &exact) < 1e-8, "solve: {}", relative(&y, &exact));
+        // masses of 1 and 0.5 um spheres of density 1050, dt of the order of their relaxation times
+        let mass: Vec<f64> = (0..n).map(|k| if k % 6 < 3 { 4e-15 } else { 1e-27 }).collect();
+        let dt = 1e-7;
+        let shifted = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(&mass))
+            + m.clone().try_inverse().expect("M is invertible") * dt;
+        let exact = shifted.lu().solve(&v).expect("solvable");
+        y.copy_from_slice(&xi);
+        mf.solve_shifted(&mass, dt, &mut y);
+        assert!(relative(&y, &exact) < 1e-8, "shifted: {}", relative(&y, &exact));
+        let counts = mf.take_iterations();
+        assert!(counts.solves == 4 && counts.unconverged == 0, "{counts:?}");
+    }
+}
