@@ -168,6 +168,10 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
         "wall_time_s": wall,
         "steps_per_second": done as f64 / wall.max(1e-12),
         "substeps": sim.substeps,
+        "krylov": sim.hydro.matrix_free_state().map(|mf| {
+            let it = mf.take_iterations();
+            serde_json::json!({"products": it.products, "solves": it.solves, "unconverged": it.unconverged, "most_iterations": it.most})
+        }),
         "hydrodynamic_updates_within_steps": sim.refreshes,
         "status": status,
         "collector_events": watch.map(|w| w.exits),

@@ -107,6 +107,11 @@ impl MatrixFree {
         (8 * (4 * self.positions.len() + vectors * 6 * self.positions.len())) as u64
     }
 
+    /// Bytes held at most for `n` spheres: the configuration and a full Krylov basis.
+    pub fn bytes_bound(n: usize) -> u64 {
+        (8 * (4 * n + (MAX_ITERATIONS + 8) * 6 * n)) as u64
+    }
+
     /// `out = M x`: the RPY grand mobility (docs/physics.md §2, §2.1; [`rpy`]) applied by summing over every
     /// pair, in parallel over the spheres (each sphere's row in a fixed order).
     pub fn mul(&self, x: &[f64], out: &mut [f64]) {

@@ -45,6 +45,10 @@ pub fn largest_close_cluster(scene: &Scene) -> usize {
 pub fn matrix_bytes(scene: &Scene) -> u64 {
     let model = scene.model();
     let n = 6 * scene.particles.len() as u64;
+    if scene.hydrodynamics.solver == crate::scene::solver::Solver::Iterative {
+        // no matrix: the Krylov vectors at their most
+        return dhd_core::hydro::matrix_free::MatrixFree::bytes_bound(scene.particles.len());
+    }
     let scheme = scene.integrator.scheme.build();
     let brownian = scene.fluid.temperature > 0.0;
     // K is not the identity with fixed spheres and with rigid bodies (present, or made by sticky merges)

@@ -9,6 +9,7 @@ mod generate;
 mod overrides;
 mod parse;
 mod reader;
+pub mod solver;
 #[cfg(test)]
 mod tests;
 
@@ -131,6 +132,14 @@ pub struct HydroSpec {
     /// hydrodynamics of their own, coupled through the far field ([`dhd_core::hydro::blocks`]). Default 0 (one
     /// dense block).
     pub block_gap: f64,
+    /// Dense matrices or none (`iterative`: `rpy` without a matrix; docs/methods.md, "Large N"); default
+    /// `auto`, resolved when the scene is read ([`solver::choose`]).
+    pub solver: solver::Solver,
+    /// Why the solver was chosen, for `dhd check`.
+    #[serde(skip)]
+    pub solver_reason: String,
+    /// Relative tolerance of the iterative solver's Krylov methods (Lanczos change, CG residual), default 1e-6.
+    pub tolerance: f64,
     /// Blobs per sphere of `model = "multiblob"` (42, 162 or 642; default 42); the model holds the shell,
     /// this keeps it in the resolved scene.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -506,7 +515,12 @@ impl Scene {
         use dhd_core::simulation::Simulation;
         let factor_r = Simulation::factors_resistance(&system, &*scheme);
         let gap = self.hydrodynamics.block_gap;
-        let hydro = dhd_core::hydro::Hydrodynamics::in_blocks(self.model(), &system, factor_r, self.lubrication(), gap);
+        let hydro = match self.hydrodynamics.solver {
+            solver::Solver::Iterative => {
+                dhd_core::hydro::Hydrodynamics::matrix_free(&system, factor_r, self.hydrodynamics.tolerance)
+            }
+            _ => dhd_core::hydro::Hydrodynamics::in_blocks(self.model(), &system, factor_r, self.lubrication(), gap),
+        };
         let mut sim =
             Simulation::with_hydrodynamics(system, hydro, forces, scheme, self.integrator.dt, self.integrator.seed);
         sim.refresh = self.integrator.hydro_refresh;

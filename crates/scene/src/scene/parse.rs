@@ -187,6 +187,25 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
             ));
         }
     }
+    let needs = solver::Needs {
+        model: hydrodynamics.model,
+        spheres: particles.len(),
+        scheme: integrator.scheme,
+        bounded: walls.iter().any(|w| w.hydrodynamic) || flow.as_ref().is_some_and(|f| f.collector().is_some()),
+        constrained: !bodies.is_empty() || particles.iter().any(|p| p.fixed) || materials.values().any(|m| m.sticky),
+        block_gap: hydrodynamics.block_gap,
+    };
+    let available = crate::plan::needs::available_memory();
+    let (chosen, reason) = solver::choose(hydrodynamics.solver, &needs, available).map_err(|fix| {
+        SceneError::new(
+            &root.error("hydrodynamics", "").source,
+            "hydrodynamics.solver",
+            Some("\"iterative\"".into()),
+            fix,
+        )
+    })?;
+    hydrodynamics.solver = chosen;
+    hydrodynamics.solver_reason = reason;
     root.finish()?;
     Ok(Scene {
         budget,
@@ -297,8 +316,26 @@ fn read_hydro(root: &Tab, budget: &mut PlanSpec) -> Result<HydroSpec, SceneError
                     format!("pairs in different groups get no near field: give at least lubrication_cutoff ({cutoff})"),
                 ));
             }
+            let solver = solver::Solver::parse(&h.str_or("solver", "auto")?)
+                .ok_or_else(|| h.error("solver", "unknown solver; use \"dense\", \"iterative\" or \"auto\""))?;
+            let tolerance = h.f64_or("tolerance", 1e-6)?;
+            if !(tolerance > 0.0 && tolerance < 0.1) {
+                return Err(
+                    h.error("tolerance", "must lie in (0, 0.1): the iterative solver's relative tolerance, e.g. 1e-6")
+                );
+            }
             h.finish()?;
-            HydroSpec { model, roughness, lubrication_cutoff: cutoff, reuse_distance, block_gap, blobs_per_sphere }
+            HydroSpec {
+                model,
+                roughness,
+                lubrication_cutoff: cutoff,
+                reuse_distance,
+                block_gap,
+                solver,
+                solver_reason: String::new(),
+                tolerance,
+                blobs_per_sphere,
+            }
         }
         None => HydroSpec {
             model: Model::Rpy,
@@ -306,6 +343,9 @@ fn read_hydro(root: &Tab, budget: &mut PlanSpec) -> Result<HydroSpec, SceneError
             lubrication_cutoff: lub.cutoff,
             reuse_distance: 0.0,
             block_gap: 0.0,
+            solver: solver::Solver::Auto,
+            solver_reason: String::new(),
+            tolerance: 1e-6,
             blobs_per_sphere: None,
         },
     };
