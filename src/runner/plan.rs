@@ -137,10 +137,11 @@ pub fn plan(scene: &Scene) -> Vec<String> {
         }
         Model::Rpy if scene.hydrodynamics.solver == crate::scene::solver::Solver::Iterative => p.push(format!(
             "rpy: matrix-free, no {0} x {0} matrix ({1}): mobility products by direct summation, Lanczos for the \
-             noise, conjugate gradients for the solves, to relative tolerance {2:e} (at most {mb:.0} MB of Krylov vectors)",
+             noise (to {3:e}), conjugate gradients for the solves (to {2:e}; at most {mb:.0} MB of Krylov vectors)",
             6 * n,
             scene.hydrodynamics.solver_reason,
-            scene.hydrodynamics.tolerance
+            scene.hydrodynamics.tolerance,
+            scene.hydrodynamics.noise_tolerance
         )),
         Model::Rpy => p.push(format!(
             "rpy: dense {0} x {0} mobility, Cholesky of M each step, no inverse and no factor of R ({mb:.1} MB of matrices; {1})",

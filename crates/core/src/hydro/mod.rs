@@ -351,30 +351,31 @@ impl Hydrodynamics {
     /// It keeps the far field and every registered correction and exclusion.
     pub fn fresh(&self, system: &System, factor_r: bool) -> Hydrodynamics {
         if let Storage::MatrixFree(mf) = &self.storage {
-            return Hydrodynamics::matrix_free(system, factor_r, mf.tolerance());
+            return Hydrodynamics::matrix_free(system, factor_r, mf.tolerances());
         }
         let (far_field, corrections) = (self.far_field.clone(), self.corrections.clone());
         Hydrodynamics::build(self.model, system, factor_r, self.lub, far_field, corrections, self.block_gap())
     }
 
-    /// `rpy` of free spheres in free space without any `6N x 6N` matrix ([`matrix_free`]): its Krylov methods
-    /// stop at relative `tolerance`. `brownian` as in [`new`](Self::new).
-    pub fn matrix_free(system: &System, brownian: bool, tolerance: f64) -> Self {
+    /// `rpy` of free spheres in free space without any `6N x 6N` matrix ([`matrix_free`]): its solves stop
+    /// at relative residual `tolerances.0`, its Brownian square roots at relative change `tolerances.1`.
+    /// `brownian` as in [`new`](Self::new).
+    pub fn matrix_free(system: &System, brownian: bool, tolerances: (f64, f64)) -> Self {
         assert!(
             system.walls.is_empty() && system.collector.is_none() && system.kinematics.is_identity(),
             "the matrix-free far field is free-space rpy of free spheres (the scene checks this)"
         );
-        let mut h = Hydrodynamics::build(
-            Model::Rpy,
-            system,
+        Hydrodynamics {
+            model: Model::Rpy,
+            lub: lubrication::LubricationParams::default(),
             brownian,
-            lubrication::LubricationParams::default(),
-            Some(Far::Mobility(Arc::new(far_field::Rpy))),
-            Corrections::default(),
-            0.0,
-        );
-        h.storage = Storage::MatrixFree(Box::new(matrix_free::MatrixFree::new(system.len(), tolerance)));
-        h
+            far_field: Some(Far::Mobility(Arc::new(far_field::Rpy))),
+            corrections: Corrections::default(),
+            kinematics: system.kinematics.clone(),
+            storage: Storage::MatrixFree(Box::new(matrix_free::MatrixFree::new(tolerances.0, tolerances.1))),
+            modes: None,
+            work: Default::default(),
+        }
     }
 
     /// The matrix-free far field, if this is one (its iteration counts).

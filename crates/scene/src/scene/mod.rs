@@ -138,8 +138,10 @@ pub struct HydroSpec {
     /// Why the solver was chosen, for `dhd check`.
     #[serde(skip)]
     pub solver_reason: String,
-    /// Relative tolerance of the iterative solver's Krylov methods (Lanczos change, CG residual), default 1e-6.
+    /// The iterative solver's relative residual of the solves (CG), default 1e-6.
     pub tolerance: f64,
+    /// The iterative solver's relative change at which the Brownian square root (Lanczos) stops, default 1e-3.
+    pub noise_tolerance: f64,
     /// Blobs per sphere of `model = "multiblob"` (42, 162 or 642; default 42); the model holds the shell,
     /// this keeps it in the resolved scene.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -516,9 +518,11 @@ impl Scene {
         let factor_r = Simulation::factors_resistance(&system, &*scheme);
         let gap = self.hydrodynamics.block_gap;
         let hydro = match self.hydrodynamics.solver {
-            solver::Solver::Iterative => {
-                dhd_core::hydro::Hydrodynamics::matrix_free(&system, factor_r, self.hydrodynamics.tolerance)
-            }
+            solver::Solver::Iterative => dhd_core::hydro::Hydrodynamics::matrix_free(
+                &system,
+                factor_r,
+                (self.hydrodynamics.tolerance, self.hydrodynamics.noise_tolerance),
+            ),
             _ => dhd_core::hydro::Hydrodynamics::in_blocks(self.model(), &system, factor_r, self.lubrication(), gap),
         };
         let mut sim =

@@ -321,8 +321,15 @@ fn read_hydro(root: &Tab, budget: &mut PlanSpec) -> Result<HydroSpec, SceneError
             let tolerance = h.f64_or("tolerance", 1e-6)?;
             if !(tolerance > 0.0 && tolerance < 0.1) {
                 return Err(
-                    h.error("tolerance", "must lie in (0, 0.1): the iterative solver's relative tolerance, e.g. 1e-6")
+                    h.error("tolerance", "must lie in (0, 0.1): the iterative solves' relative residual, e.g. 1e-6")
                 );
+            }
+            let noise_tolerance = h.f64_or("noise_tolerance", 1e-3)?;
+            if !(noise_tolerance > 0.0 && noise_tolerance < 0.1) {
+                return Err(h.error(
+                    "noise_tolerance",
+                    "must lie in (0, 0.1): the Brownian square root's relative accuracy, e.g. 1e-3",
+                ));
             }
             h.finish()?;
             HydroSpec {
@@ -334,6 +341,7 @@ fn read_hydro(root: &Tab, budget: &mut PlanSpec) -> Result<HydroSpec, SceneError
                 solver,
                 solver_reason: String::new(),
                 tolerance,
+                noise_tolerance,
                 blobs_per_sphere,
             }
         }
@@ -346,6 +354,7 @@ fn read_hydro(root: &Tab, budget: &mut PlanSpec) -> Result<HydroSpec, SceneError
             solver: solver::Solver::Auto,
             solver_reason: String::new(),
             tolerance: 1e-6,
+            noise_tolerance: 1e-3,
             blobs_per_sphere: None,
         },
     };

@@ -8,10 +8,11 @@
 //! the same on 1 or 2 threads. Each Krylov method stops when its relative change (Lanczos) or residual (CG)
 //! falls below `tolerance`, and counts its iterations ([`Iterations`]).
 
+mod sum;
+
 use super::rpy;
 use crate::system::System;
 use nalgebra::{DMatrix, Vector3};
-use rayon::prelude::*;
 use std::sync::Mutex;
 
 /// The most iterations of one Krylov solve before it gives up (and is counted as unconverged).
@@ -31,10 +32,12 @@ pub struct Iterations {
 
 /// The spheres of the last update and the Krylov buffers.
 pub struct MatrixFree {
+    /// Relative residual of the CG solves (the velocities' accuracy).
     tolerance: f64,
-    positions: Vec<Vector3<f64>>,
-    radii: Vec<f64>,
-    viscosity: f64,
+    /// Relative change at which Lanczos stops (the Brownian displacements' accuracy).
+    noise_tolerance: f64,
+    /// The spheres and the product's buffers.
+    spheres: Mutex<sum::Spheres>,
     /// Krylov basis and scratch (behind a lock: the products are asked for through `&self`).
     krylov: Mutex<Krylov>,
     /// A copy of the vector of an in-place product.
@@ -55,13 +58,13 @@ struct Krylov {
 }
 
 impl MatrixFree {
-    /// Buffers for `n` spheres; Krylov methods stop at relative `tolerance`.
-    pub fn new(n: usize, tolerance: f64) -> MatrixFree {
+    /// Empty buffers (they grow at the first update); the solves stop at relative residual `tolerance`,
+    /// the square roots at relative change `noise_tolerance`.
+    pub fn new(tolerance: f64, noise_tolerance: f64) -> MatrixFree {
         MatrixFree {
             tolerance,
-            positions: Vec::with_capacity(n),
-            radii: Vec::with_capacity(n),
-            viscosity: 0.0,
+            noise_tolerance,
+            spheres: Mutex::new(sum::Spheres::default()),
             krylov: Mutex::new(Krylov::default()),
             copy: Mutex::new(Vec::new()),
             counts: Mutex::new(Iterations::default()),
@@ -76,15 +79,12 @@ impl MatrixFree {
 
     /// Takes spheres of `radii` at `positions` in a fluid of `viscosity`.
     pub fn set(&mut self, positions: &[Vector3<f64>], radii: impl IntoIterator<Item = f64>, viscosity: f64) {
-        self.positions.clear();
-        self.positions.extend_from_slice(positions);
-        self.radii.clear();
-        self.radii.extend(radii);
-        self.viscosity = viscosity;
+        lock(&self.spheres).set(positions, radii, viscosity);
     }
 
-    pub fn tolerance(&self) -> f64 {
-        self.tolerance
+    /// The solves' and the square roots' tolerances.
+    pub fn tolerances(&self) -> (f64, f64) {
+        (self.tolerance, self.noise_tolerance)
     }
 
     /// `x <- M x`.
@@ -103,50 +103,28 @@ impl MatrixFree {
     /// Bytes held: the configuration and the Krylov basis at its largest so far.
     pub fn bytes(&self) -> u64 {
         let k = lock(&self.krylov);
-        let vectors = k.basis.len() + 7;
-        (8 * (4 * self.positions.len() + vectors * 6 * self.positions.len())) as u64
+        let n = lock(&self.spheres).len();
+        (8 * (11 * n + (k.basis.len() + 7) * 6 * n)) as u64
     }
 
     /// Bytes held at most for `n` spheres: the configuration and a full Krylov basis.
     pub fn bytes_bound(n: usize) -> u64 {
-        (8 * (4 * n + (MAX_ITERATIONS + 8) * 6 * n)) as u64
+        (8 * (11 * n + (MAX_ITERATIONS + 8) * 6 * n)) as u64
     }
 
-    /// `out = M x`: the RPY grand mobility (docs/physics.md §2, §2.1; [`rpy`]) applied by summing over every
-    /// pair, in parallel over the spheres (each sphere's row in a fixed order).
+    /// `out = M x`: the RPY grand mobility (docs/physics.md §2, §2.1) by summation over the pairs
+    /// ([`sum`]), in parallel over the spheres.
     pub fn mul(&self, x: &[f64], out: &mut [f64]) {
         lock(&self.counts).products += 1;
-        let (pos, radii, mu) = (&self.positions, &self.radii, self.viscosity);
-        out.par_chunks_mut(6).enumerate().for_each(|(i, o)| {
-            let (xi, ai) = (pos[i], radii[i]);
-            let (st, sr) = rpy::self_mobility(ai, mu);
-            let mut u = Vector3::new(x[6 * i], x[6 * i + 1], x[6 * i + 2]) * st;
-            let mut w = Vector3::new(x[6 * i + 3], x[6 * i + 4], x[6 * i + 5]) * sr;
-            for (j, (xj, &aj)) in pos.iter().zip(radii).enumerate() {
-                if j == i {
-                    continue;
-                }
-                let d = xi - xj;
-                let r = d.norm();
-                let e = if r > 0.0 { d / r } else { Vector3::zeros() };
-                let f = Vector3::new(x[6 * j], x[6 * j + 1], x[6 * j + 2]);
-                let t = Vector3::new(x[6 * j + 3], x[6 * j + 4], x[6 * j + 5]);
-                let (ft, gt) = rpy::translational_scalars(ai, aj, r, mu);
-                let (fr, gr) = rpy::rotational_scalars(ai, aj, r, mu);
-                // U_i = c_ij (T_j x e), W_i = c_ji (F_j x e) (§2.1)
-                u += f * ft + e * (gt * e.dot(&f)) + t.cross(&e) * rpy::coupling(ai, aj, r, mu);
-                w += t * fr + e * (gr * e.dot(&t)) + f.cross(&e) * rpy::coupling(aj, ai, r, mu);
-            }
-            o[..3].copy_from_slice(u.as_slice());
-            o[3..].copy_from_slice(w.as_slice());
-        });
+        lock(&self.spheres).mul(x, out);
     }
 
     /// The self mobilities (the diagonal of `M`), 6N.
     fn diagonal(&self, out: &mut Vec<f64>) {
         out.clear();
-        for &a in &self.radii {
-            let (t, r) = rpy::self_mobility(a, self.viscosity);
+        let s = lock(&self.spheres);
+        for i in 0..s.len() {
+            let (t, r) = rpy::self_mobility(s.radius(i), s.viscosity());
             out.extend([t, t, t, r, r, r]);
         }
     }
@@ -297,7 +275,7 @@ impl MatrixFree {
             }
             let change = y.iter().zip(last.iter()).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
             let size = dot(y, y).sqrt();
-            if j > 0 && change <= self.tolerance * size {
+            if j > 0 && change <= self.noise_tolerance * size {
                 converged = true;
                 break;
             }
@@ -419,7 +397,7 @@ mod tests {
         let x: Vec<Vector3<f64>> = (0..n).map(|_| Vector3::from_fn(|_, _| rng.gen::<f64>() * side)).collect();
         let a: Vec<f64> = (0..n).map(|_| 0.5e-6 + 1e-6 * rng.gen::<f64>()).collect();
         let mu = 1e-3;
-        let mut mf = MatrixFree::new(n, 1e-10);
+        let mut mf = MatrixFree::new(1e-10, 1e-10);
         mf.set(&x, a.iter().copied(), mu);
         let mut m = faer::Mat::<f64>::zeros(6 * n, 6 * n);
         super::super::mobility::assemble_rpy_lower(m.as_mut(), &x, &a, mu);
