@@ -394,8 +394,8 @@ mod tests {
     fn spheres(n: usize, seed: u64) -> (MatrixFree, DMatrix<f64>) {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let side = 2.2e-6 * (n as f64).cbrt() * 1.6;
-        let x: Vec<Vector3<f64>> = (0..n).map(|_| Vector3::from_fn(|_, _| rng.gen::<f64>() * side)).collect();
-        let a: Vec<f64> = (0..n).map(|_| 0.5e-6 + 1e-6 * rng.gen::<f64>()).collect();
+        let x: Vec<Vector3<f64>> = (0..n).map(|_| Vector3::from_fn(|_, _| rng.random::<f64>() * side)).collect();
+        let a: Vec<f64> = (0..n).map(|_| 0.5e-6 + 1e-6 * rng.random::<f64>()).collect();
         let mu = 1e-3;
         let mut mf = MatrixFree::new(1e-10, 1e-10);
         mf.set(&x, a.iter().copied(), mu);

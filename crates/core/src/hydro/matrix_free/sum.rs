@@ -290,6 +290,6 @@ mod tests {
                 assert!((plain[c] - wide[c]).abs() <= 1e-13 * scale, "sphere {i}: {plain:?} against {wide:?}");
             }
         }
-        assert!(s.partners.len() > 0, "the test has overlapping pairs");
+        assert!(!s.partners.is_empty(), "the test has overlapping pairs");
     }
 }
