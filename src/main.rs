@@ -92,9 +92,9 @@ enum Command {
     /// Time the dense kernels and whole steps against N; GFLOP/s against the measured peak, faer against
     /// nalgebra, fitted exponents, reuse across steps. Writes bench.md and scaling.png.
     Bench {
-        /// Particle numbers to time, e.g. `--sizes 100 1000` or `--sizes 100,1000` (N = 2000 takes about 3
-        /// minutes and 8 GB).
-        #[arg(long, num_args = 1.., value_delimiter = ',', default_values_t = vec![10, 30, 100, 300, 1000])]
+        /// Particle numbers to time, e.g. `--sizes 100 1000` or `--sizes 100,1000` (default 10,30,100,300,1000;
+        /// with --solvers 30,100,300,1000,2000,5000,10000; N = 2000 of the kernels takes about 3 minutes and 8 GB).
+        #[arg(long, num_args = 1.., value_delimiter = ',')]
         sizes: Vec<usize>,
         /// Folder for bench.md and scaling.png (with --plans: plans.md).
         #[arg(long, default_value = "bench-report")]
@@ -106,6 +106,10 @@ enum Command {
         /// With --plans: at most this many steps of each scene.
         #[arg(long, default_value_t = 40)]
         steps: u64,
+        /// Instead of the kernels: a Brownian `rpy` step with the dense and the iterative solver against N,
+        /// the memory held, the Krylov iterations and the crossover (solvers.md, solvers.png).
+        #[arg(long)]
+        solvers: bool,
     },
 }
 
@@ -177,6 +181,8 @@ fn main() -> ExitCode {
         Command::Merge { shards, out } => dhd::study::merge(&shards, &out).map(|text| println!("{text}")),
         Command::Validate { cases, out, quick } => cmd_validate(&cases, &out, quick),
         Command::Bench { out, plans: true, steps, .. } => cmd_bench_plans(&out, steps),
+        Command::Bench { sizes, out, solvers: true, .. } => cmd_bench_solvers(&sizes, &out),
+        Command::Bench { sizes, out, .. } if sizes.is_empty() => cmd_bench(&[10, 30, 100, 300, 1000], &out),
         Command::Bench { sizes, out, .. } => cmd_bench(&sizes, &out),
         Command::Chart { out, quick } => cmd_chart(&out, quick),
     };
@@ -350,6 +356,29 @@ fn cmd_chart(out: &Path, quick: bool) -> Result<(), String> {
         );
     }
     eprintln!("wrote {} in {}", files.join(", "), out.display());
+    Ok(())
+}
+
+fn cmd_bench_solvers(sizes: &[usize], out: &Path) -> Result<(), String> {
+    let sizes = if sizes.is_empty() { vec![30, 100, 300, 1000, 2000, 5000, 10000] } else { sizes.to_vec() };
+    if sizes.contains(&0) {
+        return Err("bench --sizes: particle numbers must be positive".into());
+    }
+    dhd::io::prepare_dir(out).map_err(|e| e.to_string())?;
+    // dense while its three 6N x 6N matrices take at most half the free memory, and up to N = 3000 (25 s a step)
+    let avail = runner::available_memory().unwrap_or(u64::MAX);
+    let dense_up_to = (1..=3000).rev().find(|&n| 3 * 8 * (6 * n as u64).pow(2) < avail / 2).unwrap_or(0);
+    let mut rows = bench::measure_solvers(&sizes, dense_up_to, "overdamped", 3);
+    let largest = sizes.iter().copied().max().unwrap_or(0);
+    let mut inertial: Vec<usize> = [1000, largest].into_iter().filter(|n| sizes.contains(n)).collect();
+    inertial.dedup();
+    rows.extend(bench::measure_solvers(&inertial, 1000, "drag-implicit", 2));
+    let table = bench::solvers_report(&rows);
+    println!("{table}");
+    dhd::io::write_text(&out.join("solvers.md"), &table).map_err(|e| e.to_string())?;
+    let overdamped: Vec<_> = rows.iter().filter(|r| r.scheme == "overdamped").cloned().collect();
+    bench::solvers_chart(&overdamped, &out.join("solvers.png"))?;
+    eprintln!("wrote solvers.md, solvers.png in {}", out.display());
     Ok(())
 }
 

@@ -137,3 +137,35 @@ fn the_iterative_solver_refuses_what_it_cannot_run() {
     let auto = Scene::parse(&text("rpy+lubrication", "overdamped", "auto"), "s.toml", &[]).expect("auto");
     assert_eq!(auto.hydrodynamics.solver, dhd::scene::solver::Solver::Dense);
 }
+
+/// `dhd bench --solvers` on two small sizes: a row per size and solver, iterations counted for the
+/// iterative one only; the crossover interpolated on log axes (synthetic times of `N^3` and `N^2`, equal
+/// at N = 100: dense 1e-6 N^3 against iterative 1e-4 N^2).
+#[test]
+fn the_solver_bench_measures_both_and_finds_the_crossover() {
+    use dhd::bench::{crossover, measure_solvers, Crossover, SolverRow};
+    let rows = measure_solvers(&[20, 40], 40, "overdamped", 1);
+    assert_eq!(rows.len(), 4, "{rows:?}");
+    for r in &rows {
+        assert!(r.seconds_per_step > 0.0 && r.bytes > 0, "{r:?}");
+        assert_eq!(r.products_per_step > 0.0, r.solver == "iterative", "{r:?}");
+    }
+    let row = |n: usize, solver: &'static str, t: f64| SolverRow {
+        n,
+        solver,
+        scheme: "overdamped",
+        seconds_per_step: t,
+        bytes: 1,
+        products_per_step: 0.0,
+        most_iterations: 0,
+    };
+    let synthetic: Vec<SolverRow> = [30usize, 300]
+        .iter()
+        .flat_map(|&n| [row(n, "dense", 1e-6 * (n as f64).powi(3)), row(n, "iterative", 1e-4 * (n as f64).powi(2))])
+        .collect();
+    match crossover(&synthetic) {
+        Crossover::At(n) => assert!((n - 100.0).abs() < 1e-9, "{n}"),
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(crossover(&synthetic[2..]), Crossover::Unknown);
+}

@@ -14,10 +14,12 @@ use std::time::Instant;
 
 mod filtration;
 mod plans;
+mod solvers;
 mod studies;
 mod walls;
 pub use filtration::*;
 pub use plans::*;
+pub use solvers::*;
 pub use studies::*;
 pub use walls::*;
 

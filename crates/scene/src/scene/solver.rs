@@ -17,9 +17,11 @@ pub enum Solver {
     Auto,
 }
 
-/// Above this many spheres `auto` goes iterative: the measured crossover of a Brownian `rpy` step on this
-/// machine (docs/performance.md, "Dense against iterative").
-pub const CROSSOVER: usize = 1500;
+/// Above this many spheres `auto` goes iterative: an order of magnitude faster there (a Brownian `rpy` step
+/// on this machine: 0.035 s against 0.74 s at N = 1000), while the break-even near N = 70 is left to those who
+/// ask for it, so that small scenes keep the dense solver's exact factors (docs/performance.md, "Dense
+/// against iterative").
+pub const CROSSOVER: usize = 500;
 
 impl Solver {
     pub fn parse(name: &str) -> Option<Solver> {
