@@ -3,22 +3,10 @@
 //! given the flags Open MPI asks for in a container.
 #![cfg(feature = "mpi")]
 
+mod common;
+
 use std::path::Path;
 use std::process::Command;
-
-/// Every file of `a` is in `b` with the same bytes, but `run.json` (how a run ran: threads, command, time).
-fn same_files(a: &Path, b: &Path) {
-    for e in std::fs::read_dir(a).expect("dir") {
-        let p = e.expect("entry").path();
-        let name = p.file_name().expect("name").to_owned();
-        if p.is_dir() {
-            same_files(&p, &b.join(&name));
-        } else if name != "run.json" {
-            let (x, y) = (std::fs::read(&p).expect("file"), std::fs::read(b.join(&name)).expect("rank 0's file"));
-            assert!(x == y, "{} differs from the one-process result", b.join(&name).display());
-        }
-    }
-}
 
 /// `args` run alone and under `mpirun -np ranks` (one thread each) into two folders of `dir`, compared.
 fn alone_and_over_ranks(dir: &Path, ranks: usize, args: &[&str]) -> String {
@@ -41,15 +29,12 @@ fn alone_and_over_ranks(dir: &Path, ranks: usize, args: &[&str]) -> String {
         text.contains(&format!("({ranks} ranks)")) && text.matches("->").count() == 1,
         "rank 0 alone writes: {text}"
     );
-    same_files(&one, &many);
+    common::same_files(&one, &many, true);
     text
 }
 
 fn folder(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("dhd-mpi-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("dir");
-    d
+    common::folder("mpi", name)
 }
 
 /// The ready filtration study (Brownian colloids, van der Waals, Happel's cell), 60 colloids over 2 ranks.
@@ -78,12 +63,7 @@ fn a_collision_sweep_over_three_ranks_is_the_one_process_result() {
 fn a_sweep_over_two_ranks_is_the_one_process_result() {
     let dir = folder("sweep");
     let file = dir.join("s.toml");
-    let text = "[[sweep]]\nkey = \"fluid.temperature\"\nvalues = [200.0, 400.0]\n[[sweep]]\nseeds = 2\n\
-        [fluid]\nviscosity = 1e-3\ndensity = 1000\ntemperature = 300\n[hydrodynamics]\nmodel = \"rpy\"\n\
-        [integrator]\nscheme = \"exponential\"\ndt = 2e-8\nsteps = 400\n[output]\nevery = 20\n\
-        [[particles]]\nposition = [0, 0, 0]\nradius = 1e-6\ndensity = 1050\n\
-        [[particles]]\nposition = [3e-6, 0, 0]\nradius = 0.5e-6\ndensity = 1050\n";
-    std::fs::write(&file, text).expect("write");
+    std::fs::write(&file, common::pair_sweep(2)).expect("write");
     alone_and_over_ranks(&dir, 2, &["sweep", file.to_str().unwrap()]);
     std::fs::remove_dir_all(&dir).unwrap();
 }

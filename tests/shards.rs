@@ -2,36 +2,13 @@
 //! `dhd merge` write byte for byte what one process writes, on any number of threads; merging the wrong
 //! shards is a one-line error.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn dhd(args: &[&str]) -> (bool, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_dhd")).args(args).output().expect("binary runs");
-    (o.status.success(), String::from_utf8_lossy(&o.stdout).to_string() + &String::from_utf8_lossy(&o.stderr))
-}
+use common::{dhd, same_files};
+use std::path::Path;
 
-fn folder(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("dhd-shards-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("dir");
-    d
-}
-
-/// Every file of `a` is in `b` with the same bytes (shard files aside; and `run.json`, which records how a
-/// run ran: threads, command, wall time); with `folders`, in `a`'s folders too.
-fn same_files(a: &Path, b: &Path, folders: bool) {
-    for e in std::fs::read_dir(a).expect("dir") {
-        let p = e.expect("entry").path();
-        let name = p.file_name().expect("name").to_owned();
-        if p.is_dir() {
-            if folders {
-                same_files(&p, &b.join(&name), true);
-            }
-        } else if name != "run.json" {
-            let (x, y) = (std::fs::read(&p).expect("file"), std::fs::read(b.join(&name)).expect("merged file"));
-            assert!(x == y, "{} differs from the one-process result", b.join(&name).display());
-        }
-    }
+fn folder(name: &str) -> std::path::PathBuf {
+    common::folder("shards", name)
 }
 
 /// Runs `command` (`study KIND FILE ...` or `sweep FILE`) whole (2 threads) into `dir/one`, and in `n`
@@ -114,12 +91,7 @@ fn a_collision_sweep_in_shards_merges_to_the_one_process_result() {
 fn a_sweep_in_shards_merges_to_the_one_process_result() {
     let dir = folder("sweep");
     let file = dir.join("s.toml");
-    let text = "[[sweep]]\nkey = \"fluid.temperature\"\nvalues = [200.0, 400.0]\n[[sweep]]\nseeds = 3\n\
-        [fluid]\nviscosity = 1e-3\ndensity = 1000\ntemperature = 300\n[hydrodynamics]\nmodel = \"rpy\"\n\
-        [integrator]\nscheme = \"exponential\"\ndt = 2e-8\nsteps = 400\n[output]\nevery = 20\n\
-        [[particles]]\nposition = [0, 0, 0]\nradius = 1e-6\ndensity = 1050\n\
-        [[particles]]\nposition = [3e-6, 0, 0]\nradius = 0.5e-6\ndensity = 1050\n";
-    std::fs::write(&file, text).expect("write");
+    std::fs::write(&file, common::pair_sweep(3)).expect("write");
     split_and_merge(&dir, &["sweep", file.to_str().unwrap()], 4);
     let (one, parts, merged) = (dir.join("one"), dir.join("parts"), dir.join("merged"));
     same_files(&one, &merged, false);

@@ -2,19 +2,13 @@
 //! Equipartition at every point to the ensemble's standard error, each run repeatable from its resolved scene
 //! bit for bit, a failing run kept as a result, and bad sweep files refused in one line.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn dhd(args: &[&str]) -> (bool, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_dhd")).args(args).output().expect("binary runs");
-    (o.status.success(), String::from_utf8_lossy(&o.stdout).to_string() + &String::from_utf8_lossy(&o.stderr))
-}
+use common::dhd;
+use std::path::Path;
 
-fn folder(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("dhd-sweep-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("dir");
-    d
+fn folder(name: &str) -> std::path::PathBuf {
+    common::folder("sweep", name)
 }
 
 /// The Brownian pair of `configs/brownian_pair.toml` (RPY coupled, 1 and 0.5 um) with `head` before it.
