@@ -148,6 +148,14 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
         (None, Some(s)) => format!("interrupted after step {s}"),
         (None, None) => "completed".to_string(),
     };
+    let krylov = sim.hydro.matrix_free_state().map(|mf| mf.take_iterations());
+    if let Some(it) = krylov.filter(|it| it.unconverged > 0) {
+        eprintln!(
+            "warning: {} of {} Krylov solves stopped short of their tolerance at {} iterations (run.json, krylov): \
+             raise hydrodynamics.tolerance or noise_tolerance, or use hydrodynamics.solver = \"dense\"",
+            it.unconverged, it.solves, it.most
+        );
+    }
     let info = serde_json::json!({
         "program": "dhd",
         "version": env!("CARGO_PKG_VERSION"),
@@ -168,8 +176,7 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
         "wall_time_s": wall,
         "steps_per_second": done as f64 / wall.max(1e-12),
         "substeps": sim.substeps,
-        "krylov": sim.hydro.matrix_free_state().map(|mf| {
-            let it = mf.take_iterations();
+        "krylov": krylov.map(|it| {
             serde_json::json!({"products": it.products, "solves": it.solves, "unconverged": it.unconverged, "most_iterations": it.most})
         }),
         "hydrodynamic_updates_within_steps": sim.refreshes,

@@ -158,7 +158,9 @@ impl MatrixFree {
 
     /// `out = D M D x`.
     fn scaled_mul(&self, d: &[f64], x: &[f64], out: &mut [f64]) {
-        let dx: Vec<f64> = x.iter().zip(d).map(|(x, d)| x * d).collect();
+        let mut dx = lock(&self.copy);
+        dx.clear();
+        dx.extend(x.iter().zip(d).map(|(x, d)| x * d));
         self.mul(&dx, out);
         out.iter_mut().zip(d).for_each(|(o, d)| *o *= d);
     }
