@@ -11,11 +11,27 @@ use std::f64::consts::PI;
 use std::path::Path;
 
 pub fn coupled_diffusion(effort: Effort, _out: Option<&Path>) -> Report {
-    let mut rep = Report::new("coupled_diffusion");
+    coupled(effort, "dense")
+}
+
+/// The same with the matrix-free far field (`hydrodynamics.solver = "iterative"`, docs/methods.md, "Large
+/// N"): the drag-implicit shifted solve by CG and the Brownian force `C xi` by Lanczos, whose covariance must
+/// be the dense one's.
+pub fn coupled_diffusion_iterative(effort: Effort, _out: Option<&Path>) -> Report {
+    coupled(effort, "iterative")
+}
+
+fn coupled(effort: Effort, solver: &str) -> Report {
+    let mut rep = Report::new(if solver == "dense" { "coupled_diffusion" } else { "coupled_diffusion_iterative" });
     let samples = if effort == Effort::Quick { 40_000 } else { 400_000 };
     let (dt, steps) = (1e-3, 10usize);
     let t = dt * steps as f64;
-    let sc = scene("pair", &["fluid.temperature=298.15".into(), format!("integrator.dt={dt:e}")]);
+    let sets = [
+        "fluid.temperature=298.15".into(),
+        format!("integrator.dt={dt:e}"),
+        format!("hydrodynamics.solver=\"{solver}\""),
+    ];
+    let sc = scene("pair", &sets);
     let mut sim = simulation(&sc);
     let start = sim.system.state.clone();
     let (mut xx, mut yy, mut s0, mut s1) = (vec![], vec![], vec![], vec![]);
@@ -49,7 +65,7 @@ pub fn coupled_diffusion(effort: Effort, _out: Option<&Path>) -> Report {
         rep.checks.push(Check::within_se(name, 2.0 * kt * m * t, mean, se, 3.0, &label));
     }
     rep.notes.push(format!(
-        "pair r = {r:e} m, radii {a0:e} and {a1:e} m; RPY cross mobilities M_par = {m_par:.4e}, M_perp = {m_perp:.4e} m/(N s)"
+        "pair r = {r:e} m, radii {a0:e} and {a1:e} m; RPY cross mobilities M_par = {m_par:.4e}, M_perp = {m_perp:.4e} m/(N s); solver {solver}"
     ));
     rep
 }

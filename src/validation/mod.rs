@@ -109,7 +109,7 @@ impl Report {
 type CaseFn = fn(Effort, Option<&Path>) -> Report;
 
 /// Every case: name, what it checks, and the function.
-pub const CASES: [(&str, &str, CaseFn); 28] = [
+pub const CASES: [(&str, &str, CaseFn); 29] = [
     (
         "stokes_drag",
         "terminal velocity, angular velocity and settling of one sphere; discrete relaxation",
@@ -137,6 +137,11 @@ pub const CASES: [(&str, &str, CaseFn); 28] = [
         "coupled_diffusion",
         "cross-correlated displacements of two spheres against 2 kT M_ij t",
         coupled::coupled_diffusion,
+    ),
+    (
+        "coupled_diffusion_iterative",
+        "the same with the matrix-free far field: CG shifted solve, Lanczos Brownian force",
+        coupled::coupled_diffusion_iterative,
     ),
     (
         "two_spheres",

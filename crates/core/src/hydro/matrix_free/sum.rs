@@ -90,11 +90,16 @@ impl Spheres {
         }
         let s = &*self;
         let width = Width::detect();
-        out.par_chunks_mut(6).enumerate().for_each(|(i, o)| {
-            let far = width.far_row(s, i);
-            o.copy_from_slice(&far);
+        let row = |(i, o): (usize, &mut [f64])| {
+            o.copy_from_slice(&width.far_row(s, i));
             s.add_near(i, x, o);
-        });
+        };
+        // a few spheres: waking the threads costs more than their rows
+        if s.len() < 64 {
+            out.chunks_mut(6).enumerate().for_each(row);
+        } else {
+            out.par_chunks_mut(6).enumerate().for_each(row);
+        }
     }
 
     /// Adds to sphere `i`'s velocities its self mobility and its overlapping partners' full blocks (§2.1).
