@@ -65,9 +65,14 @@ fn nan_in_the_state_is_reported() {
 fn huge_dense_scenes_are_refused_before_allocating() {
     let text = "[fluid]\nviscosity = 1e-3\n[integrator]\ndt = 1e-6\nsteps = 5\n\
                 [[lattice]]\ncount = [60, 60, 60]\nspacing = 3e-6\nradius = 1e-6\ndensity = 1050.0\n";
+    let sets = ["hydrodynamics.solver=\"dense\"".to_string()];
+    let scene = Scene::parse(text, "huge.toml", &sets).expect("scene");
+    let e = dhd::runner::check_memory(&scene).expect_err("216000 particles with dense rpy cannot fit");
+    assert!(e.contains("216000 particles") && e.contains("solver = \"iterative\""), "{e}");
+    // `auto` takes the matrix-free far field, whose Krylov vectors fit
     let scene = Scene::parse(text, "huge.toml", &[]).expect("scene");
-    let e = dhd::runner::check_memory(&scene).expect_err("216000 particles with rpy cannot fit");
-    assert!(e.contains("216000 particles") && e.contains("free-draining"), "{e}");
+    assert_eq!(scene.hydrodynamics.solver, dhd::scene::solver::Solver::Iterative);
+    dhd::runner::check_memory(&scene).expect("the iterative solver's vectors fit");
 }
 
 /// A failed step leaves a rigid body where it was too: its pose is part of `K`, not of the state.

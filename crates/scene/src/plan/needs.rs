@@ -111,7 +111,8 @@ pub fn check_memory(scene: &Scene) -> Result<(), String> {
     match available_memory() {
         Some(avail) if need > avail => Err(format!(
             "{} particles with hydrodynamics.model = \"{}\" need {:.1} GB of dense matrices, but only {:.1} GB of memory \
-             is available; use fewer particles or hydrodynamics.model = \"free-draining\"",
+             is available; use fewer particles, hydrodynamics.model = \"free-draining\", or with \"rpy\" \
+             hydrodynamics.solver = \"iterative\" (no matrix)",
             scene.particles.len(),
             scene.hydrodynamics.model,
             need as f64 / 1e9,
