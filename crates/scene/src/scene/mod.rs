@@ -137,7 +137,7 @@ pub struct HydroSpec {
     pub solver: solver::Solver,
     /// Why the solver was chosen, for `dhd check`.
     #[serde(skip)]
-    pub solver_reason: String,
+    pub solver_reason: solver::Reason,
     /// The iterative solver's relative residual of the solves (CG), default 1e-6.
     pub tolerance: f64,
     /// The iterative solver's relative change at which the Brownian square root (Lanczos) stops, default 1e-3.

@@ -205,7 +205,7 @@ pub(super) fn read(root: &Tab) -> Result<Scene, SceneError> {
         )
     })?;
     hydrodynamics.solver = chosen;
-    hydrodynamics.solver_reason = reason;
+    hydrodynamics.solver_reason = solver::Reason(reason);
     root.finish()?;
     Ok(Scene {
         budget,
@@ -339,7 +339,7 @@ fn read_hydro(root: &Tab, budget: &mut PlanSpec) -> Result<HydroSpec, SceneError
                 reuse_distance,
                 block_gap,
                 solver,
-                solver_reason: String::new(),
+                solver_reason: solver::Reason::default(),
                 tolerance,
                 noise_tolerance,
                 blobs_per_sphere,
@@ -352,7 +352,7 @@ fn read_hydro(root: &Tab, budget: &mut PlanSpec) -> Result<HydroSpec, SceneError
             reuse_distance: 0.0,
             block_gap: 0.0,
             solver: solver::Solver::Auto,
-            solver_reason: String::new(),
+            solver_reason: solver::Reason::default(),
             tolerance: 1e-6,
             noise_tolerance: 1e-3,
             blobs_per_sphere: None,

@@ -34,6 +34,23 @@ impl Solver {
     }
 }
 
+/// Why a solver was chosen: text about a scene, not part of it (any two are equal, so a resolved scene,
+/// which names the solver, reads back equal to the scene that chose it).
+#[derive(Clone, Debug, Default)]
+pub struct Reason(pub String);
+
+impl PartialEq for Reason {
+    fn eq(&self, _: &Reason) -> bool {
+        true
+    }
+}
+
+impl std::fmt::Display for Reason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
 /// What the scene is, as far as the choice goes.
 pub struct Needs {
     pub model: Model,
