@@ -79,7 +79,7 @@ fn brownian_square_roots_agree_with_the_dense_ones_to_the_tolerance() {
     let sqrt: Vec<f64> = f(f64::sqrt).component_div(&d).iter().copied().collect();
     let inverse: Vec<f64> = f(|l| 1.0 / l.sqrt()).component_mul(&d).iter().copied().collect();
     for tolerance in [1e-3, 1e-6] {
-        let mut h = dhd::hydro::Hydrodynamics::matrix_free(&system, true, (1e-6, tolerance));
+        let mut h = dhd::hydro::Hydrodynamics::matrix_free(&system, true, (1e-6, tolerance), None);
         h.update(&system).expect("update");
         let mut y = xi.clone();
         h.noise_displacement(&mut y);
@@ -128,8 +128,14 @@ fn the_iterative_solver_refuses_what_it_cannot_run() {
         )
     };
     let refused = |t: String| Scene::parse(&t, "s.toml", &[]).err().map(|e| e.to_string()).unwrap_or_default();
-    let e = refused(text("rpy+lubrication", "overdamped", "iterative"));
-    assert!(e.contains("hydrodynamics.solver") && e.contains("applies to model \"rpy\""), "{e}");
+    let e = refused(text("lubrication", "overdamped", "iterative"));
+    assert!(
+        e.contains("hydrodynamics.solver") && e.contains("applies to models \"rpy\" and \"rpy+lubrication\""),
+        "{e}"
+    );
+    let e = refused(text("rpy+lubrication", "explicit", "iterative"));
+    assert!(e.contains("\"overdamped\" and \"drag-implicit\"") && e.contains("integrator.scheme"), "{e}");
+    assert!(Scene::parse(&text("rpy+lubrication", "overdamped", "iterative"), "s.toml", &[]).is_ok());
     let e = refused(text("rpy", "exponential", "iterative"));
     assert!(e.contains("forms no modes for the exponential scheme"), "{e}");
     let e = refused(text("rpy", "overdamped", "multigrid"));

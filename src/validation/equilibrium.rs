@@ -34,20 +34,36 @@ pub fn pair_equilibrium(effort: Effort, _out: Option<&Path>) -> Report {
             .into(),
     );
     // schemes that should sample Boltzmann; ratios dt / tau (tau of a free sphere)
-    let cases: &[(Scheme, f64)] = if effort == Effort::Quick {
-        &[(Scheme::DragImplicit, 10.0), (Scheme::Exponential, 0.1), (Scheme::Overdamped, 10.0)]
+    // and with the matrix-free solver (docs/methods.md, "Large N"): its near field as a sparse list of pairs,
+    // solved with the far field by CG, the noise by Lanczos and pair factors, the drift through the same
+    let (dense, iterative) = ("dense", "iterative");
+    let cases: &[(Scheme, f64, &str)] = if effort == Effort::Quick {
+        &[
+            (Scheme::DragImplicit, 10.0, dense),
+            (Scheme::Exponential, 0.1, dense),
+            (Scheme::Overdamped, 10.0, dense),
+            (Scheme::Overdamped, 10.0, iterative),
+        ]
     } else {
         &[
-            (Scheme::DragImplicit, 0.1),
-            (Scheme::DragImplicit, 10.0),
-            (Scheme::Exponential, 0.1),
-            (Scheme::Exponential, 10.0),
-            (Scheme::Overdamped, 10.0),
+            (Scheme::DragImplicit, 0.1, dense),
+            (Scheme::DragImplicit, 10.0, dense),
+            (Scheme::Exponential, 0.1, dense),
+            (Scheme::Exponential, 10.0, dense),
+            (Scheme::Overdamped, 10.0, dense),
+            (Scheme::DragImplicit, 0.1, iterative),
+            (Scheme::Overdamped, 10.0, iterative),
         ]
     };
-    for (ci, &(scheme, ratio)) in cases.iter().enumerate() {
-        let name = if scheme == Scheme::Overdamped { scheme.to_string() } else { format!("{scheme} dt/tau = {ratio}") };
-        match ensemble(&Setup::new(scheme, ratio), runs, steps, 1000 * (ci as u64 + 1)) {
+    for (ci, &(scheme, ratio, solver)) in cases.iter().enumerate() {
+        let mut name =
+            if scheme == Scheme::Overdamped { scheme.to_string() } else { format!("{scheme} dt/tau = {ratio}") };
+        let mut setup = Setup::new(scheme, ratio);
+        if solver == iterative {
+            name += " (iterative solver)";
+            setup.extra.push(format!("hydrodynamics.solver=\"{solver}\""));
+        }
+        match ensemble(&setup, runs, steps, 1000 * (ci as u64 + 1)) {
             Ok(e) => {
                 for b in 1..NB {
                     rep.checks.push(Check::within_se(

@@ -351,7 +351,8 @@ impl Hydrodynamics {
     /// It keeps the far field and every registered correction and exclusion.
     pub fn fresh(&self, system: &System, factor_r: bool) -> Hydrodynamics {
         if let Storage::MatrixFree(mf) = &self.storage {
-            return Hydrodynamics::matrix_free(system, factor_r, mf.tolerances());
+            let near = (self.model == Model::RpyLubrication).then_some(self.lub);
+            return Hydrodynamics::matrix_free(system, factor_r, mf.tolerances(), near);
         }
         let (far_field, corrections) = (self.far_field.clone(), self.corrections.clone());
         Hydrodynamics::build(self.model, system, factor_r, self.lub, far_field, corrections, self.block_gap())
@@ -359,20 +360,34 @@ impl Hydrodynamics {
 
     /// `rpy` of free spheres in free space without any `6N x 6N` matrix ([`matrix_free`]): its solves stop
     /// at relative residual `tolerances.0`, its Brownian square roots at relative change `tolerances.1`.
-    /// `brownian` as in [`new`](Self::new).
-    pub fn matrix_free(system: &System, brownian: bool, tolerances: (f64, f64)) -> Self {
+    /// `brownian` as in [`new`](Self::new). With `lubrication`, `rpy+lubrication`: the pair corrections as a
+    /// sparse near field, solved with the far field as one saddle-point system.
+    pub fn matrix_free(
+        system: &System,
+        brownian: bool,
+        tolerances: (f64, f64),
+        lubrication: Option<lubrication::LubricationParams>,
+    ) -> Self {
         assert!(
             system.walls.is_empty() && system.collector.is_none() && system.kinematics.is_identity(),
             "the matrix-free far field is free-space rpy of free spheres (the scene checks this)"
         );
+        let mut mf = matrix_free::MatrixFree::new(tolerances.0, tolerances.1);
+        let mut corrections = Corrections::default();
+        if let Some(lub) = lubrication {
+            let c: Arc<dyn PairCorrection> =
+                Arc::new(lubrication::Lubrication::new(lub, lubrication::Baseline::RpyPair));
+            corrections.pairs.push(c.clone());
+            mf = mf.with_near_field(c, brownian);
+        }
         Hydrodynamics {
-            model: Model::Rpy,
-            lub: lubrication::LubricationParams::default(),
+            model: if lubrication.is_some() { Model::RpyLubrication } else { Model::Rpy },
+            lub: lubrication.unwrap_or_default(),
             brownian,
             far_field: Some(Far::Mobility(Arc::new(far_field::Rpy))),
-            corrections: Corrections::default(),
+            corrections,
             kinematics: system.kinematics.clone(),
-            storage: Storage::MatrixFree(Box::new(matrix_free::MatrixFree::new(tolerances.0, tolerances.1))),
+            storage: Storage::MatrixFree(Box::new(mf)),
             modes: None,
             work: Default::default(),
         }
@@ -478,7 +493,7 @@ impl Hydrodynamics {
         match &mut self.storage {
             Storage::Diagonal { r } => rhs.iter_mut().zip(r.iter()).for_each(|(x, r)| *x /= r),
             Storage::Blocks(b) => b.in_place(rhs, |h, x| h.solve_resistance(x)),
-            Storage::MatrixFree(mf) => mf.mul_in_place(rhs),
+            Storage::MatrixFree(mf) => mf.mobility_mul(rhs),
             // M rhs = L_M (L_M^T rhs)
             Storage::Dense(b) if b.factor_only => {
                 dense::lower_t_mul(b.mobility.as_ref(), rhs, &mut b.vec);
@@ -488,14 +503,25 @@ impl Hydrodynamics {
         }
     }
 
+    /// How many standard normals [`noise_mul`](Self::noise_mul) and
+    /// [`noise_displacement`](Self::noise_displacement) take: one per degree of freedom, and with the
+    /// matrix-free near field 12 more per pair ([`matrix_free`]), for the configuration of the last update.
+    pub fn noise_len(&self) -> usize {
+        match &self.storage {
+            Storage::MatrixFree(mf) => mf.noise_len(),
+            _ => self.kinematics.dofs(),
+        }
+    }
+
     /// `y = L^-T xi` in place, `L L^T = R`: for `xi ~ N(0, I)`, `y` has covariance `R^-1 = M` (§4).
-    /// For `rpy` alone, `y = L_M xi` (same covariance).
+    /// For `rpy` alone, `y = L_M xi` (same covariance). `xi` holds [`noise_len`](Self::noise_len) normals;
+    /// the displacement is its first `dofs`.
     pub fn noise_displacement(&mut self, xi: &mut [f64]) {
         assert!(self.brownian, "R was not factored");
         match &mut self.storage {
             Storage::Diagonal { r } => xi.iter_mut().zip(r.iter()).for_each(|(x, r)| *x /= r.sqrt()),
             Storage::Blocks(b) => b.in_place(xi, |h, x| h.noise_displacement(x)),
-            Storage::MatrixFree(mf) => mf.sqrt_mul(xi),
+            Storage::MatrixFree(mf) => mf.brownian_displacement(xi),
             Storage::Dense(b) if b.factor_only => {
                 b.vec.copy_from_slice(xi);
                 dense::lower_mul(b.mobility.as_ref(), &b.vec, xi);
@@ -676,7 +702,7 @@ impl Hydrodynamics {
         self.kinematics = system.kinematics.clone();
         let mu = system.fluid.viscosity;
         match &mut self.storage {
-            Storage::MatrixFree(mf) => mf.update(system),
+            Storage::MatrixFree(mf) => mf.update(system)?,
             Storage::Diagonal { r } if self.model == Model::None => r.fill(0.0),
             Storage::Blocks(b) => {
                 let (far_field, corrections) = (&self.far_field, &self.corrections);
@@ -836,7 +862,7 @@ impl Hydrodynamics {
                 }
             }
             Storage::Blocks(b) => b.map(x, out, |h, x, o| h.resistance_mul(x, o)),
-            Storage::MatrixFree(mf) => mf.solve(x, out),
+            Storage::MatrixFree(mf) => mf.resistance_mul(x, out),
             // R x = L_M^-T (L_M^-1 x)
             Storage::Dense(b) if b.factor_only && !b.resistance_formed => {
                 out.copy_from_slice(x);
@@ -859,7 +885,7 @@ impl Hydrodynamics {
                 }
             }
             Storage::Blocks(b) => b.map(xi, out, |h, x, o| h.noise_mul(x, o)),
-            Storage::MatrixFree(mf) => mf.inv_sqrt_mul(xi, out),
+            Storage::MatrixFree(mf) => mf.brownian_force(xi, out),
             Storage::Dense(b) if b.factor_only => {
                 out.copy_from_slice(xi);
                 dense::lower_t_solve(b.mobility.as_ref(), out);

@@ -70,6 +70,7 @@ impl Integrator for Explicit {
         }
         let kt = system.fluid.kt();
         if kt > 0.0 {
+            self.xi.resize(hydro.noise_len(), 0.0);
             noise.fill_normal(&mut self.xi);
             hydro.noise_mul(&self.xi, &mut self.work);
             let s = (2.0 * kt * dt).sqrt();

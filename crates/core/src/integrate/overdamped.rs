@@ -77,6 +77,8 @@ impl Integrator for Overdamped {
         }
         let kt = system.fluid.kt();
         if kt > 0.0 {
+            // the matrix-free near field takes 12 more normals per pair
+            xi.resize(hydro.noise_len(), 0.0);
             noise.fill_normal(xi);
             hydro.noise_displacement(xi);
             let s = (2.0 * kt * h).sqrt();
@@ -94,7 +96,7 @@ impl Integrator for Overdamped {
         for k in 0..n {
             xi[k] = dx[k] / h;
         }
-        system.kinematics.clone().spread(xi, &mut system.state.velocity);
+        system.kinematics.clone().spread(&xi[..n], &mut system.state.velocity);
         displace_dofs(system, dx, &mut self.sphere);
         Ok(())
     }

@@ -522,6 +522,7 @@ impl Scene {
                 &system,
                 factor_r,
                 (self.hydrodynamics.tolerance, self.hydrodynamics.noise_tolerance),
+                (self.model() == Model::RpyLubrication).then(|| self.lubrication()),
             ),
             _ => dhd_core::hydro::Hydrodynamics::in_blocks(self.model(), &system, factor_r, self.lubrication(), gap),
         };

@@ -11,7 +11,8 @@ use serde::Serialize;
 pub enum Solver {
     /// `6N x 6N` matrices, Cholesky factors (every model).
     Dense,
-    /// No matrix: RPY products by summation, Lanczos for the noise, CG for the solves (`rpy` only).
+    /// No matrix: RPY products by summation, Lanczos for the noise, CG for the solves (`rpy`), and the pair
+    /// corrections as a sparse near field in a saddle-point solve (`rpy+lubrication`).
     Iterative,
     /// Dense up to [`CROSSOVER`] spheres and while its matrices fit in memory, else iterative where it applies.
     Auto,
@@ -65,8 +66,16 @@ pub struct Needs {
 
 /// Why the iterative solver cannot run a scene, as the fix to give; `None` if it can.
 fn refusal(n: &Needs) -> Option<String> {
-    if n.model != Model::Rpy {
-        Some(format!("applies to model \"rpy\" (the model is \"{}\"): use solver = \"dense\"", n.model.name()))
+    if n.model != Model::Rpy && n.model != Model::RpyLubrication {
+        Some(format!(
+            "applies to models \"rpy\" and \"rpy+lubrication\" (the model is \"{}\"): use solver = \"dense\"",
+            n.model.name()
+        ))
+    } else if n.model == Model::RpyLubrication && !matches!(n.scheme, Scheme::Overdamped | Scheme::DragImplicit) {
+        Some(format!(
+            "runs \"rpy+lubrication\" with the \"overdamped\" and \"drag-implicit\" schemes (the scheme is \"{}\"): change integrator.scheme or use solver = \"dense\"",
+            n.scheme.name()
+        ))
     } else if n.bounded {
         Some("is free-space rpy: hydrodynamic walls and collectors need solver = \"dense\"".into())
     } else if n.constrained {
@@ -87,7 +96,7 @@ pub fn choose(requested: Solver, n: &Needs, available: Option<u64>) -> Result<(S
         (Solver::Dense, _) => Ok((Solver::Dense, "solver = \"dense\"".into())),
         (Solver::Iterative, Some(fix)) => Err(format!("the iterative solver {fix}")),
         (Solver::Iterative, None) => Ok((Solver::Iterative, "solver = \"iterative\"".into())),
-        (Solver::Auto, Some(_)) if n.model == Model::Rpy => {
+        (Solver::Auto, Some(_)) if matches!(n.model, Model::Rpy | Model::RpyLubrication) => {
             Ok((Solver::Dense, "auto: dense (the iterative solver does not apply to this scene)".into()))
         }
         (Solver::Auto, Some(_)) => Ok((Solver::Dense, "auto: dense".into())),

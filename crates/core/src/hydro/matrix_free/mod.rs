@@ -8,12 +8,14 @@
 //! the same on 1 or 2 threads. Each Krylov method stops when its relative change (Lanczos) or residual (CG)
 //! falls below `tolerance`, and counts its iterations ([`Iterations`]).
 
+mod near;
+mod near_solve;
 mod sum;
 
-use super::rpy;
+use super::{rpy, NotPositiveDefinite, PairCorrection};
 use crate::system::System;
 use nalgebra::{DMatrix, Vector3};
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 /// The most iterations of one Krylov solve before it gives up (and is counted as unconverged).
 const MAX_ITERATIONS: usize = 400;
@@ -43,6 +45,9 @@ pub struct MatrixFree {
     /// A copy of the vector of an in-place product.
     copy: Mutex<Vec<f64>>,
     counts: Mutex<Iterations>,
+    /// `rpy+lubrication`: the pair corrections ([`near`]) and the vectors of their solves ([`near_solve`]).
+    near: Option<Mutex<near::NearField>>,
+    near_buffers: Mutex<Vec<Vec<f64>>>,
 }
 
 #[derive(Default)]
@@ -68,13 +73,82 @@ impl MatrixFree {
             krylov: Mutex::new(Krylov::default()),
             copy: Mutex::new(Vec::new()),
             counts: Mutex::new(Iterations::default()),
+            near: None,
+            near_buffers: Mutex::new(Vec::new()),
         }
     }
 
+    /// Adds the sparse near field `correction` (`rpy+lubrication`: `R = M^-1 + R_nf`); `brownian`: the
+    /// Brownian force's pair factors are needed.
+    pub fn with_near_field(mut self, correction: Arc<dyn PairCorrection>, brownian: bool) -> MatrixFree {
+        self.near = Some(Mutex::new(near::NearField::new(correction, brownian)));
+        self
+    }
+
+    /// The near field's correction, if there is one.
+    pub fn near_correction(&self) -> Option<Arc<dyn PairCorrection>> {
+        self.near.as_ref().map(|n| lock(n).correction())
+    }
+
     /// Takes the configuration of `system` (every sphere a degree of freedom).
-    pub fn update(&mut self, system: &System) {
-        let radii = system.particles.iter().map(|p| p.radius);
-        self.set(&system.state.positions, radii, system.fluid.viscosity);
+    pub fn update(&mut self, system: &System) -> Result<(), NotPositiveDefinite> {
+        let radii: Vec<f64> = system.particles.iter().map(|p| p.radius).collect();
+        let mu = system.fluid.viscosity;
+        self.set(&system.state.positions, radii.iter().copied(), mu);
+        match &self.near {
+            Some(near) => lock(near).update(&system.state.positions, &radii, mu),
+            None => Ok(()),
+        }
+    }
+
+    /// How many standard normals the Brownian operations take: 6N, and 12 per near-field pair.
+    pub fn noise_len(&self) -> usize {
+        6 * lock(&self.spheres).len() + self.near.as_ref().map_or(0, |n| lock(n).noise_len())
+    }
+
+    /// Near-field pairs of the last update (0 without a near field).
+    pub fn near_pairs(&self) -> usize {
+        self.near.as_ref().map_or(0, |n| lock(n).len())
+    }
+
+    /// `out = R x`: `M^-1 x` by conjugate gradients, plus `R_nf x`.
+    pub fn resistance_mul(&self, x: &[f64], out: &mut [f64]) {
+        self.solve(x, out);
+        if let Some(near) = &self.near {
+            lock(near).mul_add(x, out);
+        }
+    }
+
+    /// `x <- R^-1 x`: `M x`, or with a near field by CG preconditioned with `M` ([`near_solve`]).
+    pub fn mobility_mul(&self, x: &mut [f64]) {
+        match &self.near {
+            None => self.mul_in_place(x),
+            Some(_) => self.near_solve(x, &vec![0.0; x.len()]),
+        }
+    }
+
+    /// `out = B xi` of covariance `R` (`xi`: [`noise_len`](Self::noise_len) normals): `C xi_1`,
+    /// `C C^T = M^-1` ([`inv_sqrt_mul`](Self::inv_sqrt_mul)), plus `N xi_2` pair by pair.
+    pub fn brownian_force(&self, xi: &[f64], out: &mut [f64]) {
+        let n = out.len();
+        self.inv_sqrt_mul(&xi[..n], out);
+        if let Some(near) = &self.near {
+            lock(near).add_noise(&xi[n..], out);
+        }
+    }
+
+    /// `xi[..6N] <-` a displacement of covariance `R^-1` from `xi` ([`noise_len`](Self::noise_len)
+    /// normals): `B xi` ([`sqrt_mul`](Self::sqrt_mul)), or with a near field `R^-1 (C xi_1 + N xi_2)`
+    /// ([`brownian_force`](Self::brownian_force), then a solve: covariance `R^-1 R R^-1`).
+    pub fn brownian_displacement(&self, xi: &mut [f64]) {
+        let n = 6 * lock(&self.spheres).len();
+        if self.near.is_none() {
+            return self.sqrt_mul(&mut xi[..n]);
+        }
+        let mut force = vec![0.0; n];
+        self.brownian_force(xi, &mut force);
+        self.near_solve(&mut force, &vec![0.0; n]);
+        xi[..n].copy_from_slice(&force);
     }
 
     /// Takes spheres of `radii` at `positions` in a fluid of `viscosity`.
@@ -104,7 +178,8 @@ impl MatrixFree {
     pub fn bytes(&self) -> u64 {
         let k = lock(&self.krylov);
         let n = lock(&self.spheres).len();
-        (8 * (11 * n + (k.basis.len() + 7) * 6 * n)) as u64
+        let near = self.near.as_ref().map_or(0, |near| lock(near).bytes() + 6 * 6 * n as u64 * 8);
+        (8 * (11 * n + (k.basis.len() + 7) * 6 * n)) as u64 + near
     }
 
     /// Bytes held at most for `n` spheres: the configuration and a full Krylov basis.
@@ -177,6 +252,12 @@ impl MatrixFree {
     /// `(tau_max + dt) / (tau_min + dt)`), so each CG iteration is one mobility product.
     pub fn solve_shifted(&self, m: &[f64], dt: f64, rhs: &mut [f64]) {
         let n = rhs.len();
+        if self.near.is_some() {
+            // (M_m + dt R)^-1 rhs = (M^-1 + R_nf + M_m / dt)^-1 rhs / dt
+            let shift: Vec<f64> = m.iter().map(|m| m / dt).collect();
+            rhs.iter_mut().for_each(|r| *r /= dt);
+            return self.near_solve(rhs, &shift);
+        }
         let s: Vec<f64> = m.iter().map(|m| m.sqrt()).collect();
         let b: Vec<f64> = rhs.iter().zip(&s).map(|(r, s)| r / s).collect();
         let mut diag = Vec::new();
@@ -194,7 +275,8 @@ impl MatrixFree {
     }
 
     /// The largest rate of `M_m^-1 R` (1/s), `1 / lambda_min(S M S)`, from 30 Lanczos steps on `S M S`
-    /// (the smallest Ritz value, a slight over-estimate of `lambda_min`).
+    /// (the smallest Ritz value, a slight over-estimate of `lambda_min`), plus a Gershgorin bound of the
+    /// near field's (an upper bound of the sum's).
     pub fn max_rate(&self, m: &[f64]) -> f64 {
         let n = m.len();
         let s: Vec<f64> = m.iter().map(|m| m.sqrt()).collect();
@@ -207,7 +289,7 @@ impl MatrixFree {
         });
         let t = tridiagonal_matrix(&alpha, &beta);
         let lowest = t.symmetric_eigenvalues().iter().cloned().fold(f64::INFINITY, f64::min);
-        1.0 / lowest
+        1.0 / lowest + self.near.as_ref().map_or(0.0, |near| lock(near).rate_bound(m))
     }
 
     /// Lanczos steps on `op` from `v` (overwritten), at most `steps`: the tridiagonal's `alpha`, `beta`, with
