@@ -360,6 +360,7 @@ fn cmd_chart(out: &Path, quick: bool) -> Result<(), String> {
 }
 
 fn cmd_bench_solvers(sizes: &[usize], out: &Path) -> Result<(), String> {
+    use bench::Suspension;
     let sizes = if sizes.is_empty() { vec![30, 100, 300, 1000, 2000, 5000, 10000] } else { sizes.to_vec() };
     if sizes.contains(&0) {
         return Err("bench --sizes: particle numbers must be positive".into());
@@ -368,15 +369,20 @@ fn cmd_bench_solvers(sizes: &[usize], out: &Path) -> Result<(), String> {
     // dense while its three 6N x 6N matrices take at most half the free memory, and up to N = 3000 (25 s a step)
     let avail = runner::available_memory().unwrap_or(u64::MAX);
     let dense_up_to = (1..=3000).rev().find(|&n| 3 * 8 * (6 * n as u64).pow(2) < avail / 2).unwrap_or(0);
-    let mut rows = bench::measure_solvers(&sizes, dense_up_to, "overdamped", 3);
+    let mut rows = bench::measure_solvers(&sizes, dense_up_to, Suspension::dilute("overdamped"), 3);
     let largest = sizes.iter().copied().max().unwrap_or(0);
     let mut inertial: Vec<usize> = [1000, largest].into_iter().filter(|n| sizes.contains(n)).collect();
     inertial.dedup();
-    rows.extend(bench::measure_solvers(&inertial, 1000, "drag-implicit", 2));
+    rows.extend(bench::measure_solvers(&inertial, 1000, Suspension::dilute("drag-implicit"), 2));
+    // the near field at volume fraction 0.2 (Fast Stokesian Dynamics' benchmark density); dense up to
+    // N = 1000, whose lubricated Brownian step with its drift takes seconds
+    let dense_lubricated = dense_up_to.min(1000);
+    let lubricated = Suspension { model: "rpy+lubrication", phi: 0.2, scheme: "overdamped" };
+    rows.extend(bench::measure_solvers(&sizes, dense_lubricated, lubricated, 2));
     let table = bench::solvers_report(&rows);
     println!("{table}");
     dhd::io::write_text(&out.join("solvers.md"), &table).map_err(|e| e.to_string())?;
-    let overdamped: Vec<_> = rows.iter().filter(|r| r.scheme == "overdamped").cloned().collect();
+    let overdamped: Vec<_> = rows.iter().filter(|r| r.case.scheme == "overdamped").cloned().collect();
     bench::solvers_chart(&overdamped, &out.join("solvers.png"))?;
     eprintln!("wrote solvers.md, solvers.png in {}", out.display());
     Ok(())

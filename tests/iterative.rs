@@ -149,8 +149,8 @@ fn the_iterative_solver_refuses_what_it_cannot_run() {
 /// at N = 100: dense 1e-6 N^3 against iterative 1e-4 N^2).
 #[test]
 fn the_solver_bench_measures_both_and_finds_the_crossover() {
-    use dhd::bench::{crossover, measure_solvers, Crossover, SolverRow};
-    let rows = measure_solvers(&[20, 40], 40, "overdamped", 1);
+    use dhd::bench::{crossover, measure_solvers, Crossover, SolverRow, Suspension};
+    let rows = measure_solvers(&[20, 40], 40, Suspension::dilute("overdamped"), 1);
     assert_eq!(rows.len(), 4, "{rows:?}");
     for r in &rows {
         assert!(r.seconds_per_step > 0.0 && r.bytes > 0, "{r:?}");
@@ -159,11 +159,12 @@ fn the_solver_bench_measures_both_and_finds_the_crossover() {
     let row = |n: usize, solver: &'static str, t: f64| SolverRow {
         n,
         solver,
-        scheme: "overdamped",
+        case: Suspension::dilute("overdamped"),
         seconds_per_step: t,
         bytes: 1,
         products_per_step: 0.0,
         most_iterations: 0,
+        pairs: 0,
     };
     let synthetic: Vec<SolverRow> = [30usize, 300]
         .iter()

@@ -91,3 +91,33 @@ fn brownian_covariances_are_the_dense_ones() {
     eprintln!("covariance of the displacement against R^-1: {e_m:e}; of the force against R: {e_r:e}");
     assert!(e_m < 1e-6 && e_r < 1e-6, "{e_m:e} {e_r:e}");
 }
+
+/// The drift `kT div M` by random finite differences (two solves at `x +- delta W / 2`, `delta = 1e-4 a`,
+/// divided by `delta`) with the iterative solver at tolerance 1e-6 against the dense one for the same 20
+/// draws `W`: the solver's error cancels in the difference (the two solves are paired to the same iteration
+/// count, `matrix_free`'s unit tests) instead of being divided by `delta`; measured worst 3.7e-5.
+#[test]
+fn the_drift_keeps_the_solver_tolerance() {
+    use dhd::integrate::drift::RandomFiniteDifference;
+    use dhd::integrate::Noise;
+    let drift = |solver: &str| {
+        let mut s = scene(24, 0.3, "overdamped", 1e-4, 300.0, solver);
+        s.hydrodynamics.tolerance = 1e-6;
+        let system = s.system();
+        let sim = s.simulation();
+        let mut rfd = RandomFiniteDifference::new(&system, &sim.hydro);
+        let mut out = vec![0.0; 6 * system.len()];
+        let mut all = Vec::new();
+        let mut noise = Noise::new(11);
+        for _ in 0..20 {
+            rfd.drift(&system, &mut noise, &mut out).expect("drift");
+            all.extend_from_slice(&out);
+        }
+        all
+    };
+    let (d, i) = (drift("dense"), drift("iterative"));
+    let n = d.len() / 20;
+    let worst = (0..20).map(|k| relative(&i[k * n..(k + 1) * n], &d[k * n..(k + 1) * n])).fold(0.0, f64::max);
+    eprintln!("RFD drift, iterative (tolerance 1e-6) against dense: worst of 20 draws {worst:e}");
+    assert!(worst < 1e-4, "{worst:e}");
+}

@@ -1,49 +1,70 @@
-//! `dhd bench --solvers`: dense against matrix-free (iterative) `rpy` (docs/performance.md, "Dense against
-//! iterative"): time per Brownian step, the memory the hydrodynamics hold and the Krylov iterations, against
-//! N, and the crossover.
+//! `dhd bench --solvers`: dense against matrix-free (iterative) `rpy` and `rpy+lubrication`
+//! (docs/performance.md, "Dense against iterative"): time per Brownian step, the memory the hydrodynamics hold
+//! and the Krylov iterations, against N, and the crossovers.
 
 use crate::plot::{Axes, Series, Style};
 use crate::scene::Scene;
 use std::time::Instant;
+
+/// What is stepped: Brownian spheres of radius 1 um at random at volume fraction `phi` in water at 298 K.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Suspension {
+    pub model: &'static str,
+    pub phi: f64,
+    pub scheme: &'static str,
+}
+
+impl Suspension {
+    /// The dilute `rpy` suspension of the far-field measurements.
+    pub fn dilute(scheme: &'static str) -> Suspension {
+        Suspension { model: "rpy", phi: 0.05, scheme }
+    }
+
+    /// `n` spheres of this suspension with `solver`.
+    pub fn scene(&self, n: usize, solver: &str) -> Scene {
+        let side = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * 1e-18 / self.phi).cbrt();
+        let text = format!(
+            "[fluid]\nviscosity = 1e-3\ndensity = 1000\ntemperature = 298.15\n\
+             [hydrodynamics]\nmodel = \"{}\"\nsolver = \"{solver}\"\n\
+             [integrator]\nscheme = \"{}\"\ndt = 1e-6\nsteps = 10\nseed = 1\n\
+             [[random]]\ncount = {n}\nradius = 1e-6\ndensity = 1050\nbox_min = [0, 0, 0]\n\
+             box_max = [{side:e}, {side:e}, {side:e}]\n",
+            self.model, self.scheme
+        );
+        Scene::parse(&text, "bench-solvers", &[]).expect("the bench scene is valid")
+    }
+}
 
 /// One measurement.
 #[derive(Clone, Debug)]
 pub struct SolverRow {
     pub n: usize,
     pub solver: &'static str,
-    pub scheme: &'static str,
+    pub case: Suspension,
     pub seconds_per_step: f64,
     /// Bytes of the hydrodynamics' matrices (dense) or Krylov vectors and columns (iterative).
     pub bytes: u64,
     /// Mobility products per step and the most iterations of one Krylov method (iterative only).
     pub products_per_step: f64,
     pub most_iterations: u64,
+    /// Near-field pairs (iterative `rpy+lubrication` only).
+    pub pairs: usize,
 }
 
-/// `n` Brownian spheres of radius 1 um at random at volume fraction 0.05 in water at 298 K, `rpy`.
-pub fn brownian_suspension(n: usize, solver: &str, scheme: &str) -> Scene {
-    let side = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * 1e-18 / 0.05).cbrt();
-    let text = format!(
-        "[fluid]\nviscosity = 1e-3\ndensity = 1000\ntemperature = 298.15\n\
-         [hydrodynamics]\nmodel = \"rpy\"\nsolver = \"{solver}\"\n\
-         [integrator]\nscheme = \"{scheme}\"\ndt = 1e-6\nsteps = 10\nseed = 1\n\
-         [[random]]\ncount = {n}\nradius = 1e-6\ndensity = 1050\nbox_min = [0, 0, 0]\n\
-         box_max = [{side:e}, {side:e}, {side:e}]\n"
-    );
-    Scene::parse(&text, "bench-solvers", &[]).expect("the bench scene is valid")
-}
-
-/// Times `steps` steps (after one untimed) of [`brownian_suspension`] for each size, with the dense solver up to
-/// `dense_up_to` spheres and the iterative one at every size, both with `scheme`.
-pub fn measure_solvers(sizes: &[usize], dense_up_to: usize, scheme: &'static str, steps: usize) -> Vec<SolverRow> {
+/// Times `steps` steps (after one untimed) of `case` for each size, with the dense solver up to
+/// `dense_up_to` spheres and the iterative one at every size.
+pub fn measure_solvers(sizes: &[usize], dense_up_to: usize, case: Suspension, steps: usize) -> Vec<SolverRow> {
     let mut rows = Vec::new();
     for &n in sizes {
         for solver in ["dense", "iterative"] {
             if solver == "dense" && n > dense_up_to {
                 continue;
             }
-            eprintln!("solvers: N = {n}, {solver}, {scheme} ...");
-            let mut sim = brownian_suspension(n, solver, scheme).simulation();
+            eprintln!(
+                "solvers: N = {n}, {solver}, {} at volume fraction {}, {} ...",
+                case.model, case.phi, case.scheme
+            );
+            let mut sim = case.scene(n, solver).simulation();
             if sim.step().is_err() {
                 continue;
             }
@@ -53,14 +74,23 @@ pub fn measure_solvers(sizes: &[usize], dense_up_to: usize, scheme: &'static str
             let start = Instant::now();
             let done = (0..steps).take_while(|_| sim.step().is_ok()).count().max(1);
             let seconds_per_step = start.elapsed().as_secs_f64() / done as f64;
-            let (bytes, products_per_step, most_iterations) = match sim.hydro.matrix_free_state() {
+            let (bytes, products_per_step, most_iterations, pairs) = match sim.hydro.matrix_free_state() {
                 Some(mf) => {
                     let it = mf.take_iterations();
-                    (mf.bytes(), it.products as f64 / done as f64, it.most)
+                    (mf.bytes(), it.products as f64 / done as f64, it.most, mf.near_pairs())
                 }
-                None => (sim.hydro.dense_bytes(), 0.0, 0),
+                None => (sim.hydro.dense_bytes(), 0.0, 0, 0),
             };
-            rows.push(SolverRow { n, solver, scheme, seconds_per_step, bytes, products_per_step, most_iterations });
+            rows.push(SolverRow {
+                n,
+                solver,
+                case,
+                seconds_per_step,
+                bytes,
+                products_per_step,
+                most_iterations,
+                pairs,
+            });
         }
     }
     rows
@@ -78,7 +108,7 @@ pub enum Crossover {
     Unknown,
 }
 
-/// The crossover of the `rows` of one scheme.
+/// The crossover of the `rows` of one case.
 pub fn crossover(rows: &[SolverRow]) -> Crossover {
     let time = |n: usize, s: &str| rows.iter().find(|r| r.n == n && r.solver == s).map(|r| r.seconds_per_step);
     let mut both: Vec<(usize, f64)> =
@@ -98,51 +128,83 @@ pub fn crossover(rows: &[SolverRow]) -> Crossover {
     }
 }
 
-/// The table of `rows` (Markdown) with the crossover and the peak memory of the process.
+/// The cases of `rows`, in their order.
+fn cases(rows: &[SolverRow]) -> Vec<Suspension> {
+    let mut cases: Vec<Suspension> = Vec::new();
+    for r in rows {
+        if !cases.contains(&r.case) {
+            cases.push(r.case);
+        }
+    }
+    cases
+}
+
+/// The table of `rows` (Markdown) with each case's crossover and the peak memory of the process.
 pub fn solvers_report(rows: &[SolverRow]) -> String {
     let mut t = String::from(
-        "| N | solver | scheme | s per step | memory held (MB) | products per step | most iterations |\n|---|---|---|---|---|---|---|\n",
+        "| N | solver | model | volume fraction | scheme | s per step | memory held (MB) | products per step | most iterations | near-field pairs |\n|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         let krylov = |v: String| if r.solver == "iterative" { v } else { "-".into() };
+        let pairs = if r.solver == "iterative" && r.case.model != "rpy" { r.pairs.to_string() } else { "-".into() };
         t.push_str(&format!(
-            "| {} | {} | {} | {:.3e} | {:.1} | {} | {} |\n",
+            "| {} | {} | {} | {} | {} | {:.3e} | {:.1} | {} | {} | {pairs} |\n",
             r.n,
             r.solver,
-            r.scheme,
+            r.case.model,
+            r.case.phi,
+            r.case.scheme,
             r.seconds_per_step,
             r.bytes as f64 / 1e6,
             krylov(format!("{:.1}", r.products_per_step)),
             krylov(r.most_iterations.to_string())
         ));
     }
-    let overdamped: Vec<SolverRow> = rows.iter().filter(|r| r.scheme == "overdamped").cloned().collect();
-    t.push_str(&match crossover(&overdamped) {
-        Crossover::At(n) => format!("\nCrossover (overdamped): the iterative step is the faster from N = {n:.0} on.\n"),
-        Crossover::Below(n) => format!("\nThe iterative step is the faster at every size measured, from N = {n}.\n"),
-        Crossover::Above(n) => format!("\nThe dense step is the faster at every size measured, up to N = {n}.\n"),
-        Crossover::Unknown => "\nFewer than two sizes ran both solvers: no crossover.\n".into(),
-    });
+    t.push('\n');
+    for case in cases(rows) {
+        let of: Vec<SolverRow> = rows.iter().filter(|r| r.case == case).cloned().collect();
+        let name = format!("{} at volume fraction {}, {}", case.model, case.phi, case.scheme);
+        t.push_str(&match crossover(&of) {
+            Crossover::At(n) => format!("Crossover ({name}): the iterative step is the faster from N = {n:.0} on.\n"),
+            Crossover::Below(n) => {
+                format!("{name}: the iterative step is the faster at every size measured, from N = {n}.\n")
+            }
+            Crossover::Above(n) => {
+                format!("{name}: the dense step is the faster at every size measured, up to N = {n}.\n")
+            }
+            Crossover::Unknown => format!("{name}: fewer than two sizes ran both solvers, no crossover.\n"),
+        });
+    }
     if let Some(kb) = peak_rss_kb() {
         t.push_str(&format!("Peak memory of the process over the whole bench: {:.0} MB.\n", kb as f64 / 1e3));
     }
     t
 }
 
-/// Time per step against N, one line per solver (log axes).
+/// Time per step against N, one line per solver and case (log axes).
 pub fn solvers_chart(rows: &[SolverRow], path: &std::path::Path) -> Result<(), String> {
-    let line = |solver: &str| {
-        let points = rows.iter().filter(|r| r.solver == solver).map(|r| (r.n as f64, r.seconds_per_step)).collect();
-        Series::new(format!("{solver} ({})", rows.first().map_or("", |r| r.scheme)), points, Style::Line)
-    };
+    let mut lines = Vec::new();
+    for case in cases(rows) {
+        for solver in ["dense", "iterative"] {
+            let points: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|r| r.solver == solver && r.case == case)
+                .map(|r| (r.n as f64, r.seconds_per_step))
+                .collect();
+            if !points.is_empty() {
+                let name = format!("{solver}, {} phi = {} ({})", case.model, case.phi, case.scheme);
+                lines.push(Series::new(name, points, Style::Line));
+            }
+        }
+    }
     let axes = Axes {
-        title: "Brownian rpy step: dense against matrix-free".into(),
+        title: "Brownian step: dense against matrix-free".into(),
         x_label: "N (spheres)".into(),
         y_label: "seconds per step".into(),
         log_x: true,
         log_y: true,
     };
-    crate::plot::xy_chart(path, &axes, &[line("dense"), line("iterative")])
+    crate::plot::xy_chart(path, &axes, &lines)
 }
 
 /// The process's peak resident memory (Linux `VmHWM`), kB.

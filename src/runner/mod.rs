@@ -177,7 +177,9 @@ pub fn run(scene: &Scene, scene_path: &Path, out: &Path, progress: bool, resume:
         "steps_per_second": done as f64 / wall.max(1e-12),
         "substeps": sim.substeps,
         "krylov": krylov.map(|it| {
-            serde_json::json!({"products": it.products, "solves": it.solves, "unconverged": it.unconverged, "most_iterations": it.most})
+            let pairs = sim.hydro.matrix_free_state().map(|mf| mf.near_pairs());
+            serde_json::json!({"products": it.products, "solves": it.solves, "unconverged": it.unconverged,
+                "most_iterations": it.most, "near_field_pairs_at_end": pairs})
         }),
         "hydrodynamic_updates_within_steps": sim.refreshes,
         "status": status,

@@ -352,7 +352,9 @@ impl Hydrodynamics {
     pub fn fresh(&self, system: &System, factor_r: bool) -> Hydrodynamics {
         if let Storage::MatrixFree(mf) = &self.storage {
             let near = (self.model == Model::RpyLubrication).then_some(self.lub);
-            return Hydrodynamics::matrix_free(system, factor_r, mf.tolerances(), near);
+            let mut h = Hydrodynamics::matrix_free(system, factor_r, mf.tolerances(), near);
+            h.storage = Storage::MatrixFree(Box::new(mf.sharing_counts(factor_r)));
+            return h;
         }
         let (far_field, corrections) = (self.far_field.clone(), self.corrections.clone());
         Hydrodynamics::build(self.model, system, factor_r, self.lub, far_field, corrections, self.block_gap())
@@ -500,6 +502,15 @@ impl Hydrodynamics {
                 dense::lower_mul(b.mobility.as_ref(), &b.vec, rhs);
             }
             Storage::Dense(b) => dense::cholesky_solve(b.noise.as_ref(), rhs, &mut b.stack),
+        }
+    }
+
+    /// The next two solves with `R` ([`solve_resistance`](Self::solve_resistance)) take the same number of
+    /// Krylov iterations, for a difference quotient of two of them ([`matrix_free::MatrixFree::pair_solves`]);
+    /// a direct solver is exact and ignores it.
+    pub fn pair_solves(&self) {
+        if let Storage::MatrixFree(mf) = &self.storage {
+            mf.pair_solves();
         }
     }
 

@@ -163,6 +163,10 @@ impl RandomFiniteDifference {
         let kt = system.fluid.kt();
         for sign in [1.0, -1.0] {
             let h = self.at.update_at(system, &self.w, 0.5 * sign * self.delta)?;
+            if sign > 0.0 {
+                // an iterative solver's error must cancel in the difference, not be divided by delta
+                h.pair_solves();
+            }
             self.mw.copy_from_slice(&self.pw);
             h.solve_resistance(&mut self.mw);
             for (o, m) in out.iter_mut().zip(&self.mw) {

@@ -44,10 +44,22 @@ pub struct MatrixFree {
     krylov: Mutex<Krylov>,
     /// A copy of the vector of an in-place product.
     copy: Mutex<Vec<f64>>,
-    counts: Mutex<Iterations>,
+    /// Shared with the copies of [`sharing_counts`](Self::sharing_counts) (the drift's displaced buffers),
+    /// so that a run's counts include their solves.
+    counts: Arc<Mutex<Iterations>>,
+    /// The iterations of the last near-field solve, to repeat in the next one ([`pair_solves`](Self::pair_solves)).
+    paired: Mutex<Paired>,
     /// `rpy+lubrication`: the pair corrections ([`near`]) and the vectors of their solves ([`near_solve`]).
     near: Option<Mutex<near::NearField>>,
     near_buffers: Mutex<Vec<Vec<f64>>>,
+}
+
+/// Whether two solves are paired: the second takes as many iterations as the first.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Paired {
+    Off,
+    First,
+    Second(usize),
 }
 
 #[derive(Default)]
@@ -72,9 +84,32 @@ impl MatrixFree {
             spheres: Mutex::new(sum::Spheres::default()),
             krylov: Mutex::new(Krylov::default()),
             copy: Mutex::new(Vec::new()),
-            counts: Mutex::new(Iterations::default()),
+            counts: Arc::new(Mutex::new(Iterations::default())),
+            paired: Mutex::new(Paired::Off),
             near: None,
             near_buffers: Mutex::new(Vec::new()),
+        }
+    }
+
+    /// Empty buffers with the tolerances and near field of `self` whose iteration counts go to `self`'s;
+    /// `brownian` as in [`with_near_field`](Self::with_near_field).
+    pub fn sharing_counts(&self, brownian: bool) -> MatrixFree {
+        let mut copy = MatrixFree::new(self.tolerance, self.noise_tolerance);
+        copy.counts = self.counts.clone();
+        match &self.near {
+            Some(near) => copy.with_near_field(lock(near).correction(), brownian),
+            None => copy,
+        }
+    }
+
+    /// The next two near-field solves take the same number of iterations: the first until it converges, the
+    /// second as many. For a difference of solves at two configurations `delta` apart divided by `delta`
+    /// (the random finite difference of the drift), the Krylov iterates are smooth functions of the
+    /// configuration at a fixed count, so the solver's error cancels to `O(delta)`; with each solve stopped
+    /// on its own the counts could differ by one and leave an error of `tolerance / delta` in the quotient.
+    pub fn pair_solves(&self) {
+        if self.near.is_some() {
+            *lock(&self.paired) = Paired::First;
         }
     }
 
@@ -497,6 +532,39 @@ mod tests {
     fn noise(n: usize) -> Vec<f64> {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
         (0..n).map(|_| rng.sample(rand_distr::StandardNormal)).collect()
+    }
+
+    /// Paired near-field solves ([`MatrixFree::pair_solves`]): the second takes exactly the first's iterations
+    /// (here fewer than it needs on its own, for a harder right-hand side), then solving is back to normal.
+    #[test]
+    fn paired_solves_take_the_same_iterations() {
+        let n = 30;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        // spheres of 1 um on a loose lattice, a few pushed close: close pairs make the solve take a while
+        let x: Vec<Vector3<f64>> = (0..n)
+            .map(|k| Vector3::new((k % 5) as f64, ((k / 5) % 3) as f64, (k / 15) as f64) * 2.3e-6)
+            .map(|p| p + Vector3::from_fn(|_, _| 0.1e-6 * rng.random::<f64>()))
+            .collect();
+        let lub = crate::hydro::lubrication::Lubrication::new(
+            Default::default(),
+            crate::hydro::lubrication::Baseline::RpyPair,
+        );
+        let mut mf = MatrixFree::new(1e-8, 1e-8).with_near_field(Arc::new(lub), false);
+        mf.set(&x, vec![1e-6; n], 1e-3);
+        lock(mf.near.as_ref().unwrap()).update(&x, &vec![1e-6; n], 1e-3).unwrap();
+        let easy: Vec<f64> = (0..6 * n).map(|k| if k % 6 == 2 { 1.0 } else { 0.0 }).collect();
+        let hard = noise(6 * n);
+        let solve = |b: &[f64]| {
+            let mut y = b.to_vec();
+            mf.mobility_mul(&mut y);
+            mf.take_iterations().most
+        };
+        let (alone_easy, alone_hard) = (solve(&easy), solve(&hard));
+        assert!(alone_easy < alone_hard, "{alone_easy} {alone_hard}: the test needs different counts");
+        mf.pair_solves();
+        assert_eq!(solve(&easy), alone_easy);
+        assert_eq!(solve(&hard), alone_easy, "the second of a pair repeats the first's count");
+        assert_eq!(solve(&hard), alone_hard, "and the next is on its own");
     }
 
     /// The product is the dense RPY mobility's, overlapping and unequal spheres included, to round-off.

@@ -10,6 +10,7 @@
 use super::super::{NotPositiveDefinite, PairCorrection};
 use crate::geometry::CellList;
 use nalgebra::{SMatrix, Vector3};
+use rayon::prelude::*;
 use std::sync::Arc;
 
 type Mat12 = SMatrix<f64, 12, 12>;
@@ -42,14 +43,22 @@ impl NearField {
         let amax = a.iter().cloned().fold(0.0, f64::max);
         self.pairs.clear();
         self.blocks.clear();
-        for &(i, j) in self.cells.pairs_within(x, c.cutoff(amax, amax), |i, j| c.cutoff(a[i], a[j])) {
-            let Some(d) = c.correction(a[i], a[j], &(x[i] - x[j]), mu) else { continue };
-            let block = Mat12::from_fn(|k, l| d[k][l]);
-            if self.brownian && block.cholesky().is_none() {
-                return Err(NotPositiveDefinite { matrix: "a pair's lubrication correction", pivot: 6 * i });
-            }
+        let candidates = self.cells.pairs_within(x, c.cutoff(amax, amax), |i, j| c.cutoff(a[i], a[j]));
+        // each pair's block on its own (in parallel), kept in the cell list's order
+        let blocks: Vec<Option<Mat12>> = candidates
+            .par_iter()
+            .map(|&(i, j)| c.correction(a[i], a[j], &(x[i] - x[j]), mu).map(|d| Mat12::from_fn(|k, l| d[k][l])))
+            .collect();
+        for (&(i, j), block) in candidates.iter().zip(blocks) {
+            let Some(block) = block else { continue };
             self.pairs.push((i, j));
             self.blocks.push(block);
+        }
+        if self.brownian {
+            if let Some(p) = self.blocks.par_iter().position_first(|b| b.cholesky().is_none()) {
+                let pivot = 6 * self.pairs[p].0;
+                return Err(NotPositiveDefinite { matrix: "a pair's lubrication correction", pivot });
+            }
         }
         Ok(())
     }

@@ -12,12 +12,18 @@
 //! simpler and needed fewer iterations (18 against 150 for MINRES on the saddle-point system with the
 //! block-diagonal preconditioner `diag(M_self, 1/M_self + R_nf)`, 120 spheres at volume fraction 0.2).
 
-use super::{dot, lock, MatrixFree, MAX_ITERATIONS};
+use super::{dot, lock, MatrixFree, Paired, MAX_ITERATIONS};
 
 impl MatrixFree {
-    /// `x <- (M^-1 + R_nf + diag(shift))^-1 x`, to a relative residual of the tolerance.
+    /// `x <- (M^-1 + R_nf + diag(shift))^-1 x`, to a relative residual of the tolerance, or in as many
+    /// iterations as the solve it is paired with ([`MatrixFree::pair_solves`]).
     pub(super) fn near_solve(&self, x: &mut [f64], shift: &[f64]) {
         let n = x.len();
+        let paired = *lock(&self.paired);
+        let fixed = match paired {
+            Paired::Second(k) => Some(k),
+            _ => None,
+        };
         let near = lock(self.near.as_ref().expect("a near field"));
         let mut bufs = lock(&self.near_buffers);
         bufs.resize_with(6, Vec::new);
@@ -32,8 +38,8 @@ impl MatrixFree {
         p.copy_from_slice(z);
         q.copy_from_slice(r);
         let mut rho = dot(r, z);
-        let (mut steps, mut converged) = (0, dot(r, r).sqrt() <= target);
-        while !converged && steps < MAX_ITERATIONS {
+        let (mut steps, mut converged) = (0, fixed.is_none() && dot(r, r).sqrt() <= target);
+        while fixed.map_or(!converged && steps < MAX_ITERATIONS, |k| steps < k) {
             steps += 1;
             // R p = M^-1 M q + (R_nf + shift) p
             ap.copy_from_slice(q);
@@ -56,6 +62,10 @@ impl MatrixFree {
         }
         x.copy_from_slice(out);
         drop((bufs, near));
-        self.count(steps, converged);
+        *lock(&self.paired) = match paired {
+            Paired::First => Paired::Second(steps),
+            _ => Paired::Off,
+        };
+        self.count(steps, converged || fixed.is_some());
     }
 }
