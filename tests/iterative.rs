@@ -153,7 +153,7 @@ fn the_solver_bench_measures_both_and_finds_the_crossover() {
     let rows = measure_solvers(&[20, 40], 40, Suspension::dilute("overdamped"), 1);
     assert_eq!(rows.len(), 4, "{rows:?}");
     for r in &rows {
-        assert!(r.seconds_per_step > 0.0 && r.bytes > 0, "{r:?}");
+        assert!(r.seconds_per_step > 0.0 && r.bytes > 0 && r.peak_bytes >= r.bytes, "{r:?}");
         assert_eq!(r.products_per_step > 0.0, r.solver == "iterative", "{r:?}");
     }
     let row = |n: usize, solver: &'static str, t: f64| SolverRow {
@@ -162,6 +162,7 @@ fn the_solver_bench_measures_both_and_finds_the_crossover() {
         case: Suspension::dilute("overdamped"),
         seconds_per_step: t,
         bytes: 1,
+        peak_bytes: 0,
         products_per_step: 0.0,
         most_iterations: 0,
         pairs: 0,

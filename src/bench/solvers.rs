@@ -44,6 +44,8 @@ pub struct SolverRow {
     pub seconds_per_step: f64,
     /// Bytes of the hydrodynamics' matrices (dense) or Krylov vectors and columns (iterative).
     pub bytes: u64,
+    /// The process's peak resident memory over this measurement (Linux; 0 where unknown), bytes.
+    pub peak_bytes: u64,
     /// Mobility products per step and the most iterations of one Krylov method (iterative only).
     pub products_per_step: f64,
     pub most_iterations: u64,
@@ -64,6 +66,7 @@ pub fn measure_solvers(sizes: &[usize], dense_up_to: usize, case: Suspension, st
                 "solvers: N = {n}, {solver}, {} at volume fraction {}, {} ...",
                 case.model, case.phi, case.scheme
             );
+            reset_peak_rss();
             let mut sim = case.scene(n, solver).simulation();
             if sim.step().is_err() {
                 continue;
@@ -81,12 +84,14 @@ pub fn measure_solvers(sizes: &[usize], dense_up_to: usize, case: Suspension, st
                 }
                 None => (sim.hydro.dense_bytes(), 0.0, 0, 0),
             };
+            let peak_bytes = 1000 * peak_rss_kb().unwrap_or(0);
             rows.push(SolverRow {
                 n,
                 solver,
                 case,
                 seconds_per_step,
                 bytes,
+                peak_bytes,
                 products_per_step,
                 most_iterations,
                 pairs,
@@ -139,16 +144,16 @@ fn cases(rows: &[SolverRow]) -> Vec<Suspension> {
     cases
 }
 
-/// The table of `rows` (Markdown) with each case's crossover and the peak memory of the process.
+/// The table of `rows` (Markdown) with each case's crossover.
 pub fn solvers_report(rows: &[SolverRow]) -> String {
     let mut t = String::from(
-        "| N | solver | model | volume fraction | scheme | s per step | memory held (MB) | products per step | most iterations | near-field pairs |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        "| N | solver | model | volume fraction | scheme | s per step | memory held (MB) | peak memory (MB) | products per step | most iterations | near-field pairs |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         let krylov = |v: String| if r.solver == "iterative" { v } else { "-".into() };
         let pairs = if r.solver == "iterative" && r.case.model != "rpy" { r.pairs.to_string() } else { "-".into() };
         t.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {:.3e} | {:.1} | {} | {} | {pairs} |\n",
+            "| {} | {} | {} | {} | {} | {:.3e} | {:.1} | {} | {} | {} | {pairs} |\n",
             r.n,
             r.solver,
             r.case.model,
@@ -156,6 +161,7 @@ pub fn solvers_report(rows: &[SolverRow]) -> String {
             r.case.scheme,
             r.seconds_per_step,
             r.bytes as f64 / 1e6,
+            if r.peak_bytes > 0 { format!("{:.0}", r.peak_bytes as f64 / 1e6) } else { "-".into() },
             krylov(format!("{:.1}", r.products_per_step)),
             krylov(r.most_iterations.to_string())
         ));
@@ -175,9 +181,10 @@ pub fn solvers_report(rows: &[SolverRow]) -> String {
             Crossover::Unknown => format!("{name}: fewer than two sizes ran both solvers, no crossover.\n"),
         });
     }
-    if let Some(kb) = peak_rss_kb() {
-        t.push_str(&format!("Peak memory of the process over the whole bench: {:.0} MB.\n", kb as f64 / 1e3));
-    }
+    t.push_str(
+        "\nPeak memory: the process's resident peak from the scene's set-up to the last timed step (the peak \
+         is reset before each row), so it includes the program itself (a few MB).\n",
+    );
     t
 }
 
@@ -205,6 +212,12 @@ pub fn solvers_chart(rows: &[SolverRow], path: &std::path::Path) -> Result<(), S
         log_y: true,
     };
     crate::plot::xy_chart(path, &axes, &lines)
+}
+
+/// Starts a new peak of the process's resident memory (Linux: `5` to `/proc/self/clear_refs` resets
+/// `VmHWM` to the current resident size); elsewhere nothing.
+fn reset_peak_rss() {
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
 }
 
 /// The process's peak resident memory (Linux `VmHWM`), kB.

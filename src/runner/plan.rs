@@ -147,9 +147,21 @@ pub fn plan(scene: &Scene) -> Vec<String> {
             "rpy: dense {0} x {0} mobility, Cholesky of M each step, no inverse and no factor of R ({mb:.1} MB of matrices; {1})",
             dim, scene.hydrodynamics.solver_reason
         )),
+        Model::RpyLubrication if scene.hydrodynamics.solver == crate::scene::solver::Solver::Iterative => {
+            p.push(format!(
+                "rpy+lubrication: matrix-free, no {0} x {0} matrix ({1}): the pair corrections as a sparse near field \
+                 (1.2 kB per pair within the cutoff), solves by conjugate gradients preconditioned with the far field \
+                 (to {2:e}; iterations grow with the close pairs, run.json counts them), Lanczos and the pairs' own \
+                 factors for the noise (to {3:e}; at most {mb:.0} MB of Krylov vectors)",
+                6 * n,
+                scene.hydrodynamics.solver_reason,
+                scene.hydrodynamics.tolerance,
+                scene.hydrodynamics.noise_tolerance
+            ))
+        }
         Model::RpyLubrication => p.push(format!(
-            "rpy+lubrication: dense {0} x {0} mobility, Cholesky + SPD inverse + near field each step ({mb:.1} MB of matrices)",
-            dim
+            "rpy+lubrication: dense {0} x {0} mobility, Cholesky + SPD inverse + near field each step ({mb:.1} MB of matrices; {1})",
+            dim, scene.hydrodynamics.solver_reason
         )),
         Model::Stokesian => p.push(format!(
             "stokesian: RPY at the stresslet level, Cholesky of the {0} x {0} strain block and of the {1} x {1} Schur complement, SPD inverse + near field each step ({mb:.1} MB of matrices)",

@@ -91,7 +91,7 @@ fn refusal(n: &Needs) -> Option<String> {
 
 /// The solver for `requested` and why (for `dhd check`), or the fix where `iterative` cannot run the scene.
 pub fn choose(requested: Solver, n: &Needs, available: Option<u64>) -> Result<(Solver, String), String> {
-    let dense_bytes = Hydrodynamics::dense_matrices(Model::Rpy, true, false) * 8 * (6 * n.spheres as u64).pow(2);
+    let dense_bytes = Hydrodynamics::dense_matrices(n.model, true, false) * 8 * (6 * n.spheres as u64).pow(2);
     match (requested, refusal(n)) {
         (Solver::Dense, _) => Ok((Solver::Dense, "solver = \"dense\"".into())),
         (Solver::Iterative, Some(fix)) => Err(format!("the iterative solver {fix}")),
