@@ -128,10 +128,14 @@ fn same_trajectory_on_one_and_two_threads_with_parallel_factorisations() {
         "[fluid]\nviscosity = 1e-3\ntemperature = 298.15\n[gravity]\nacceleration = [0.0, 0.0, -9.81]\n[integrator]\ndt = 1e-6\nsteps = 2\n\
          [output]\nevery = 1\n[[lattice]]\ncount = [6, 6, 6]\nspacing = 3e-6\nradius = 1e-6\ndensity = 1050.0\n",
     );
-    for model in ["rpy", "rpy+lubrication"] {
-        let (a, b) = (dir.join(format!("{model}-1")), dir.join(format!("{model}-2")));
+    // and the matrix-free solver: products summed per row in a fixed order, pair blocks placed in order
+    for (model, solver) in
+        [("rpy", "dense"), ("rpy+lubrication", "dense"), ("rpy", "iterative"), ("rpy+lubrication", "iterative")]
+    {
+        let (a, b) = (dir.join(format!("{model}-{solver}-1")), dir.join(format!("{model}-{solver}-2")));
         for (t, d) in [("1", &a), ("2", &b)] {
             let set = format!("hydrodynamics.model=\"{model}\"");
+            let solver = format!("hydrodynamics.solver=\"{solver}\"");
             let (ok, _, err) = run(&[
                 "--threads",
                 t,
@@ -141,13 +145,15 @@ fn same_trajectory_on_one_and_two_threads_with_parallel_factorisations() {
                 d.to_str().expect("utf8"),
                 "--set",
                 &set,
+                "--set",
+                &solver,
             ]);
             assert!(ok, "{err}");
         }
         assert_eq!(
             std::fs::read(a.join("trajectory.xyz")).expect("a"),
             std::fs::read(b.join("trajectory.xyz")).expect("b"),
-            "{model}"
+            "{model}, {solver}"
         );
     }
 }

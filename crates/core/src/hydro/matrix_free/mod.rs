@@ -158,7 +158,7 @@ impl MatrixFree {
     pub fn mobility_mul(&self, x: &mut [f64]) {
         match &self.near {
             None => self.mul_in_place(x),
-            Some(_) => self.near_solve(x, &vec![0.0; x.len()]),
+            Some(_) => self.near_solve(x, None),
         }
     }
 
@@ -177,13 +177,13 @@ impl MatrixFree {
     /// ([`brownian_force`](Self::brownian_force), then a solve: covariance `R^-1 R R^-1`).
     pub fn brownian_displacement(&self, xi: &mut [f64]) {
         let n = 6 * lock(&self.spheres).len();
-        if self.near.is_none() {
+        let Some(near) = &self.near else {
             return self.sqrt_mul(&mut xi[..n]);
-        }
-        let mut force = vec![0.0; n];
-        self.brownian_force(xi, &mut force);
-        self.near_solve(&mut force, &vec![0.0; n]);
-        xi[..n].copy_from_slice(&force);
+        };
+        let (force, pairs) = xi.split_at_mut(n);
+        self.inv_sqrt_in_place(force);
+        lock(near).add_noise(pairs, force);
+        self.near_solve(force, None);
     }
 
     /// Takes spheres of `radii` at `positions` in a fluid of `viscosity`.
@@ -252,10 +252,15 @@ impl MatrixFree {
     /// `out = C xi` with `C C^T = M^-1 = R` (covariance `R`): `C = D (D M D)^-1/2`, as
     /// [`sqrt_mul`](Self::sqrt_mul).
     pub fn inv_sqrt_mul(&self, xi: &[f64], out: &mut [f64]) {
-        let d = self.scaling();
         out.copy_from_slice(xi);
-        self.lanczos(out, |l| 1.0 / l.sqrt(), |x, o| self.scaled_mul(&d, x, o));
-        out.iter_mut().zip(&d).for_each(|(x, d)| *x *= d);
+        self.inv_sqrt_in_place(out);
+    }
+
+    /// `xi <- C xi`, as [`inv_sqrt_mul`](Self::inv_sqrt_mul).
+    fn inv_sqrt_in_place(&self, xi: &mut [f64]) {
+        let d = self.scaling();
+        self.lanczos(xi, |l| 1.0 / l.sqrt(), |x, o| self.scaled_mul(&d, x, o));
+        xi.iter_mut().zip(&d).for_each(|(x, d)| *x *= d);
     }
 
     /// `D`: the inverse square roots of the self mobilities (6N).
@@ -289,9 +294,8 @@ impl MatrixFree {
         let n = rhs.len();
         if self.near.is_some() {
             // (M_m + dt R)^-1 rhs = (M^-1 + R_nf + M_m / dt)^-1 rhs / dt
-            let shift: Vec<f64> = m.iter().map(|m| m / dt).collect();
             rhs.iter_mut().for_each(|r| *r /= dt);
-            return self.near_solve(rhs, &shift);
+            return self.near_solve(rhs, Some((m, dt)));
         }
         let s: Vec<f64> = m.iter().map(|m| m.sqrt()).collect();
         let b: Vec<f64> = rhs.iter().zip(&s).map(|(r, s)| r / s).collect();

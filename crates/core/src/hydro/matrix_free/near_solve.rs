@@ -15,9 +15,10 @@
 use super::{dot, lock, MatrixFree, Paired, MAX_ITERATIONS};
 
 impl MatrixFree {
-    /// `x <- (M^-1 + R_nf + diag(shift))^-1 x`, to a relative residual of the tolerance, or in as many
-    /// iterations as the solve it is paired with ([`MatrixFree::pair_solves`]).
-    pub(super) fn near_solve(&self, x: &mut [f64], shift: &[f64]) {
+    /// `x <- (M^-1 + R_nf + M_m / dt)^-1 x` with `shift = Some((M_m, dt))` (the diagonal mass), or without
+    /// the shift, to a relative residual of the tolerance, or in as many iterations as the solve it is
+    /// paired with ([`MatrixFree::pair_solves`]).
+    pub(super) fn near_solve(&self, x: &mut [f64], shift: Option<(&[f64], f64)>) {
         let n = x.len();
         let paired = *lock(&self.paired);
         let fixed = match paired {
@@ -43,7 +44,9 @@ impl MatrixFree {
             steps += 1;
             // R p = M^-1 M q + (R_nf + shift) p
             ap.copy_from_slice(q);
-            ap.iter_mut().zip(p.iter().zip(shift)).for_each(|(a, (p, s))| *a += s * p);
+            if let Some((m, dt)) = shift {
+                ap.iter_mut().zip(p.iter().zip(m)).for_each(|(a, (p, m))| *a += m / dt * p);
+            }
             near.mul_add(p, ap);
             let alpha = rho / dot(p, ap);
             for k in 0..n {
