@@ -351,10 +351,18 @@ impl Hydrodynamics {
     /// It keeps the far field and every registered correction and exclusion.
     pub fn fresh(&self, system: &System, factor_r: bool) -> Hydrodynamics {
         if let Storage::MatrixFree(mf) = &self.storage {
-            let near = (self.model == Model::RpyLubrication).then_some(self.lub);
-            let mut h = Hydrodynamics::matrix_free(system, factor_r, mf.tolerances(), near);
-            h.storage = Storage::MatrixFree(Box::new(mf.sharing_counts(factor_r)));
-            return h;
+            // the same correction (and its tables), buffers of its own, the run's iteration counts
+            return Hydrodynamics {
+                model: self.model,
+                lub: self.lub,
+                brownian: factor_r,
+                far_field: self.far_field.clone(),
+                corrections: self.corrections.clone(),
+                kinematics: system.kinematics.clone(),
+                storage: Storage::MatrixFree(Box::new(mf.sharing_counts(factor_r))),
+                modes: None,
+                work: Default::default(),
+            };
         }
         let (far_field, corrections) = (self.far_field.clone(), self.corrections.clone());
         Hydrodynamics::build(self.model, system, factor_r, self.lub, far_field, corrections, self.block_gap())

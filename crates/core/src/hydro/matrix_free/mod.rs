@@ -120,11 +120,6 @@ impl MatrixFree {
         self
     }
 
-    /// The near field's correction, if there is one.
-    pub fn near_correction(&self) -> Option<Arc<dyn PairCorrection>> {
-        self.near.as_ref().map(|n| lock(n).correction())
-    }
-
     /// Takes the configuration of `system` (every sphere a degree of freedom).
     pub fn update(&mut self, system: &System) -> Result<(), NotPositiveDefinite> {
         let radii: Vec<f64> = system.particles.iter().map(|p| p.radius).collect();
@@ -163,12 +158,18 @@ impl MatrixFree {
     }
 
     /// `out = B xi` of covariance `R` (`xi`: [`noise_len`](Self::noise_len) normals): `C xi_1`,
-    /// `C C^T = M^-1` ([`inv_sqrt_mul`](Self::inv_sqrt_mul)), plus `N xi_2` pair by pair.
+    /// `C C^T = M^-1` ([`inv_sqrt_in_place`](Self::inv_sqrt_in_place)), plus `N xi_2` pair by pair.
     pub fn brownian_force(&self, xi: &[f64], out: &mut [f64]) {
         let n = out.len();
-        self.inv_sqrt_mul(&xi[..n], out);
+        out.copy_from_slice(&xi[..n]);
+        self.force_in_place(out, &xi[n..]);
+    }
+
+    /// `force <- C force + N pairs`, [`brownian_force`](Self::brownian_force) on its first normals in place.
+    fn force_in_place(&self, force: &mut [f64], pairs: &[f64]) {
+        self.inv_sqrt_in_place(force);
         if let Some(near) = &self.near {
-            lock(near).add_noise(&xi[n..], out);
+            lock(near).add_noise(pairs, force);
         }
     }
 
@@ -177,12 +178,11 @@ impl MatrixFree {
     /// ([`brownian_force`](Self::brownian_force), then a solve: covariance `R^-1 R R^-1`).
     pub fn brownian_displacement(&self, xi: &mut [f64]) {
         let n = 6 * lock(&self.spheres).len();
-        let Some(near) = &self.near else {
+        if self.near.is_none() {
             return self.sqrt_mul(&mut xi[..n]);
-        };
+        }
         let (force, pairs) = xi.split_at_mut(n);
-        self.inv_sqrt_in_place(force);
-        lock(near).add_noise(pairs, force);
+        self.force_in_place(force, pairs);
         self.near_solve(force, None);
     }
 
@@ -249,15 +249,9 @@ impl MatrixFree {
         xi.iter_mut().zip(&d).for_each(|(x, d)| *x /= d);
     }
 
-    /// `out = C xi` with `C C^T = M^-1 = R` (covariance `R`): `C = D (D M D)^-1/2`, as
+    /// `xi <- C xi` with `C C^T = M^-1` (covariance `M^-1`, the far field's `R`): `C = D (D M D)^-1/2`, as
     /// [`sqrt_mul`](Self::sqrt_mul).
-    pub fn inv_sqrt_mul(&self, xi: &[f64], out: &mut [f64]) {
-        out.copy_from_slice(xi);
-        self.inv_sqrt_in_place(out);
-    }
-
-    /// `xi <- C xi`, as [`inv_sqrt_mul`](Self::inv_sqrt_mul).
-    fn inv_sqrt_in_place(&self, xi: &mut [f64]) {
+    pub fn inv_sqrt_in_place(&self, xi: &mut [f64]) {
         let d = self.scaling();
         self.lanczos(xi, |l| 1.0 / l.sqrt(), |x, o| self.scaled_mul(&d, x, o));
         xi.iter_mut().zip(&d).for_each(|(x, d)| *x *= d);
@@ -603,7 +597,8 @@ mod tests {
         mf.sqrt_mul(&mut y);
         let exact = f(f64::sqrt).component_div(&d);
         assert!(relative(&y, &exact) < 1e-8, "sqrt: {}", relative(&y, &exact));
-        mf.inv_sqrt_mul(&xi, &mut y);
+        y.copy_from_slice(&xi);
+        mf.inv_sqrt_in_place(&mut y);
         let exact = f(|l| 1.0 / l.sqrt()).component_mul(&d);
         assert!(relative(&y, &exact) < 1e-8, "inverse sqrt: {}", relative(&y, &exact));
         mf.solve(&xi, &mut y);
