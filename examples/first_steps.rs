@@ -1,5 +1,5 @@
 //! First steps with the library: a scene from a string, stepped, and a position read back.
-//! `cargo run --release --example first_steps` (run by `cargo test` too, from tests/examples.rs).
+//! `cargo run --release --example first_steps` (run by `cargo test` too, from tests/suite/examples.rs).
 
 /// One sphere of radius 1 um and density 2000 kg/m^3 settles in water; with `dt` far above its
 /// relaxation time `tau = m / (6 pi mu a)` (0.44 us) it falls at Stokes's velocity from the first step.

@@ -6,7 +6,7 @@
 //! ([`runner`], [`validation`], [`chart`], [`bench`]). The first two are re-exported here under short paths.
 //!
 //! A scene from a string, stepped, and a position read back (`examples/first_steps.rs`, run by
-//! `tests/examples.rs`; `no_run` here because doctests linked against thin-LTO libraries can be
+//! `tests/suite/examples.rs`; `no_run` here because doctests linked against thin-LTO libraries can be
 //! miscompiled, rust-lang/rust#92869):
 //!
 //! ```no_run

@@ -1,7 +1,7 @@
 //! The estimates the planner's decisions rest on (docs/planner.md §2): each is the size of what a simplification
 //! drops, relative to the velocities it keeps, computed from the scene before it runs. Every one is an upper
 //! bound by construction (a worst case over force directions, or a sum of magnitudes), tested against the real
-//! error in `tests/plan.rs`.
+//! error in `tests/suite/plan.rs`.
 
 use dhd_core::hydro::lubrication::{exact_pair, rpy_pair_mobility, ScalarCache};
 use dhd_core::hydro::rpy::pair_blocks;

@@ -1,6 +1,6 @@
 //! Randomised robustness of the scene parser and `--set` overrides: many seeded mutations of real
 //! scenes (byte flips, deleted and duplicated lines, replaced values, random overrides) must give a
-//! result or a one-line error, never a panic. `DHD_FUZZ_CASES=1000000 cargo test --release --test fuzz`
+//! result or a one-line error, never a panic. `DHD_FUZZ_CASES=1000000 cargo test --release --test suite fuzz::`
 //! runs longer.
 
 use dhd::scene::Scene;

@@ -1,6 +1,6 @@
 //! The examples run as tests, so the code the crate docs show is code that works.
 
-#[path = "../examples/first_steps.rs"]
+#[path = "../../examples/first_steps.rs"]
 mod first_steps;
 
 #[test]

@@ -2,13 +2,12 @@
 //! Equipartition at every point to the ensemble's standard error, each run repeatable from its resolved scene
 //! bit for bit, a failing run kept as a result, and bad sweep files refused in one line.
 
-mod common;
 
-use common::dhd;
+use crate::common::dhd;
 use std::path::Path;
 
 fn folder(name: &str) -> std::path::PathBuf {
-    common::folder("sweep", name)
+    crate::common::folder("sweep", name)
 }
 
 /// The Brownian pair of `configs/brownian_pair.toml` (RPY coupled, 1 and 0.5 um) with `head` before it.

@@ -1,6 +1,4 @@
-//! Helpers of the tests that run the binary on studies and sweeps (`shards.rs`, `sweep.rs`, `mpi.rs`).
-// each test program uses a part of them
-#![allow(dead_code)]
+//! Helpers of the tests that run the binary on studies and sweeps (`shards.rs`, `sweep.rs`).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -2,13 +2,12 @@
 //! `dhd merge` write byte for byte what one process writes, on any number of threads; merging the wrong
 //! shards is a one-line error.
 
-mod common;
 
-use common::{dhd, same_files};
+use crate::common::{dhd, same_files};
 use std::path::Path;
 
 fn folder(name: &str) -> std::path::PathBuf {
-    common::folder("shards", name)
+    crate::common::folder("shards", name)
 }
 
 /// Runs `command` (`study KIND FILE ...` or `sweep FILE`) whole (2 threads) into `dir/one`, and in `n`
@@ -91,7 +90,7 @@ fn a_collision_sweep_in_shards_merges_to_the_one_process_result() {
 fn a_sweep_in_shards_merges_to_the_one_process_result() {
     let dir = folder("sweep");
     let file = dir.join("s.toml");
-    std::fs::write(&file, common::pair_sweep(3)).expect("write");
+    std::fs::write(&file, crate::common::pair_sweep(3)).expect("write");
     split_and_merge(&dir, &["sweep", file.to_str().unwrap()], 4);
     let (one, parts, merged) = (dir.join("one"), dir.join("parts"), dir.join("merged"));
     same_files(&one, &merged, false);
