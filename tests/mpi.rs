@@ -3,6 +3,9 @@
 //! given the flags Open MPI asks for in a container.
 #![cfg(feature = "mpi")]
 
+// the helpers of the suite's study and sweep tests; this program uses a part of them
+#[allow(dead_code)]
+#[path = "suite/common.rs"]
 mod common;
 
 use std::path::Path;

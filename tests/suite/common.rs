@@ -1,4 +1,4 @@
-//! Helpers of the tests that run the binary on studies and sweeps (`shards.rs`, `sweep.rs`).
+//! Helpers of the tests that run the binary on studies and sweeps (`shards.rs`, `sweep.rs`, and `tests/mpi.rs`).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -2,7 +2,6 @@
 //! `dhd merge` write byte for byte what one process writes, on any number of threads; merging the wrong
 //! shards is a one-line error.
 
-
 use crate::common::{dhd, same_files};
 use std::path::Path;
 

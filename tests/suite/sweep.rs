@@ -2,7 +2,6 @@
 //! Equipartition at every point to the ensemble's standard error, each run repeatable from its resolved scene
 //! bit for bit, a failing run kept as a result, and bad sweep files refused in one line.
 
-
 use crate::common::dhd;
 use std::path::Path;
 
