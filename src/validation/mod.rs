@@ -15,7 +15,7 @@ mod equilibrium;
 mod filtration;
 mod fractal;
 mod joints;
-mod nearfield;
+pub mod nearfield;
 mod ou;
 mod pair;
 mod schemes;

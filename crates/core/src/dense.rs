@@ -161,6 +161,19 @@ pub fn lower_gram(out: MatMut<'_, f64>, w: MatRef<'_, f64>) {
     gram(out, w, BlockStructure::TriangularUpper, BlockStructure::TriangularLower, faer::Accum::Replace, 1.0)
 }
 
+/// Lower triangle of `L L^T` for lower-triangular `L` (a factored matrix multiplied back).
+pub fn lower_outer(out: MatMut<'_, f64>, l: MatRef<'_, f64>) {
+    use faer::linalg::matmul::triangular::BlockStructure;
+    gram(
+        out,
+        l.transpose(),
+        BlockStructure::TriangularLower,
+        BlockStructure::TriangularUpper,
+        faer::Accum::Replace,
+        1.0,
+    )
+}
+
 /// Lower triangle of `Y^T Y`, `Y^T` and `Y` of the given structures.
 fn gram(
     out: MatMut<'_, f64>,

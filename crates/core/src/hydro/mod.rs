@@ -973,6 +973,31 @@ impl Hydrodynamics {
         Ok(())
     }
 
+    /// The mobility `R^-1` of the degrees of freedom (lower triangle, `dofs` square), for a caller who wants
+    /// the matrix itself (the Python package's `dhd.mobility`); a step never needs it. Dense storage: `L_M L_M^T`
+    /// for `rpy` (the mobility as assembled, to round-off), otherwise one blocked inverse from the factor of `R`;
+    /// any other storage: column by column through [`solve_resistance`](Self::solve_resistance). Needs the
+    /// factor (`brownian = true`).
+    pub fn mobility_matrix(&mut self, mut out: faer::MatMut<'_, f64>) {
+        assert!(self.brownian, "R was not factored");
+        match &mut self.storage {
+            Storage::Dense(b) if b.factor_only => dense::lower_outer(out, b.mobility.as_ref()),
+            Storage::Dense(b) => dense::spd_inverse(out, b.noise.as_ref(), &mut b.stack),
+            _ => {
+                let n = self.kinematics.dofs();
+                let mut e = vec![0.0; n];
+                for j in 0..n {
+                    e.fill(0.0);
+                    e[j] = 1.0;
+                    self.solve_resistance(&mut e);
+                    for i in j..n {
+                        out[(i, j)] = e[i];
+                    }
+                }
+            }
+        }
+    }
+
     /// The dense resistance (lower triangle), if this model has one (formed on demand for `rpy`).
     pub fn dense_resistance(&mut self) -> Option<faer::MatRef<'_, f64>> {
         self.ensure_resistance();

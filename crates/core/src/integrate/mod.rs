@@ -161,7 +161,7 @@ impl From<NotPositiveDefinite> for SchemeError {
 }
 
 /// One time-integration scheme for `M_m du = [Q_p - R (u - u_inf)] dt + B dW` (§1).
-pub trait Integrator: Send {
+pub trait Integrator: Send + Sync {
     fn scheme(&self) -> Scheme;
     fn name(&self) -> &'static str {
         self.scheme().name()

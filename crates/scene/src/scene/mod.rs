@@ -387,6 +387,12 @@ impl Scene {
             let at = line.map(|l| format!(" at line {l}")).unwrap_or_default();
             SceneError::new(file, "", None, format!("TOML syntax error{at}: {msg}"))
         })?;
+        Scene::from_table(table, file, sets)
+    }
+
+    /// Reads a scene from its parsed table (the Python package's `Scene(dict)`): the same keys, defaults
+    /// and errors as a file; `file` names it in errors.
+    pub fn from_table(table: toml::Table, file: &str, sets: &[String]) -> Result<Scene, SceneError> {
         // read again (`auto`) with the plan's choices after the user's sets
         let read = |extra: &[String]| {
             let mut table = table.clone();
