@@ -127,3 +127,20 @@ def test_the_example_runs_and_meets_its_checks(tmp_path):
     p = subprocess.run([sys.executable, script, "--out", out], capture_output=True, text=True)
     assert p.returncode == 0, p.stdout + p.stderr
     assert "rpy+lubrication: largest relative error" in p.stdout and out.stat().st_size > 10000
+
+
+def test_h5md_trajectory_is_the_xyz_one(cli, tmp_path):
+    """read_trajectory(format="h5md") on a run of the command line built with the hdf5 feature (`.ci/run` runs
+    this after that build; the default build refuses the format and the test is skipped)."""
+    pytest.importorskip("h5py")
+    code, text = cli(
+        "run", PAIR, "--out", tmp_path, "--set", 'output.format=["xyz","csv","h5md"]', "--set", "integrator.steps=300",
+        "--set", "output.every=100",
+    )
+    if code != 0 and "needs the hdf5 feature" in text:
+        pytest.skip("the dhd binary is built without the hdf5 feature")
+    assert code == 0, text
+    xyz, h5 = dhd.read_trajectory(tmp_path), dhd.read_trajectory(tmp_path, format="h5md")
+    assert np.array_equal(xyz.time, h5.time) and np.array_equal(xyz.step, h5.step)
+    for name in ["positions", "radii", "velocities", "angular_velocities", "orientations", "forces"]:
+        assert np.array_equal(getattr(xyz, name), getattr(h5, name)), name
