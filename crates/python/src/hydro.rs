@@ -82,6 +82,29 @@ fn finite(values: &[f64], what: &str) -> PyResult<()> {
     }
 }
 
+/// One of the two matrices of a configuration, `fill` writing its lower triangle.
+#[allow(clippy::too_many_arguments)]
+fn six_n<'py>(
+    py: Python<'py>,
+    positions: &Bound<'py, PyAny>,
+    radii: &Bound<'py, PyAny>,
+    viscosity: f64,
+    model: &str,
+    lub: LubricationParams,
+    what: &str,
+    fill: fn(&mut Hydrodynamics, faer::MatMut<'_, f64>),
+) -> PyResult<Array<'py>> {
+    let (system, mut hydro) = configure(positions, radii, viscosity, model, lub)?;
+    let n = 6 * system.len();
+    let m = py.detach(move || {
+        let mut m = Mat::zeros(n, n);
+        fill(&mut hydro, m.as_mut());
+        full(&m)
+    });
+    finite(&m, what)?;
+    matrix(py, m, n, n)
+}
+
 /// The 6N x 6N mobility `R^-1` (m/s per N, rad/s per N m, ...; order `(U_1, W_1, U_2, W_2, ...)`).
 #[pyfunction]
 #[pyo3(signature = (positions, radii, viscosity, model = "rpy", roughness = 1e-3, lubrication_cutoff = 4.0))]
@@ -93,17 +116,9 @@ pub fn mobility<'py>(
     model: &str,
     roughness: f64,
     lubrication_cutoff: f64,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
+) -> PyResult<Array<'py>> {
     let lub = LubricationParams { roughness, cutoff: lubrication_cutoff };
-    let (system, mut hydro) = configure(positions, radii, viscosity, model, lub)?;
-    let n = 6 * system.len();
-    let m = py.detach(move || {
-        let mut m = Mat::zeros(n, n);
-        hydro.mobility_matrix(m.as_mut());
-        full(&m)
-    });
-    finite(&m, "mobility")?;
-    matrix(py, m, n, n)
+    six_n(py, positions, radii, viscosity, model, lub, "mobility", Hydrodynamics::mobility_matrix)
 }
 
 /// The 6N x 6N resistance `R` (N per m/s, ...; order `(F_1, T_1, ...)` by `(U_1, W_1, ...)`).
@@ -117,29 +132,9 @@ pub fn resistance<'py>(
     model: &str,
     roughness: f64,
     lubrication_cutoff: f64,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
+) -> PyResult<Array<'py>> {
     let lub = LubricationParams { roughness, cutoff: lubrication_cutoff };
-    let (system, mut hydro) = configure(positions, radii, viscosity, model, lub)?;
-    let n = 6 * system.len();
-    let r = py.detach(move || match hydro.dense_resistance() {
-        Some(r) => full(&r.to_owned()),
-        // free-draining: R is diagonal, formed column by column
-        None => {
-            let mut r = Mat::zeros(n, n);
-            let (mut e, mut col) = (vec![0.0; n], vec![0.0; n]);
-            for j in 0..n {
-                e.fill(0.0);
-                e[j] = 1.0;
-                hydro.resistance_mul(&e, &mut col);
-                for i in j..n {
-                    r[(i, j)] = col[i];
-                }
-            }
-            full(&r)
-        }
-    });
-    finite(&r, "resistance")?;
-    matrix(py, r, n, n)
+    six_n(py, positions, radii, viscosity, model, lub, "resistance", Hydrodynamics::resistance_matrix)
 }
 
 /// Velocities `(U, W)`, each `(N, 3)` (m/s, rad/s), of free spheres under forces (N) and torques (N m) in a

@@ -978,22 +978,39 @@ impl Hydrodynamics {
     /// for `rpy` (the mobility as assembled, to round-off), otherwise one blocked inverse from the factor of `R`;
     /// any other storage: column by column through [`solve_resistance`](Self::solve_resistance). Needs the
     /// factor (`brownian = true`).
-    pub fn mobility_matrix(&mut self, mut out: faer::MatMut<'_, f64>) {
+    pub fn mobility_matrix(&mut self, out: faer::MatMut<'_, f64>) {
         assert!(self.brownian, "R was not factored");
         match &mut self.storage {
             Storage::Dense(b) if b.factor_only => dense::lower_outer(out, b.mobility.as_ref()),
             Storage::Dense(b) => dense::spd_inverse(out, b.noise.as_ref(), &mut b.stack),
-            _ => {
-                let n = self.kinematics.dofs();
-                let mut e = vec![0.0; n];
-                for j in 0..n {
-                    e.fill(0.0);
-                    e[j] = 1.0;
-                    self.solve_resistance(&mut e);
-                    for i in j..n {
-                        out[(i, j)] = e[i];
-                    }
-                }
+            _ => self.columns(out, |h, e, col| {
+                col.copy_from_slice(e);
+                h.solve_resistance(col)
+            }),
+        }
+    }
+
+    /// The resistance `R` of the degrees of freedom (lower triangle, `dofs` square), for a caller who wants
+    /// the matrix itself (`dhd.resistance`): the dense `R` (for `rpy`, `M^-1` formed on demand), otherwise
+    /// column by column through [`resistance_mul`](Self::resistance_mul).
+    pub fn resistance_matrix(&mut self, out: faer::MatMut<'_, f64>) {
+        self.ensure_resistance();
+        match &self.storage {
+            Storage::Dense(b) => dense::copy_lower(out, b.resistance.as_ref()),
+            _ => self.columns(out, |h, e, col| h.resistance_mul(e, col)),
+        }
+    }
+
+    /// The lower triangle of a linear map's matrix, `apply(self, e_j, column j)` for each unit vector.
+    fn columns(&mut self, mut out: faer::MatMut<'_, f64>, apply: impl Fn(&mut Self, &[f64], &mut [f64])) {
+        let n = self.kinematics.dofs();
+        let (mut e, mut col) = (vec![0.0; n], vec![0.0; n]);
+        for j in 0..n {
+            e[j] = 1.0;
+            apply(self, &e, &mut col);
+            e[j] = 0.0;
+            for i in j..n {
+                out[(i, j)] = col[i];
             }
         }
     }
