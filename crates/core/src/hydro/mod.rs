@@ -1030,6 +1030,7 @@ mod tests {
     use super::*;
     use crate::system::{Fluid, Particle};
     use nalgebra::Vector3;
+    use std::f64::consts::PI;
 
     /// `n` spheres of radius 1 um along x, `spacing` apart, in water at `temperature`.
     fn spheres_in_a_row(n: usize, spacing: f64, temperature: f64) -> System {
@@ -1052,6 +1053,40 @@ mod tests {
                     8 * n * n * Hydrodynamics::dense_matrices(model, factor_r, false),
                     "{name} {factor_r}"
                 );
+            }
+        }
+    }
+
+    /// `mobility_matrix` and `resistance_matrix` are inverses of each other for every model and storage
+    /// (dense, diagonal, `rpy`'s factor of `M`), and for `rpy` the mobility is the assembled RPY tensor.
+    #[test]
+    fn mobility_and_resistance_matrices_are_inverses() {
+        let system = spheres_in_a_row(3, 2.3e-6, 0.0);
+        let n = 18;
+        for name in Model::NAMES.iter().filter(|&&m| m != "none") {
+            let mut h = Hydrodynamics::new(Model::parse(name).expect("model"), &system, true, Default::default());
+            h.update(&system).expect("update");
+            let (mut m, mut r) = (Mat::zeros(n, n), Mat::zeros(n, n));
+            h.mobility_matrix(m.as_mut());
+            h.resistance_matrix(r.as_mut());
+            let (m, r) = (dense::symmetrized(m.as_ref()), dense::symmetrized(r.as_ref()));
+            // in units of the spheres' own mobilities, so translation and rotation weigh alike
+            let own = |k: usize| if k % 6 < 3 { 6.0 * PI * 1e-3 * 1e-6 } else { 8.0 * PI * 1e-3 * 1e-18 };
+            let mr = &m * &r;
+            let worst = (0..n)
+                .flat_map(|i| (0..n).map(move |j| (i, j)))
+                .map(|(i, j)| (mr[(i, j)] - f64::from(u8::from(i == j))).abs() * (own(i) / own(j)).sqrt())
+                .fold(0.0, f64::max);
+            assert!(worst < 1e-10, "{name}: M R - I = {worst:e}");
+            if *name == "rpy" {
+                let mut rpy = Mat::zeros(n, n);
+                mobility::assemble_rpy_lower(rpy.as_mut(), &system.state.positions, &[1e-6; 3], 1e-3);
+                let rpy = dense::symmetrized(rpy.as_ref());
+                let diff = (0..n * n)
+                    .map(|k| (k / n, k % n))
+                    .map(|(i, j)| (m[(i, j)] - rpy[(i, j)]).abs() * (own(i) * own(j)).sqrt())
+                    .fold(0.0, f64::max);
+                assert!(diff < 1e-14, "rpy mobility off by {diff:e} of the self mobility");
             }
         }
     }
