@@ -105,3 +105,11 @@ def test_check_says_what_dhd_check_says(cli):
     code, out = cli("check", PAIR)
     assert code == 0
     assert dhd.Scene.from_toml(PAIR).check() == out.strip().splitlines()[:-1]
+
+
+def test_a_scene_pickles_for_multiprocessing():
+    import pickle
+
+    scene = dhd.Scene.from_toml(PAIR, sets=["integrator.seed=5"])
+    again = pickle.loads(pickle.dumps(scene))
+    assert again.to_toml() == scene.to_toml() and repr(again) == repr(scene)

@@ -15,6 +15,9 @@ pub struct Scene {
     pub source: String,
 }
 
+/// The arguments of `Scene.from_string`: text, sets, name.
+type FromString = (String, Option<Vec<String>>, String);
+
 fn scene_error(e: impl std::fmt::Display) -> PyErr {
     SceneError::new_err(e.to_string())
 }
@@ -115,6 +118,12 @@ impl Scene {
     fn simulation(&self) -> PyResult<Simulation> {
         dhd::runner::check_memory(&self.scene).map_err(|e| SceneError::new_err(format!("{}: {e}", self.source)))?;
         Ok(Simulation::new(self.scene.simulation()))
+    }
+
+    /// Pickling (`multiprocessing` sweeps): the resolved scene's text, read back by `from_string`.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, FromString)> {
+        let s = slf.get();
+        Ok((slf.get_type().getattr("from_string")?, (s.scene.to_toml(), None, s.source.clone())))
     }
 
     /// Number of spheres.
