@@ -87,8 +87,8 @@ def _read_xyz(path: str) -> Trajectory:
     while k < len(lines) and lines[k].strip():
         n = int(lines[k])
         comment = lines[k + 1]
-        if len(lines) < k + 2 + n:
-            break  # a frame cut short (a run killed mid-write): keep the whole ones
+        if len(lines) <= k + 2 + n:
+            break  # a frame cut short, its last row without its newline (a run killed mid-write): keep the whole ones
         props, width = _properties(comment, path, k + 2)
         times.append(float(_value(comment, "Time", path, k + 2)))
         steps.append(int(_value(comment, "Step", path, k + 2)))

@@ -144,3 +144,16 @@ def test_h5md_trajectory_is_the_xyz_one(cli, tmp_path):
     assert np.array_equal(xyz.time, h5.time) and np.array_equal(xyz.step, h5.step)
     for name in ["positions", "radii", "velocities", "angular_velocities", "orientations", "forces"]:
         assert np.array_equal(getattr(xyz, name), getattr(h5, name)), name
+
+
+def test_trajectory_of_rigid_bodies_and_a_frame_cut_short(tmp_path):
+    """The integer body column, and a killed run's last, partial frame dropped."""
+    scene = dhd.Scene.from_toml(ROOT / "configs" / "settling_rigid_trimer.toml", sets=["integrator.steps=20", "output.every=10"])
+    dhd.run(scene, tmp_path)
+    t = dhd.read_trajectory(tmp_path)
+    assert t.bodies.dtype == np.int64 and t.bodies.shape == (3, len(scene)) and (t.bodies >= 0).all()
+    path = tmp_path / "trajectory.xyz"
+    text = path.read_text()
+    path.write_text(text[: len(text) - 200])
+    cut = dhd.read_trajectory(path)
+    assert len(cut) == 2 and np.array_equal(cut.positions, t.positions[:2])
