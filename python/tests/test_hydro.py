@@ -148,5 +148,14 @@ def test_stimson_jeffery():
     # other's Stokeslet, 1 / (1 + 3 a / (2 r)), to O((a/r)^3)
     assert abs(dhd.stimson_jeffery(2.0001) - 0.645) < 1e-3
     assert abs(dhd.stimson_jeffery(1000.0) - 1 / (1 + 1.5e-3)) < 1e-8
-    with pytest.raises(ValueError):
-        dhd.stimson_jeffery(1.5)
+    for r in [1.5, 2.0, np.nan]:
+        with pytest.raises(ValueError, match="needs r_over_a > 2"):
+            dhd.stimson_jeffery(r)
+
+
+def test_too_many_spheres_for_the_memory_is_a_memory_error():
+    """40 000 spheres would need terabytes of 6N x 6N matrices: refused before anything is allocated."""
+    x = np.zeros((40000, 3))
+    x[:, 0] = np.arange(40000) * 3e-6
+    with pytest.raises(MemoryError, match=r"40000 spheres with model \"rpy\" need .* GB"):
+        dhd.mobility(x, 1e-6, MU)

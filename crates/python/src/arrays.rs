@@ -4,8 +4,9 @@ use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArrayDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-/// The rows of an `(N, cols)` array of finite numbers (anything `numpy.asarray` takes), `name` for the errors.
-pub fn rows(obj: &Bound<'_, PyAny>, cols: usize, name: &str) -> PyResult<Vec<Vec<f64>>> {
+/// The values of an `(N, cols)` array of finite numbers (anything `numpy.asarray` takes), row by row; `name`
+/// for the errors.
+pub fn rows(obj: &Bound<'_, PyAny>, cols: usize, name: &str) -> PyResult<Vec<f64>> {
     let numpy = obj.py().import("numpy")?;
     let a = numpy
         .call_method1("asarray", (obj, "float64"))
@@ -20,7 +21,7 @@ pub fn rows(obj: &Bound<'_, PyAny>, cols: usize, name: &str) -> PyResult<Vec<Vec
     if let Some(x) = v.iter().find(|x| !x.is_finite()) {
         return Err(PyValueError::new_err(format!("{name}: {x} is not a finite number")));
     }
-    Ok(v.rows().into_iter().map(|r| r.to_vec()).collect())
+    Ok(v.iter().copied().collect())
 }
 
 /// A new `(rows, cols)` float64 array from row-major values.

@@ -10,7 +10,7 @@ use dhd::system::{Fluid, Particle, System};
 use faer::Mat;
 use nalgebra::Vector3;
 use numpy::PyArray2;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyMemoryError, PyValueError};
 use pyo3::prelude::*;
 
 type Array<'py> = Bound<'py, PyArray2<f64>>;
@@ -23,8 +23,7 @@ fn configure(
     model: &str,
     lub: LubricationParams,
 ) -> PyResult<(System, Hydrodynamics)> {
-    let x: Vec<Vector3<f64>> =
-        rows(positions, 3, "positions")?.iter().map(|r| Vector3::new(r[0], r[1], r[2])).collect();
+    let x: Vec<Vector3<f64>> = rows(positions, 3, "positions")?.chunks(3).map(Vector3::from_column_slice).collect();
     let n = x.len();
     if n == 0 {
         return Err(PyValueError::new_err("positions: no spheres (expected shape (N, 3), N >= 1)"));
@@ -48,6 +47,16 @@ fn configure(
         return Err(PyValueError::new_err(
             "model = \"none\": no fluid, so no finite mobility; use one of the other models",
         ));
+    }
+    // the model's dense matrices and the two 6N x 6N arrays handed back (its lower triangle, then numpy's)
+    let need = (Hydrodynamics::dense_matrices(model, true, false) + 2) * 8 * (6 * n as u64).pow(2);
+    if let Some(available) = dhd::runner::available_memory().filter(|&a| need > a) {
+        return Err(PyMemoryError::new_err(format!(
+            "{n} spheres with model \"{model}\" need {:.1} GB of 6N x 6N matrices, {:.1} GB is available: \
+             use fewer spheres, or a scene with hydrodynamics.solver = \"iterative\"",
+            need as f64 / 1e9,
+            available as f64 / 1e9
+        )));
     }
     for i in 0..n {
         for j in 0..i {
@@ -159,27 +168,30 @@ pub fn velocities<'py>(
     let f = rows(forces, 3, "forces")?;
     let t = match torques {
         Some(t) => rows(t, 3, "torques")?,
-        None => vec![vec![0.0; 3]; n],
+        None => vec![0.0; 3 * n],
     };
     for (name, v) in [("forces", &f), ("torques", &t)] {
-        if v.len() != n {
-            return Err(PyValueError::new_err(format!("{name}: {} rows for {n} positions", v.len())));
+        if v.len() != 3 * n {
+            return Err(PyValueError::new_err(format!("{name}: {} rows for {n} positions", v.len() / 3)));
         }
     }
-    let mut q: Vec<f64> = (0..n).flat_map(|i| f[i].iter().chain(&t[i]).copied().collect::<Vec<_>>()).collect();
+    // (F_1, T_1, F_2, T_2, ...)
+    let mut q: Vec<f64> = f.chunks(3).zip(t.chunks(3)).flat_map(|(f, t)| f.iter().chain(t).copied()).collect();
     py.detach(|| hydro.solve_resistance(&mut q));
     finite(&q, "velocity")?;
-    let part = |k: usize| (0..n).flat_map(|i| q[6 * i + k..6 * i + k + 3].to_vec()).collect::<Vec<_>>();
+    let part = |k: usize| q.chunks(6).flat_map(|u| u[k..k + 3].iter().copied()).collect::<Vec<_>>();
     Ok((matrix(py, part(0), n, 3)?, matrix(py, part(3), n, 3)?))
 }
 
 /// Stimson & Jeffery (1926): the exact drag factor `F / (6 pi mu a U)` of two equal spheres translating
-/// together along their line of centres, `r_over_a` the centre distance in radii (>= 2); a doublet settles at
+/// together along their line of centres, `r_over_a` the centre distance in radii (> 2); a doublet settles at
 /// the Stokes velocity divided by it.
 #[pyfunction]
 pub fn stimson_jeffery(r_over_a: f64) -> PyResult<f64> {
-    if !(r_over_a.is_finite() && r_over_a >= 2.0) {
-        return Err(PyValueError::new_err(format!("r_over_a = {r_over_a}: the spheres overlap (need >= 2)")));
+    if !(r_over_a.is_finite() && r_over_a > 2.0) {
+        return Err(PyValueError::new_err(format!(
+            "r_over_a = {r_over_a}: the bispherical series needs r_over_a > 2 (at 2.0001 it is 0.645, the touching limit)"
+        )));
     }
     Ok(dhd::validation::nearfield::stimson_jeffery(r_over_a))
 }

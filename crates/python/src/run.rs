@@ -2,7 +2,7 @@
 //! what `dhd run` writes (docs/outputs.md).
 
 use crate::scene::Scene;
-use crate::{SceneError, SimulationError};
+use crate::SimulationError;
 use dhd::runner::{self, RunError, INTERRUPTED};
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
@@ -25,7 +25,7 @@ pub fn run<'py>(
     resume: bool,
     progress: Option<bool>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    runner::check_memory(&scene.scene).map_err(|e| SceneError::new_err(format!("{}: {e}", scene.source)))?;
+    scene.fits_in_memory()?;
     let warn = py.import("warnings")?;
     for w in scene.scene.warnings() {
         warn.call_method1("warn", (w,))?;

@@ -18,6 +18,13 @@ pub struct Scene {
 /// The arguments of `Scene.from_string`: text, sets, name.
 type FromString = (String, Option<Vec<String>>, String);
 
+impl Scene {
+    /// The command line's check that the scene's matrices fit in the memory available, as a `SceneError`.
+    pub fn fits_in_memory(&self) -> PyResult<()> {
+        dhd::runner::check_memory(&self.scene).map_err(|e| SceneError::new_err(format!("{}: {e}", self.source)))
+    }
+}
+
 fn scene_error(e: impl std::fmt::Display) -> PyErr {
     SceneError::new_err(e.to_string())
 }
@@ -109,14 +116,14 @@ impl Scene {
 
     /// What `dhd check` prints: the warnings, then what the scene needs and costs.
     fn check(&self) -> PyResult<Vec<String>> {
-        dhd::runner::check_memory(&self.scene).map_err(|e| SceneError::new_err(format!("{}: {e}", self.source)))?;
+        self.fits_in_memory()?;
         let warnings = self.scene.warnings().into_iter().map(|w| format!("warning: {w}"));
         Ok(warnings.chain(dhd::runner::plan(&self.scene)).collect())
     }
 
     /// A simulation at time 0 (the state `dhd run` starts from).
     fn simulation(&self) -> PyResult<Simulation> {
-        dhd::runner::check_memory(&self.scene).map_err(|e| SceneError::new_err(format!("{}: {e}", self.source)))?;
+        self.fits_in_memory()?;
         Ok(Simulation::new(self.scene.simulation()))
     }
 
